@@ -1,0 +1,13 @@
+// The verbs of the facies CLI: each Add*Command registers one subcommand whose callback calls
+// the library. Bad input surfaces as facies::Error, which main() turns into one line and exit 1.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace facies::cli {
+
+void AddInfoCommand(CLI::App& app);
+void AddConvertCommand(CLI::App& app);
+void AddHeadCommand(CLI::App& app);
+
+}  // namespace facies::cli

@@ -1,0 +1,21 @@
+// Helpers shared by the verbs: loading the input mesh (or the built-in head) and reporting.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "facies/core/mesh.h"
+
+namespace facies::cli {
+
+// The mesh at `path`, or the built-in head when `path` is empty.
+Mesh LoadMeshOrBuiltin(const std::string& path);
+// Refuses to write over an input file (same file, whatever the spelling of the path).
+void CheckNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs);
+// Prints the notes a writer returned, one "facies: note: ..." line each, to stderr.
+void PrintNotes(const std::vector<std::string>& notes);
+// "26,719"
+std::string WithThousands(long long value);
+
+}  // namespace facies::cli

@@ -1,0 +1,8 @@
+# Every dependency is a Debian package found through its CMake config (scripts/deps installs
+# them). Why each one is here: docs/architecture.md.
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(nanoflann REQUIRED)
+find_package(CLI11 2.1 REQUIRED)

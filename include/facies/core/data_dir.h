@@ -1,0 +1,13 @@
+// Where the built-in assets (the ICT-FaceKit head, its identity modes) are found.
+#pragma once
+
+#include <filesystem>
+
+namespace facies {
+
+// The data folder: $FACIES_DATA_DIR when set, else the source tree's data/ when it exists
+// (a build that was not installed), else the installed share/facies. Throws facies::Error
+// when none of them holds the built-in head.
+std::filesystem::path DataDir();
+
+}  // namespace facies

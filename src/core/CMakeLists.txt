@@ -1,0 +1,23 @@
+facies_add_library(NAME core
+  SOURCES
+    adjacency.cc
+    bounding_box.cc
+    check.cc
+    data_dir.cc
+    file.cc
+    kd_tree.cc
+    mesh.cc
+    morph_animation.cc
+    normals.cc
+    triangulation.cc
+    io/gltf.cc
+    io/mesh_io.cc
+    io/metadata.cc
+    io/obj.cc
+    io/ply.cc
+  PUBLIC_DEPS Eigen3::Eigen
+  PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
+    nanoflann::nanoflann)
+target_compile_definitions(facies_core PRIVATE
+  FACIES_SOURCE_DATA_DIR="${FACIES_SOURCE_DATA_DIR}"
+  FACIES_INSTALL_DATA_DIR="${FACIES_INSTALL_DATA_DIR}")
