@@ -12,6 +12,9 @@ function(facies_add_test)
   target_compile_definitions(${target} PRIVATE
     FACIES_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
     FACIES_CLI_PATH="$<TARGET_FILE:facies>")
-  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS "${ARG_LABELS}" ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+  set(properties ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+  if(ARG_LABELS)
+    list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST PROPERTIES ${properties})
 endfunction()

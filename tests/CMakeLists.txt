@@ -1,0 +1,20 @@
+add_library(facies_test_support STATIC support/test_meshes.cc)
+target_include_directories(facies_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(facies_test_support PUBLIC facies::core PRIVATE facies_flags)
+
+# The readers and writers, run again under the sanitizers by scripts/test (label io).
+facies_add_test(NAME core_io
+  SOURCES core/obj_test.cc core/ply_test.cc core/gltf_test.cc core/mesh_io_test.cc
+    core/file_test.cc core/corrupt_input_test.cc
+  DEPS facies_test_support facies::core nlohmann_json::nlohmann_json
+  LABELS io)
+facies_add_test(NAME core
+  SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc
+  DEPS facies_test_support facies::core)
+facies_add_test(NAME model
+  SOURCES model/ict_head_test.cc model/morphable_head_test.cc
+  DEPS facies_test_support facies::model)
+facies_add_test(NAME cli
+  SOURCES apps/cli_test.cc
+  DEPS facies_test_support facies::model)
+add_dependencies(cli_test facies)

@@ -79,7 +79,7 @@ std::vector<int32_t> RangesToIndices(const json& ranges, std::string_view source
 
 json MetadataToJson(const Mesh& mesh, bool with_materials) {
   json record = {{"facies", kMetadataVersion}};
-  if (mesh.meters_per_unit > 0) record["meters_per_unit"] = mesh.meters_per_unit;
+  record["meters_per_unit"] = mesh.meters_per_unit;  // 0: unknown
   json parts = json::array();
   for (const Part& part : mesh.parts) {
     parts.push_back({{"name", part.name},

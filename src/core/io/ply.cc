@@ -95,6 +95,9 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
   if (!bytes.starts_with("ply\n") && !bytes.starts_with("ply\r\n")) {
     throw Error(std::string(source) + ": not a PLY file (expected 'ply' on the first line)");
   }
+  if (bytes.find("\nend_header") == std::string_view::npos) {
+    throw Error(std::string(source) + ": the header has no 'end_header' line (truncated?)");
+  }
   Header header;
   bool has_format = false, ended = false;
   internal::ForEachLine(bytes, [&](std::string_view line, int number) {
@@ -188,8 +191,10 @@ class BodyReader {
     return format_ == Format::kAscii ? ReadAscii(type) : ReadBinary(type);
   }
 
-  // Bytes not yet read: a cheap bound on how many items can follow.
-  size_t remaining() const { return bytes_.size() - pos_; }
+  // Bytes not yet read: a cheap bound on how many values can follow.
+  size_t remaining() const {
+    return bytes_.size() - pos_ + (format_ == Format::kAscii ? Rest().size() : 0);
+  }
 
   [[noreturn]] void Fail(const std::string& what) const {
     std::string where = std::string(source_);
@@ -343,7 +348,8 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
         if (property.is_list) {
           const double count = reader.Read(property.count_type, property.name);
           if (count < 0 || count > static_cast<double>(reader.remaining())) {
-            reader.Fail("list count " + std::to_string(count) + " is not possible here");
+            reader.Fail("a list of " + std::to_string(static_cast<int64_t>(count)) +
+                        " values runs past the end of the file (truncated?)");
           }
           for (int64_t k = 0; k < static_cast<int64_t>(count); ++k) {
             values.push_back(reader.Read(property.type, property.name));

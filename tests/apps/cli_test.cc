@@ -1,0 +1,117 @@
+// The facies program as a user runs it: exit codes, messages, files written or not.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+
+#include "facies/core/io/mesh_io.h"
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+CliRun Facies(const std::string& args, const test::TempDir& dir) {
+  const std::string err_path = (dir / ".stderr").string();
+  const std::string command = "cd '" + dir.path().string() + "' && '" FACIES_CLI_PATH "' " + args +
+                              " 2>'" + err_path + "'";
+  CliRun run;
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) run.out.append(buffer, n);
+  const int status = pclose(pipe);
+  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.err = test::ReadBytes(err_path);
+  std::filesystem::remove(err_path);
+  return run;
+}
+
+TEST(CliTest, VersionAndHelp) {
+  test::TempDir dir;
+  const CliRun version = Facies("--version", dir);
+  EXPECT_EQ(version.code, 0);
+  EXPECT_THAT(version.out, StartsWith("facies 0."));
+  const CliRun help = Facies("--help", dir);
+  EXPECT_EQ(help.code, 0);
+  for (const char* verb : {"info", "convert", "head"}) EXPECT_THAT(help.out, HasSubstr(verb));
+  EXPECT_EQ(Facies("convert --help", dir).code, 0);
+}
+
+TEST(CliTest, UsageErrorsExitTwo) {
+  test::TempDir dir;
+  EXPECT_EQ(Facies("", dir).code, 2);
+  EXPECT_EQ(Facies("frobnicate", dir).code, 2);
+  const CliRun head = Facies("head", dir);
+  EXPECT_EQ(head.code, 2);
+  EXPECT_THAT(head.err, HasSubstr("--output is required"));
+  EXPECT_EQ(Facies("head --identity-seed 1 --identity 1,2 -o x.glb", dir).code, 2);
+  EXPECT_EQ(dir.CountEntries(), 0);
+}
+
+TEST(CliTest, InfoDescribesTheBuiltInHead) {
+  test::TempDir dir;
+  const CliRun info = Facies("info --landmarks", dir);
+  EXPECT_EQ(info.code, 0) << info.err;
+  EXPECT_THAT(info.out, HasSubstr("vertices    26,719"));
+  EXPECT_THAT(info.out, HasSubstr("25,836 quads"));
+  EXPECT_THAT(info.out, HasSubstr("gums_and_tongue"));
+  EXPECT_THAT(info.out, HasSubstr("left_eye_outer_corner"));
+  EXPECT_THAT(info.out, HasSubstr("units       centimetres"));
+}
+
+TEST(CliTest, HeadWritesTheHeadAndNewIdentities) {
+  test::TempDir dir;
+  const CliRun neutral = Facies("head -o neutral.glb", dir);
+  ASSERT_EQ(neutral.code, 0) << neutral.err;
+  EXPECT_THAT(neutral.out, HasSubstr("wrote neutral.glb"));
+  const Mesh head = ReadMesh(dir / "neutral.glb");
+  EXPECT_EQ(head.NumVertices(), 26719);
+  EXPECT_EQ(head.landmarks.size(), 68u);
+  ASSERT_EQ(Facies("head --identity-seed 7 -o seven.ply", dir).code, 0);
+  ASSERT_EQ(Facies("head --identity 1.5,-1 -o weights.obj", dir).code, 0);
+  const Mesh seven = ReadMesh(dir / "seven.ply"), weights = ReadMesh(dir / "weights.obj");
+  EXPECT_NE(DescribeDifference(head, seven), "");
+  EXPECT_NE(DescribeDifference(head, weights), "");
+  EXPECT_EQ(seven.parts, head.parts);
+}
+
+TEST(CliTest, ConvertAndItsErrors) {
+  test::TempDir dir;
+  ASSERT_EQ(Facies("head -o h.obj", dir).code, 0);
+  const CliRun convert = Facies("convert h.obj h.ply", dir);
+  EXPECT_EQ(convert.code, 0) << convert.err;
+  EXPECT_EQ(DescribeDifference(ReadMesh(dir / "h.obj"), ReadMesh(dir / "h.ply")), "");
+  const int entries = dir.CountEntries();
+
+  const CliRun missing = Facies("convert nope.obj x.glb", dir);
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_EQ(missing.err, "facies: error: nope.obj: no such file\n");
+  const CliRun folder = Facies("convert h.obj no/where.glb", dir);
+  EXPECT_EQ(folder.code, 1);
+  EXPECT_THAT(folder.err, HasSubstr("the folder 'no' does not exist"));
+  const CliRun same = Facies("convert h.ply ./h.ply", dir);
+  EXPECT_EQ(same.code, 1);
+  EXPECT_THAT(same.err, HasSubstr("refusing to overwrite the input file"));
+  const CliRun format = Facies("convert h.obj h.stl", dir);
+  EXPECT_EQ(format.code, 1);
+  EXPECT_THAT(format.err, HasSubstr("unknown mesh format '.stl'"));
+  test::WriteText(dir / "broken.ply", "ply\nformat ascii 1.0\nelement vertex 2\n");
+  const CliRun broken = Facies("convert broken.ply out.glb", dir);
+  EXPECT_EQ(broken.code, 1);
+  EXPECT_EQ(std::count(broken.err.begin(), broken.err.end(), '\n'), 1) << broken.err;
+  EXPECT_EQ(Facies("info broken.ply", dir).code, 1);
+  EXPECT_EQ(dir.CountEntries(), entries + 1);  // only broken.ply was added
+}
+
+}  // namespace
+}  // namespace facies

@@ -1,0 +1,166 @@
+#include "facies/core/io/gltf.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using ::testing::HasSubstr;
+using nlohmann::json;
+using test::ErrorOf;
+
+MorphAnimation MakeAnimation(Interpolation interpolation) {
+  MorphAnimation animation;
+  animation.name = "pulse";
+  animation.interpolation = interpolation;
+  animation.times = {0.0f, 0.5f, 1.25f};
+  animation.weights.resize(3, 1);
+  animation.weights << 0.0f, 1.0f, 0.25f;
+  if (interpolation == Interpolation::kCubicSpline) {
+    animation.in_tangents.resize(3, 1);
+    animation.in_tangents << 0.0f, 0.5f, -1.0f;
+    animation.out_tangents.resize(3, 1);
+    animation.out_tangents << 2.0f, 0.0f, 0.0f;
+  }
+  return animation;
+}
+
+TEST(GltfTest, GlbAndGltfRoundTripExactly) {
+  test::TempDir dir;
+  const Mesh cube = test::MakeCube();
+  for (const char* name : {"cube.glb", "cube.gltf"}) {
+    WriteGltf(cube, dir / name);
+    EXPECT_EQ(DescribeDifference(cube, ReadGltf(dir / name).mesh), "") << name;
+  }
+  const Mesh triangles = test::MakeTriangles();
+  WriteGltf(triangles, dir / "t.glb");
+  const Mesh back = ReadGltf(dir / "t.glb").mesh;
+  EXPECT_EQ(DescribeDifference(triangles, back), "");
+  EXPECT_EQ(back.uv_layout(), UvLayout::kPerVertex);
+}
+
+TEST(GltfTest, AnimationsOfWeightsRoundTrip) {
+  test::TempDir dir;
+  for (Interpolation interpolation :
+       {Interpolation::kStep, Interpolation::kLinear, Interpolation::kCubicSpline}) {
+    const GltfScene scene{test::MakeCube(), {MakeAnimation(interpolation)}};
+    WriteGltf(scene, dir / "anim.glb");
+    const GltfScene back = ReadGltf(dir / "anim.glb");
+    ASSERT_EQ(back.animations.size(), 1u);
+    EXPECT_EQ(back.animations[0], scene.animations[0]) << ToString(interpolation);
+  }
+}
+
+TEST(GltfTest, AnimationOfTheWrongShapeIsRefused) {
+  test::TempDir dir;
+  GltfScene scene{test::MakeCube(), {MakeAnimation(Interpolation::kLinear)}};
+  scene.animations[0].weights.resize(3, 2);
+  EXPECT_THAT(ErrorOf([&] { WriteGltf(scene, dir / "a.glb"); }),
+              HasSubstr("weights is 3 by 2, expected 3 keys by 1 morph targets"));
+  scene.animations[0] = MakeAnimation(Interpolation::kLinear);
+  scene.animations[0].times[2] = 0.5f;
+  EXPECT_THAT(ErrorOf([&] { WriteGltf(scene, dir / "a.glb"); }), HasSubstr("key times must increase"));
+  EXPECT_EQ(dir.CountEntries(), 0);
+}
+
+// The JSON of a .gltf written by facies, for checking and editing.
+json WrittenJson(const test::TempDir& dir, const Mesh& mesh) {
+  WriteGltf(mesh, dir / "m.gltf");
+  return json::parse(test::ReadBytes(dir / "m.gltf"));
+}
+
+TEST(GltfTest, StructureIsWhatEnginesExpect) {
+  test::TempDir dir;
+  const Mesh cube = test::MakeCube();
+  const json gltf = WrittenJson(dir, cube);
+  EXPECT_EQ(gltf["asset"]["version"], "2.0");
+  const json& mesh = gltf["meshes"][0];
+  // One primitive per run of materials: faces 0-1 red, 2-3 glass, 4-5 red.
+  ASSERT_EQ(mesh["primitives"].size(), 3u);
+  EXPECT_EQ(mesh["extras"]["targetNames"], json({"grow"}));
+  EXPECT_EQ(mesh["weights"].size(), 1u);
+  EXPECT_EQ(gltf["nodes"][0]["scale"], json({0.01, 0.01, 0.01}));
+  const json& primitive = mesh["primitives"][0];
+  EXPECT_EQ(primitive["targets"].size(), 1u);
+  const json& position = gltf["accessors"][primitive["attributes"]["POSITION"].get<int>()];
+  // 24 corners, each with its own UV row: 24 glTF vertices after splitting at seams.
+  EXPECT_EQ(position["count"], 24);
+  EXPECT_EQ(position["min"], json({-0.5, -0.5, -0.5}));
+  EXPECT_EQ(position["max"], json({0.5, 0.5, 0.5}));
+  const json& target = gltf["accessors"][primitive["targets"][0]["POSITION"].get<int>()];
+  EXPECT_EQ(target["count"], 24);
+  EXPECT_TRUE(target.contains("min") && target.contains("max"));
+  size_t triangles = 0;
+  for (const json& p : mesh["primitives"]) triangles += gltf["accessors"][p["indices"].get<int>()]["count"].get<size_t>() / 3;
+  EXPECT_EQ(triangles, 12u);
+  EXPECT_EQ(gltf["materials"][1]["alphaMode"], "BLEND");
+}
+
+TEST(GltfTest, ReadsFilesFromOtherToolsAsTriangles) {
+  test::TempDir dir;
+  json gltf = WrittenJson(dir, test::MakeCube());
+  for (json& primitive : gltf["meshes"][0]["primitives"]) {
+    primitive["attributes"].erase("_VERTEX_ID");
+    primitive["attributes"].erase("_FACIES_UV");
+  }
+  gltf["meshes"][0]["extras"].erase("facies");
+  test::WriteText(dir / "foreign.gltf", gltf.dump());
+  const Mesh mesh = ReadGltf(dir / "foreign.gltf").mesh;
+  EXPECT_EQ(mesh.NumVertices(), 24);
+  EXPECT_EQ(mesh.NumFaces(), 12);
+  EXPECT_EQ(mesh.uv_layout(), UvLayout::kPerVertex);
+  EXPECT_EQ(mesh.morph_targets.at(0).name, "grow");
+  EXPECT_EQ(mesh.meters_per_unit, 0.01);
+}
+
+TEST(GltfTest, MorphTargetWithTheWrongVertexCountNamesTheAccessor) {
+  test::TempDir dir;
+  json gltf = WrittenJson(dir, test::MakeCube());
+  const int target = gltf["meshes"][0]["primitives"][0]["targets"][0]["POSITION"];
+  gltf["accessors"][target]["count"] = 20;
+  test::WriteText(dir / "bad.gltf", gltf.dump());
+  EXPECT_EQ(ErrorOf([&] { ReadGltf(dir / "bad.gltf"); }),
+            (dir / "bad.gltf").string() + ": accessor " + std::to_string(target) +
+                " (primitive 0 morph target 0 POSITION) has 20 elements, but the primitive has 24 vertices");
+}
+
+TEST(GltfTest, AccessorsPastTheirBufferAreRefused) {
+  test::TempDir dir;
+  json gltf = WrittenJson(dir, test::MakeCube());
+  const int position = gltf["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  gltf["accessors"][position]["count"] = 1000;
+  test::WriteText(dir / "long.gltf", gltf.dump());
+  EXPECT_THAT(ErrorOf([&] { ReadGltf(dir / "long.gltf"); }),
+              HasSubstr("accessor " + std::to_string(position) +
+                        " (primitive 0 POSITION): 1000 elements run past the end of buffer view"));
+  json indices = WrittenJson(dir, test::MakeCube());
+  indices["meshes"][0]["primitives"][0]["indices"] = 999;
+  test::WriteText(dir / "idx.gltf", indices.dump());
+  EXPECT_THAT(ErrorOf([&] { ReadGltf(dir / "idx.gltf"); }),
+              HasSubstr("idx.gltf: not a valid glTF file: primitive indices accessor out of bounds"));
+}
+
+TEST(GltfTest, TruncatedGlbIsRefused) {
+  test::TempDir dir;
+  WriteGltf(test::MakeCube(), dir / "cube.glb");
+  const std::string bytes = test::ReadBytes(dir / "cube.glb");
+  for (size_t cut : {size_t{10}, size_t{100}, bytes.size() / 2, bytes.size() - 4}) {
+    EXPECT_THAT(ErrorOf([&] { ReadGltfFromMemory(bytes.substr(0, cut), "cut.glb"); }),
+                HasSubstr("cut.glb: ")) << cut;
+  }
+}
+
+TEST(GltfTest, FilesWithoutAMeshAreRefused) {
+  EXPECT_EQ(ErrorOf([] { ReadGltfFromMemory(R"({"asset":{"version":"2.0"}})", "none.gltf"); }),
+            "none.gltf: the file has no mesh");
+  EXPECT_THAT(ErrorOf([] { ReadGltfFromMemory("{not json", "junk.gltf"); }),
+              HasSubstr("junk.gltf: not a valid glTF file"));
+}
+
+}  // namespace
+}  // namespace facies
