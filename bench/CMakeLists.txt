@@ -1,0 +1,1 @@
+facies_add_benchmark(NAME io SOURCES core/io_bench.cc DEPS facies::model tinyobjloader::tinyobjloader)

@@ -12,4 +12,7 @@ if(FACIES_SANITIZE)
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(facies_flags INTERFACE -fsanitize=address,undefined)
 endif()
-install(TARGETS facies_flags EXPORT faciesTargets)
+if(FACIES_BUILD_FUZZERS)
+  # Coverage instrumentation for libFuzzer in every facies target; the fuzzers add the driver.
+  target_compile_options(facies_flags INTERFACE -fsanitize=fuzzer-no-link)
+endif()

@@ -1,0 +1,1 @@
+add_subdirectory(01_load_head)

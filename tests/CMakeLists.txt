@@ -18,3 +18,10 @@ facies_add_test(NAME cli
   SOURCES apps/cli_test.cc
   DEPS facies_test_support facies::model)
 add_dependencies(cli_test facies)
+
+# cmake --install, then find_package(facies) from another project (examples/01_load_head).
+add_test(NAME install.FindPackageConsumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+set_tests_properties(install.FindPackageConsumer PROPERTIES LABELS install
+  ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

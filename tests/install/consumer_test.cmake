@@ -1,0 +1,28 @@
+# Installs the build tree into a scratch prefix, builds examples/01_load_head against it with
+# find_package(facies), and runs it: what a project using facies does.
+# -DBUILD_DIR=<facies build> -DSOURCE_DIR=<facies source> -DWORK_DIR=<scratch folder>
+file(REMOVE_RECURSE "${WORK_DIR}")
+execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix"
+  RESULT_VARIABLE result OUTPUT_QUIET)
+if(result)
+  message(FATAL_ERROR "cmake --install failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/01_load_head" -B "${WORK_DIR}/build"
+  -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE result)
+if(result)
+  message(FATAL_ERROR "find_package(facies) from the installed prefix failed")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build "${WORK_DIR}/build" RESULT_VARIABLE result)
+if(result)
+  message(FATAL_ERROR "building the example against the installed facies failed")
+endif()
+execute_process(COMMAND "${WORK_DIR}/build/01_load_head" WORKING_DIRECTORY "${WORK_DIR}"
+  RESULT_VARIABLE result OUTPUT_VARIABLE output)
+message("${output}")
+if(result OR NOT output MATCHES "26719 vertices, 24 parts" OR NOT EXISTS "${WORK_DIR}/new_identity.obj")
+  message(FATAL_ERROR "the example did not run as expected")
+endif()
+if(NOT EXISTS "${WORK_DIR}/prefix/share/facies/head.glb" OR NOT EXISTS "${WORK_DIR}/prefix/bin/facies")
+  message(FATAL_ERROR "the install lacks the data or the CLI")
+endif()
+file(REMOVE_RECURSE "${WORK_DIR}")
