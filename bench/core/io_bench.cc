@@ -18,7 +18,9 @@ namespace fs = std::filesystem;
 const fs::path kData = FACIES_TEST_DATA_DIR;
 const fs::path kKitObj = kData / "ict-facekit" / "generic_neutral_mesh.obj";
 
-fs::path Scratch(const std::string& name) { return fs::temp_directory_path() / ("facies_bench_" + name); }
+fs::path Scratch(const std::string& name) {
+  return fs::temp_directory_path() / ("facies_bench_" + name);
+}
 
 // The stored form: what LoadBuiltinHead() reads.
 void BM_LoadBuiltinHeadGlb(benchmark::State& state) {

@@ -44,7 +44,8 @@ std::vector<Neighbor> KdTree::KNearest(const Vec3f& query, int k) const {
   const size_t wanted = std::min<size_t>(std::max(k, 0), impl_->cloud.kdtree_get_point_count());
   std::vector<uint32_t> indices(wanted);
   std::vector<float> distances(wanted);
-  const size_t found = impl_->tree.knnSearch(query.data(), wanted, indices.data(), distances.data());
+  const size_t found =
+      impl_->tree.knnSearch(query.data(), wanted, indices.data(), distances.data());
   std::vector<Neighbor> out(found);
   for (size_t i = 0; i < found; ++i) out[i] = {static_cast<int>(indices[i]), distances[i]};
   return out;

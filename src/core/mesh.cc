@@ -36,7 +36,8 @@ void CheckSortedIndices(std::string_view source, const std::string& field,
   }
 }
 
-bool BitEqual(const Eigen::Ref<const Eigen::MatrixXf>& a, const Eigen::Ref<const Eigen::MatrixXf>& b) {
+bool BitEqual(const Eigen::Ref<const Eigen::MatrixXf>& a,
+              const Eigen::Ref<const Eigen::MatrixXf>& b) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
   for (Eigen::Index c = 0; c < a.cols(); ++c) {
     for (Eigen::Index r = 0; r < a.rows(); ++r) {
@@ -132,8 +133,8 @@ void Mesh::Validate(std::string_view source) const {
   }
   if (!corner_uvs.empty()) {
     if (corner_uvs.size() != corner_vertices.size()) {
-      Fail(source, "corner_uvs has " + std::to_string(corner_uvs.size()) +
-                       " entries for " + std::to_string(corner_vertices.size()) + " corners");
+      Fail(source, "corner_uvs has " + std::to_string(corner_uvs.size()) + " entries for " +
+                       std::to_string(corner_vertices.size()) + " corners");
     }
     for (size_t c = 0; c < corner_uvs.size(); ++c) {
       if (corner_uvs[c] < 0 || corner_uvs[c] >= uvs.rows()) {
@@ -149,8 +150,8 @@ void Mesh::Validate(std::string_view source) const {
   if (!uvs.allFinite()) Fail(source, "a texture coordinate is not finite");
   if (!face_materials.empty()) {
     if (static_cast<int>(face_materials.size()) != NumFaces()) {
-      Fail(source, "face_materials has " + std::to_string(face_materials.size()) +
-                       " entries for " + std::to_string(NumFaces()) + " faces");
+      Fail(source, "face_materials has " + std::to_string(face_materials.size()) + " entries for " +
+                       std::to_string(NumFaces()) + " faces");
     }
     for (size_t f = 0; f < face_materials.size(); ++f) {
       if (face_materials[f] < -1 || face_materials[f] >= static_cast<int>(materials.size())) {

@@ -17,7 +17,8 @@ const char* ToString(Interpolation interpolation) {
 }
 
 Interpolation InterpolationFromString(const std::string& name) {
-  for (Interpolation i : {Interpolation::kStep, Interpolation::kLinear, Interpolation::kCubicSpline}) {
+  for (Interpolation i :
+       {Interpolation::kStep, Interpolation::kLinear, Interpolation::kCubicSpline}) {
     if (name == ToString(i)) return i;
   }
   throw Error("unknown interpolation '" + name + "' (expected STEP, LINEAR or CUBICSPLINE)");

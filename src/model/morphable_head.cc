@@ -42,7 +42,8 @@ MorphableHead MorphableHead::Load(const fs::path& data_dir) {
   }
   head.modes_.resize(num_vertices * 3, num_modes);
   std::memcpy(head.modes_.data(), bytes.data(), bytes.size());
-  if (!head.modes_.allFinite()) throw Error(modes_path.string() + ": a mode has a non-finite value");
+  if (!head.modes_.allFinite())
+    throw Error(modes_path.string() + ": a mode has a non-finite value");
   return head;
 }
 

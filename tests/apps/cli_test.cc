@@ -22,8 +22,8 @@ struct CliRun {
 
 CliRun Facies(const std::string& args, const test::TempDir& dir) {
   const std::string err_path = (dir / ".stderr").string();
-  const std::string command = "cd '" + dir.path().string() + "' && '" FACIES_CLI_PATH "' " + args +
-                              " 2>'" + err_path + "'";
+  const std::string command =
+      "cd '" + dir.path().string() + "' && '" FACIES_CLI_PATH "' " + args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];

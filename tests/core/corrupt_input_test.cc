@@ -22,7 +22,8 @@ std::vector<std::string> Damage(const std::string& bytes, uint64_t seed, int cou
     const size_t at = engine() % copy.size();
     switch (i % 3) {
       case 0:
-        for (int k = 0; k < 4; ++k) copy[(at + k * 7) % copy.size()] ^= static_cast<char>(1 + engine() % 255);
+        for (int k = 0; k < 4; ++k)
+          copy[(at + k * 7) % copy.size()] ^= static_cast<char>(1 + engine() % 255);
         break;
       case 1:
         copy.resize(at);
@@ -55,7 +56,8 @@ void ExpectNoCrash(const std::string& bytes, Read read) {
 TEST(CorruptInputTest, Obj) {
   test::TempDir dir;
   WriteObj(test::MakeCube(), dir / "c.obj");
-  ExpectNoCrash(test::ReadBytes(dir / "c.obj"), [](const std::string& b) { return ReadObjFromString(b, "c.obj"); });
+  ExpectNoCrash(test::ReadBytes(dir / "c.obj"),
+                [](const std::string& b) { return ReadObjFromString(b, "c.obj"); });
 }
 
 TEST(CorruptInputTest, PlyBinaryAndAscii) {
@@ -63,7 +65,8 @@ TEST(CorruptInputTest, PlyBinaryAndAscii) {
   WritePly(test::MakeCube(), dir / "b.ply", PlyEncoding::kBinaryLittleEndian);
   WritePly(test::MakeCube(), dir / "a.ply", PlyEncoding::kAscii);
   for (const char* name : {"b.ply", "a.ply"}) {
-    ExpectNoCrash(test::ReadBytes(dir / name), [](const std::string& b) { return ReadPlyFromString(b, "x.ply"); });
+    ExpectNoCrash(test::ReadBytes(dir / name),
+                  [](const std::string& b) { return ReadPlyFromString(b, "x.ply"); });
   }
 }
 

@@ -8,8 +8,8 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::ErrorOf;
+using ::testing::HasSubstr;
 
 TEST(FileTest, WritesAtomicallyAndReplaces) {
   test::TempDir dir;
@@ -31,7 +31,8 @@ TEST(FileTest, RefusesDirectoriesAndMissingFolders) {
 
 TEST(FileTest, ReadErrorsNameThePath) {
   test::TempDir dir;
-  EXPECT_EQ(ErrorOf([&] { ReadFileToString(dir / "none"); }), (dir / "none").string() + ": no such file");
+  EXPECT_EQ(ErrorOf([&] { ReadFileToString(dir / "none"); }),
+            (dir / "none").string() + ": no such file");
   EXPECT_THAT(ErrorOf([&] { ReadFileToString(dir.path()); }), HasSubstr("is a directory"));
 }
 

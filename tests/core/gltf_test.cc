@@ -10,9 +10,9 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using nlohmann::json;
 using test::ErrorOf;
+using ::testing::HasSubstr;
 
 MorphAnimation MakeAnimation(Interpolation interpolation) {
   MorphAnimation animation;
@@ -64,7 +64,8 @@ TEST(GltfTest, AnimationOfTheWrongShapeIsRefused) {
               HasSubstr("weights is 3 by 2, expected 3 keys by 1 morph targets"));
   scene.animations[0] = MakeAnimation(Interpolation::kLinear);
   scene.animations[0].times[2] = 0.5f;
-  EXPECT_THAT(ErrorOf([&] { WriteGltf(scene, dir / "a.glb"); }), HasSubstr("key times must increase"));
+  EXPECT_THAT(ErrorOf([&] { WriteGltf(scene, dir / "a.glb"); }),
+              HasSubstr("key times must increase"));
   EXPECT_EQ(dir.CountEntries(), 0);
 }
 
@@ -96,7 +97,8 @@ TEST(GltfTest, StructureIsWhatEnginesExpect) {
   EXPECT_EQ(target["count"], 24);
   EXPECT_TRUE(target.contains("min") && target.contains("max"));
   size_t triangles = 0;
-  for (const json& p : mesh["primitives"]) triangles += gltf["accessors"][p["indices"].get<int>()]["count"].get<size_t>() / 3;
+  for (const json& p : mesh["primitives"])
+    triangles += gltf["accessors"][p["indices"].get<int>()]["count"].get<size_t>() / 3;
   EXPECT_EQ(triangles, 12u);
   EXPECT_EQ(gltf["materials"][1]["alphaMode"], "BLEND");
 }
@@ -126,7 +128,8 @@ TEST(GltfTest, MorphTargetWithTheWrongVertexCountNamesTheAccessor) {
   test::WriteText(dir / "bad.gltf", gltf.dump());
   EXPECT_EQ(ErrorOf([&] { ReadGltf(dir / "bad.gltf"); }),
             (dir / "bad.gltf").string() + ": accessor " + std::to_string(target) +
-                " (primitive 0 morph target 0 POSITION) has 20 elements, but the primitive has 24 vertices");
+                " (primitive 0 morph target 0 POSITION) has 20 elements, but the primitive has 24 "
+                "vertices");
 }
 
 TEST(GltfTest, AccessorsPastTheirBufferAreRefused) {
@@ -141,8 +144,9 @@ TEST(GltfTest, AccessorsPastTheirBufferAreRefused) {
   json indices = WrittenJson(dir, test::MakeCube());
   indices["meshes"][0]["primitives"][0]["indices"] = 999;
   test::WriteText(dir / "idx.gltf", indices.dump());
-  EXPECT_THAT(ErrorOf([&] { ReadGltf(dir / "idx.gltf"); }),
-              HasSubstr("idx.gltf: not a valid glTF file: primitive indices accessor out of bounds"));
+  EXPECT_THAT(
+      ErrorOf([&] { ReadGltf(dir / "idx.gltf"); }),
+      HasSubstr("idx.gltf: not a valid glTF file: primitive indices accessor out of bounds"));
 }
 
 TEST(GltfTest, TruncatedGlbIsRefused) {
@@ -151,7 +155,8 @@ TEST(GltfTest, TruncatedGlbIsRefused) {
   const std::string bytes = test::ReadBytes(dir / "cube.glb");
   for (size_t cut : {size_t{10}, size_t{100}, bytes.size() / 2, bytes.size() - 4}) {
     EXPECT_THAT(ErrorOf([&] { ReadGltfFromMemory(bytes.substr(0, cut), "cut.glb"); }),
-                HasSubstr("cut.glb: ")) << cut;
+                HasSubstr("cut.glb: "))
+        << cut;
   }
 }
 

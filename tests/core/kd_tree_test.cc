@@ -19,7 +19,8 @@ Positions RandomPoints(int n, uint64_t seed) {
 // Brute force: every point's squared distance, sorted.
 std::vector<std::pair<float, int>> Sorted(const Positions& points, const Vec3f& q) {
   std::vector<std::pair<float, int>> all;
-  for (int i = 0; i < points.rows(); ++i) all.emplace_back((points.row(i).transpose() - q).squaredNorm(), i);
+  for (int i = 0; i < points.rows(); ++i)
+    all.emplace_back((points.row(i).transpose() - q).squaredNorm(), i);
   std::sort(all.begin(), all.end());
   return all;
 }

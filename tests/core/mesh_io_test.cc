@@ -8,8 +8,8 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::ErrorOf;
+using ::testing::HasSubstr;
 
 TEST(MeshIoTest, FormatNames) {
   EXPECT_EQ(MeshFormatFromString(".GLB"), MeshFormat::kGlb);
@@ -52,11 +52,14 @@ TEST(MeshIoTest, EveryFormatToEveryOther) {
 
 TEST(MeshIoTest, MissingEmptyAndDirectoryInputs) {
   test::TempDir dir;
-  EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / "missing.obj"); }), (dir / "missing.obj").string() + ": no such file");
-  EXPECT_EQ(ErrorOf([&] { ReadMesh(dir.path()); }), dir.path().string() + ": is a directory, expected a file");
+  EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / "missing.obj"); }),
+            (dir / "missing.obj").string() + ": no such file");
+  EXPECT_EQ(ErrorOf([&] { ReadMesh(dir.path()); }),
+            dir.path().string() + ": is a directory, expected a file");
   for (const char* name : {"empty.obj", "empty.ply", "empty.glb"}) {
     test::WriteText(dir / name, "");
-    EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / name); }), (dir / name).string() + ": the file is empty");
+    EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / name); }),
+              (dir / name).string() + ": the file is empty");
   }
 }
 

@@ -10,8 +10,8 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::ErrorOf;
+using ::testing::HasSubstr;
 
 TEST(MeshTest, FacesAreKeptAsAuthored) {
   Mesh mesh;
@@ -60,7 +60,8 @@ TEST(MeshTest, ValidateNamesWhatIsWrong) {
 
   Mesh nan = test::MakeCube();
   nan.positions(2, 1) = std::nanf("");
-  EXPECT_THAT(ErrorOf([&] { nan.Validate("x"); }), HasSubstr("vertex 2 has a non-finite coordinate"));
+  EXPECT_THAT(ErrorOf([&] { nan.Validate("x"); }),
+              HasSubstr("vertex 2 has a non-finite coordinate"));
 
   Mesh degenerate = test::MakeTriangles();
   degenerate.AddFace({0, 1});

@@ -8,8 +8,8 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::ErrorOf;
+using ::testing::HasSubstr;
 
 TEST(ObjTest, RoundTripKeepsEverythingButMorphTargets) {
   test::TempDir dir;
@@ -62,8 +62,9 @@ TEST(ObjTest, NonNumericCoordinatesAreRefused) {
             "nan.obj:2: expected numbers in 'v', got 'v nan 1 0'");
   EXPECT_THAT(ErrorOf([] { ReadObjFromString("v 0 0 0\nv inf 1 0\n", "inf.obj"); }),
               HasSubstr("inf.obj:2: expected numbers"));
-  EXPECT_THAT(ErrorOf([] { ReadObjFromString("v 0 0 0\nv 1e999 1 0\nv 0 1 0\nf 1 2 3\n", "big.obj"); }),
-              HasSubstr("big.obj: vertex 1 has a non-finite coordinate"));
+  EXPECT_THAT(
+      ErrorOf([] { ReadObjFromString("v 0 0 0\nv 1e999 1 0\nv 0 1 0\nf 1 2 3\n", "big.obj"); }),
+      HasSubstr("big.obj: vertex 1 has a non-finite coordinate"));
 }
 
 TEST(ObjTest, TextWithoutVerticesIsRefused) {

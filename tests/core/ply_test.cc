@@ -8,8 +8,8 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::ErrorOf;
+using ::testing::HasSubstr;
 
 class PlyRoundTrip : public ::testing::TestWithParam<PlyEncoding> {};
 
@@ -41,9 +41,10 @@ TEST(PlyTest, ReadsOtherToolsFiles) {
   EXPECT_EQ(mesh.positions(1, 0), 1.0f);
   EXPECT_EQ(mesh.NumFaces(), 1);
 
-  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\n"
-                    "property float y\nproperty float z\nelement face 1\n"
-                    "property list uchar int vertex_indices\nend_header\n";
+  std::string big =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\n"
+      "property list uchar int vertex_indices\nend_header\n";
   auto put_be = [&big](uint32_t bits) {
     for (int shift = 24; shift >= 0; shift -= 8) big.push_back(static_cast<char>(bits >> shift));
   };
@@ -60,25 +61,36 @@ TEST(PlyTest, ReadsOtherToolsFiles) {
 }
 
 TEST(PlyTest, HeaderErrorsNameTheLine) {
-  EXPECT_EQ(ErrorOf([] { ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex x\nend_header\n", "h.ply"); }),
+  EXPECT_EQ(ErrorOf([] {
+              ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex x\nend_header\n", "h.ply");
+            }),
             "h.ply:3: expected 'element <name> <count>'");
-  EXPECT_EQ(ErrorOf([] { ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex 1\nproperty quux x\nend_header\n", "h.ply"); }),
+  EXPECT_EQ(ErrorOf([] {
+              ReadPlyFromString(
+                  "ply\nformat ascii 1.0\nelement vertex 1\nproperty quux x\nend_header\n",
+                  "h.ply");
+            }),
             "h.ply:4: unknown type 'quux'");
-  EXPECT_THAT(ErrorOf([] { ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex 1\n", "h.ply"); }),
-              HasSubstr("no 'end_header'"));
-  EXPECT_THAT(ErrorOf([] { ReadPlyFromString("solid cube\n", "stl.ply"); }), HasSubstr("not a PLY file"));
+  EXPECT_THAT(
+      ErrorOf([] { ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex 1\n", "h.ply"); }),
+      HasSubstr("no 'end_header'"));
+  EXPECT_THAT(ErrorOf([] { ReadPlyFromString("solid cube\n", "stl.ply"); }),
+              HasSubstr("not a PLY file"));
 }
 
 TEST(PlyTest, BodyErrorsNameTheLineOrItem) {
   const std::string header =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  EXPECT_EQ(ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "b.ply"); }),
-            "b.ply:11: vertex 1 (y): expected a number, got 'zero'");
-  EXPECT_THAT(ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "b.ply"); }),
-              HasSubstr("b.ply: face 0 names vertex 7, but the mesh has 3 vertices"));
-  EXPECT_THAT(ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 0 0\n0 1 nan\n3 0 1 2\n", "b.ply"); }),
-              HasSubstr("vertex 2 has a non-finite coordinate"));
+  EXPECT_EQ(
+      ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "b.ply"); }),
+      "b.ply:11: vertex 1 (y): expected a number, got 'zero'");
+  EXPECT_THAT(
+      ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "b.ply"); }),
+      HasSubstr("b.ply: face 0 names vertex 7, but the mesh has 3 vertices"));
+  EXPECT_THAT(
+      ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 0 0\n0 1 nan\n3 0 1 2\n", "b.ply"); }),
+      HasSubstr("vertex 2 has a non-finite coordinate"));
   EXPECT_THAT(ErrorOf([&] { ReadPlyFromString(header + "0 0 0\n1 0 0\n", "b.ply"); }),
               HasSubstr("truncated"));
 }
@@ -88,9 +100,11 @@ TEST(PlyTest, TruncatedBinaryFileIsRefused) {
   WritePly(test::MakeCube(), dir / "cube.ply", PlyEncoding::kBinaryLittleEndian);
   const std::string bytes = test::ReadBytes(dir / "cube.ply");
   for (size_t cut : {bytes.size() - 1, bytes.size() - 50, bytes.size() / 2}) {
-    const std::string message = ErrorOf([&] { ReadPlyFromString(bytes.substr(0, cut), "cut.ply"); });
+    const std::string message =
+        ErrorOf([&] { ReadPlyFromString(bytes.substr(0, cut), "cut.ply"); });
     EXPECT_THAT(message, HasSubstr("cut.ply")) << cut;
-    EXPECT_THAT(message, ::testing::AnyOf(HasSubstr("truncated"), HasSubstr("more than the file can hold")));
+    EXPECT_THAT(message,
+                ::testing::AnyOf(HasSubstr("truncated"), HasSubstr("more than the file can hold")));
   }
 }
 

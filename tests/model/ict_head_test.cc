@@ -81,7 +81,7 @@ TEST(IctHeadTest, LandmarksAreNamedAndWhereTheKitSays) {
   EXPECT_EQ(IctLandmarkName(kLeftEyeOuterCorner), "left_eye_outer_corner");
   EXPECT_NEAR(at(kLeftEyeOuterCorner).x(), 4.46f, 0.01f);  // +x is the subject's left
   EXPECT_NEAR(at(kRightEyeOuterCorner).x(), -4.46f, 0.01f);
-  EXPECT_NEAR(at(kNoseTip).z(), 13.07f, 0.01f);            // the face looks toward +z
+  EXPECT_NEAR(at(kNoseTip).z(), 13.07f, 0.01f);  // the face looks toward +z
   // The lips are closed at rest: the inner lip centres are 0.076 cm apart vertically.
   EXPECT_NEAR(at(kUpperLipInnerCenter).y() - at(kLowerLipInnerCenter).y(), 0.076f, 0.001f);
   EXPECT_GT(at(kUpperLipOuterCenter).y(), at(kLowerLipOuterCenter).y());

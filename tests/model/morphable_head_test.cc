@@ -38,7 +38,8 @@ TEST_F(MorphableHeadTest, OneWeightAddsThatModeFromTheFile) {
   const size_t per_mode = 26719 * 3;
   std::vector<float> mode(per_mode);
   in.seekg(static_cast<std::streamoff>(7 * per_mode * sizeof(float)));
-  in.read(reinterpret_cast<char*>(mode.data()), static_cast<std::streamsize>(per_mode * sizeof(float)));
+  in.read(reinterpret_cast<char*>(mode.data()),
+          static_cast<std::streamsize>(per_mode * sizeof(float)));
   Eigen::VectorXf weights = Eigen::VectorXf::Zero(8);
   weights[7] = 2.0f;
   const Mesh mesh = model_->Apply(weights);
@@ -71,7 +72,8 @@ TEST_F(MorphableHeadTest, SampledFacesDifferButStayHeads) {
   const Mesh a = model_->Sample(1), b = model_->Sample(2);
   EXPECT_NE(DescribeDifference(a, b), "");
   const float neutral_width = (model_->neutral().positions.colwise().maxCoeff() -
-                               model_->neutral().positions.colwise().minCoeff()).x();
+                               model_->neutral().positions.colwise().minCoeff())
+                                  .x();
   const float width = (a.positions.colwise().maxCoeff() - a.positions.colwise().minCoeff()).x();
   EXPECT_NEAR(width / neutral_width, 1.0f, 0.3f);
 }

@@ -30,8 +30,9 @@ void RunConvert(const ConvertOptions& options) {
     mesh = ReadMesh(options.input);
     PrintNotes(WriteMesh(mesh, options.output));
   }
-  std::printf("wrote %s (%s, %s vertices, %s faces)\n", options.output.c_str(), ToString(out_format),
-              WithThousands(mesh.NumVertices()).c_str(), WithThousands(mesh.NumFaces()).c_str());
+  std::printf("wrote %s (%s, %s vertices, %s faces)\n", options.output.c_str(),
+              ToString(out_format), WithThousands(mesh.NumVertices()).c_str(),
+              WithThousands(mesh.NumFaces()).c_str());
 }
 
 }  // namespace
@@ -39,9 +40,11 @@ void RunConvert(const ConvertOptions& options) {
 void AddConvertCommand(CLI::App& app) {
   auto options = std::make_shared<ConvertOptions>();
   CLI::App* command = app.add_subcommand(
-      "convert", "Convert a mesh between OBJ, PLY, glTF and GLB (the format follows the extension)");
+      "convert",
+      "Convert a mesh between OBJ, PLY, glTF and GLB (the format follows the extension)");
   command->add_option("input", options->input, "Mesh to read")->required();
-  command->add_option("output", options->output, "Mesh to write (.obj, .ply, .gltf, .glb)")->required();
+  command->add_option("output", options->output, "Mesh to write (.obj, .ply, .gltf, .glb)")
+      ->required();
   command->callback([options] { RunConvert(*options); });
 }
 

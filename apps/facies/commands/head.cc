@@ -56,12 +56,14 @@ void AddHeadCommand(CLI::App& app) {
       "head", "Write the built-in head, optionally as a new identity of its morphable model");
   auto* seed = command->add_option("--identity-seed", options->seed,
                                    "Draw the 100 identity weights from N(0, 1) with this seed");
-  auto* weights = command->add_option("--identity", options->weights,
-                                      "Identity weights w1,w2,... (missing ones are 0)")
+  auto* weights = command
+                      ->add_option("--identity", options->weights,
+                                   "Identity weights w1,w2,... (missing ones are 0)")
                       ->delimiter(',');
   seed->excludes(weights);
-  command->add_option("--identity-scale", options->scale,
-                      "Standard deviation of the drawn weights (with --identity-seed)")
+  command
+      ->add_option("--identity-scale", options->scale,
+                   "Standard deviation of the drawn weights (with --identity-seed)")
       ->check(CLI::Range(0.0f, 3.0f))
       ->needs(seed);
   command->add_option("-o,--output", options->output, "Mesh to write (.obj, .ply, .gltf, .glb)")

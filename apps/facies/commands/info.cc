@@ -30,10 +30,12 @@ void RunInfo(const InfoOptions& options) {
   std::string breakdown;
   for (const auto& [size, count] : sizes) {
     if (!breakdown.empty()) breakdown += ", ";
-    breakdown += WithThousands(count) +
-                 (size == 3 ? " triangles" : size == 4 ? " quads" : " " + std::to_string(size) + "-gons");
+    breakdown += WithThousands(count) + (size == 3   ? " triangles"
+                                         : size == 4 ? " quads"
+                                                     : " " + std::to_string(size) + "-gons");
   }
-  std::printf("mesh        %s\n", options.mesh.empty() ? "built-in head (ICT-FaceKit)" : options.mesh.c_str());
+  std::printf("mesh        %s\n",
+              options.mesh.empty() ? "built-in head (ICT-FaceKit)" : options.mesh.c_str());
   std::printf("vertices    %s\n", WithThousands(mesh.NumVertices()).c_str());
   std::printf("faces       %s (%s)\n", WithThousands(mesh.NumFaces()).c_str(), breakdown.c_str());
   std::printf("triangles   %s when triangulated\n",
@@ -78,7 +80,8 @@ void AddInfoCommand(CLI::App& app) {
   auto options = std::make_shared<InfoOptions>();
   CLI::App* command = app.add_subcommand(
       "info", "Show what a mesh holds: vertices, faces, UVs, parts, landmarks, bounds, units");
-  command->add_option("mesh", options->mesh, "OBJ, PLY, glTF or GLB file (default: the built-in head)");
+  command->add_option("mesh", options->mesh,
+                      "OBJ, PLY, glTF or GLB file (default: the built-in head)");
   command->add_flag("--landmarks", options->landmarks, "List every landmark with its position");
   command->callback([options] { RunInfo(*options); });
 }

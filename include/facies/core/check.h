@@ -6,5 +6,6 @@ namespace facies::internal {
 [[noreturn]] void CheckFailed(const char* file, int line, const char* condition);
 }  // namespace facies::internal
 
-#define FACIES_CHECK(condition) \
-  ((condition) ? static_cast<void>(0) : ::facies::internal::CheckFailed(__FILE__, __LINE__, #condition))
+#define FACIES_CHECK(condition)       \
+  ((condition) ? static_cast<void>(0) \
+               : ::facies::internal::CheckFailed(__FILE__, __LINE__, #condition))

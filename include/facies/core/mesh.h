@@ -62,8 +62,8 @@ struct Mesh {
   std::vector<int32_t> face_offsets = {0};  // #F + 1
   std::vector<int32_t> corner_vertices;     // #C, vertex index of each corner
 
-  Uvs uvs;                             // see UvLayout
-  std::vector<int32_t> corner_uvs;     // #C row indices into uvs, or empty
+  Uvs uvs;                          // see UvLayout
+  std::vector<int32_t> corner_uvs;  // #C row indices into uvs, or empty
   std::vector<Material> materials;
   std::vector<int32_t> face_materials;  // #F indices into materials (-1: none), or empty
   std::vector<Part> parts;

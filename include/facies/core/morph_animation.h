@@ -1,10 +1,9 @@
 // An animation of morph-target weights over time, as glTF stores it (a "weights" channel).
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace facies {
 

@@ -4,10 +4,9 @@
 // Physically-Based Face Attributes").
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
-
-#include <Eigen/Core>
 
 #include "facies/core/mesh.h"
 

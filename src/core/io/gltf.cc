@@ -111,10 +111,12 @@ class ModelBuilder {
 tinygltf::Material ToGltf(const Material& m) {
   tinygltf::Material out;
   out.name = m.name;
-  out.pbrMetallicRoughness.baseColorFactor = {m.diffuse.x(), m.diffuse.y(), m.diffuse.z(), m.opacity};
+  out.pbrMetallicRoughness.baseColorFactor = {m.diffuse.x(), m.diffuse.y(), m.diffuse.z(),
+                                              m.opacity};
   out.pbrMetallicRoughness.metallicFactor = 0.0;
   // Blinn-Phong exponent to GGX roughness, the usual alpha = sqrt(2 / (n + 2)) match.
-  out.pbrMetallicRoughness.roughnessFactor = std::clamp(std::sqrt(2.0 / (m.shininess + 2.0)), 0.0, 1.0);
+  out.pbrMetallicRoughness.roughnessFactor =
+      std::clamp(std::sqrt(2.0 / (m.shininess + 2.0)), 0.0, 1.0);
   if (m.opacity < 1.0f) out.alphaMode = "BLEND";
   out.extras = ToValue({{"facies",
                          {{"specular", {m.specular.x(), m.specular.y(), m.specular.z()}},
@@ -213,9 +215,15 @@ class AccessorReader {
     CheckType(index, accessor, 1, what);
     int size = 0;
     switch (accessor.componentType) {
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: size = 1; break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: size = 2; break;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: size = 4; break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        size = 1;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT:
+        size = 2;
+        break;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+        size = 4;
+        break;
       default:
         Fail(Name(index, what) + ": component type " + std::to_string(accessor.componentType) +
              " is not supported (expected an unsigned integer type)");
@@ -224,7 +232,11 @@ class AccessorReader {
     ForEachElement(index, accessor, size, what, [&](size_t i, const unsigned char* p) {
       uint32_t value = 0;
       if (size == 1) value = p[0];
-      if (size == 2) { uint16_t v; std::memcpy(&v, p, 2); value = v; }
+      if (size == 2) {
+        uint16_t v;
+        std::memcpy(&v, p, 2);
+        value = v;
+      }
       if (size == 4) std::memcpy(&value, p, 4);
       out[i] = value;
     });
@@ -255,7 +267,9 @@ class AccessorReader {
                                            : TINYGLTF_TYPE_VEC3;
     if (accessor.type != expected) {
       Fail(Name(index, what) + ": type " + std::to_string(accessor.type) + ", expected " +
-           (components == 1 ? "SCALAR" : components == 2 ? "VEC2" : "VEC3"));
+           (components == 1   ? "SCALAR"
+            : components == 2 ? "VEC2"
+                              : "VEC3"));
     }
   }
 
@@ -317,7 +331,8 @@ Material FromGltf(const tinygltf::Material& m, std::string_view source) {
     const json& specular = it->value("specular", json());
     if (specular.is_array() && specular.size() == 3 && specular[0].is_number() &&
         specular[1].is_number() && specular[2].is_number()) {
-      out.specular = Vec3f(specular[0].get<float>(), specular[1].get<float>(), specular[2].get<float>());
+      out.specular =
+          Vec3f(specular[0].get<float>(), specular[1].get<float>(), specular[2].get<float>());
     }
     if (it->contains("shininess") && (*it)["shininess"].is_number()) {
       out.shininess = (*it)["shininess"].get<float>();
@@ -352,7 +367,8 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
   std::vector<int32_t> gltf_of_corner(mesh.NumCorners());
   if (layout == UvLayout::kPerCorner) {
     keys.reserve(mesh.NumCorners() + num_vertices);
-    for (int c = 0; c < mesh.NumCorners(); ++c) keys.emplace_back(mesh.corner_vertices[c], mesh.corner_uvs[c]);
+    for (int c = 0; c < mesh.NumCorners(); ++c)
+      keys.emplace_back(mesh.corner_vertices[c], mesh.corner_uvs[c]);
     std::vector<bool> used(num_vertices, false);
     for (int32_t v : mesh.corner_vertices) used[v] = true;
     for (int v = 0; v < num_vertices; ++v) {
@@ -362,7 +378,8 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
     keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
     for (int c = 0; c < mesh.NumCorners(); ++c) {
       const auto key = std::make_pair(mesh.corner_vertices[c], mesh.corner_uvs[c]);
-      gltf_of_corner[c] = static_cast<int32_t>(std::lower_bound(keys.begin(), keys.end(), key) - keys.begin());
+      gltf_of_corner[c] =
+          static_cast<int32_t>(std::lower_bound(keys.begin(), keys.end(), key) - keys.begin());
     }
   } else {
     for (int v = 0; v < num_vertices; ++v) keys.emplace_back(v, v);
@@ -406,11 +423,12 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
       for (size_t g = 0; g < count; ++g) {
         exact_uvs[2 * g + 1] = keys[g].second >= 0 ? mesh.uvs(keys[g].second, 1) : 0.0f;
       }
-      attributes[kExactUvAttribute] = builder.AddFloats(exact_uvs, 2, false, TINYGLTF_TARGET_ARRAY_BUFFER);
+      attributes[kExactUvAttribute] =
+          builder.AddFloats(exact_uvs, 2, false, TINYGLTF_TARGET_ARRAY_BUFFER);
     }
   }
-  attributes[kVertexIdAttribute] =
-      builder.AddScalars(vertex_ids, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TARGET_ARRAY_BUFFER);
+  attributes[kVertexIdAttribute] = builder.AddScalars(
+      vertex_ids, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TARGET_ARRAY_BUFFER);
 
   std::vector<std::map<std::string, int>> targets;
   tinygltf::Value::Array target_names;
@@ -419,7 +437,8 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
     for (size_t g = 0; g < count; ++g) {
       for (int i = 0; i < 3; ++i) deltas[3 * g + i] = target.deltas(keys[g].first, i);
     }
-    targets.push_back({{"POSITION", builder.AddFloats(deltas, 3, true, TINYGLTF_TARGET_ARRAY_BUFFER)}});
+    targets.push_back(
+        {{"POSITION", builder.AddFloats(deltas, 3, true, TINYGLTF_TARGET_ARRAY_BUFFER)}});
     target_names.emplace_back(target.name);
   }
 
@@ -433,7 +452,8 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
   for (int f = 0; f < num_faces;) {
     const int material = mesh.face_materials.empty() ? -1 : mesh.face_materials[f];
     std::vector<uint32_t> indices;
-    for (; f < num_faces && (mesh.face_materials.empty() ? -1 : mesh.face_materials[f]) == material; ++f) {
+    for (; f < num_faces && (mesh.face_materials.empty() ? -1 : mesh.face_materials[f]) == material;
+         ++f) {
       const int first = mesh.face_offsets[f];
       for (int i = 1; i + 1 < mesh.FaceSize(f); ++i, ++t) {
         indices.push_back(gltf_of_corner[first]);
@@ -503,7 +523,8 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
 
 void WriteGltf(const Mesh& mesh, const fs::path& path) { WriteGltf(GltfScene{mesh, {}}, path); }
 
-GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, const fs::path& base_dir) {
+GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
+                             const fs::path& base_dir) {
   if (bytes.empty()) throw Error(std::string(source) + ": the file is empty");
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
@@ -517,14 +538,16 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
   const bool is_binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
   if (bytes.size() > UINT32_MAX) throw Error(std::string(source) + ": the file is too large");
   const bool ok =
-      is_binary ? loader.LoadBinaryFromMemory(&model, &err, &warn,
-                                              reinterpret_cast<const unsigned char*>(bytes.data()),
-                                              static_cast<unsigned int>(bytes.size()), base_dir.string())
-                : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
-                                             static_cast<unsigned int>(bytes.size()), base_dir.string());
+      is_binary
+          ? loader.LoadBinaryFromMemory(&model, &err, &warn,
+                                        reinterpret_cast<const unsigned char*>(bytes.data()),
+                                        static_cast<unsigned int>(bytes.size()), base_dir.string())
+          : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(),
+                                       static_cast<unsigned int>(bytes.size()), base_dir.string());
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();
-    throw Error(std::string(source) + ": not a valid glTF file: " + (err.empty() ? "unknown error" : err));
+    throw Error(std::string(source) +
+                ": not a valid glTF file: " + (err.empty() ? "unknown error" : err));
   }
   const AccessorReader reader(model, source);
   if (model.meshes.empty()) reader.Fail("the file has no mesh");
@@ -541,7 +564,7 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
   std::vector<float> positions, uvs;
   std::vector<uint32_t> ids;
   std::vector<std::vector<float>> target_deltas;
-  std::vector<uint32_t> triangles;            // file vertex indices, 3 per triangle
+  std::vector<uint32_t> triangles;  // file vertex indices, 3 per triangle
   std::vector<int32_t> triangle_materials;
   bool has_uvs = true, has_ids = true;
   size_t num_targets = gltf_mesh.primitives.empty() ? 0 : gltf_mesh.primitives[0].targets.size();
@@ -559,8 +582,9 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
       reader.Fail(where + ": has " + std::to_string(primitive.targets.size()) +
                   " morph targets, primitive 0 has " + std::to_string(num_targets));
     }
-    auto set = std::find_if(sets.begin(), sets.end(),
-                            [&](const VertexSet& s) { return s.position_accessor == position->second; });
+    auto set = std::find_if(sets.begin(), sets.end(), [&](const VertexSet& s) {
+      return s.position_accessor == position->second;
+    });
     if (set == sets.end()) {
       VertexSet added;
       added.position_accessor = position->second;
@@ -581,7 +605,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
       };
       const int exact_uv = attribute(kExactUvAttribute), uv = attribute("TEXCOORD_0");
       if (exact_uv >= 0 || uv >= 0) {
-        std::vector<float> t2 = reader.Floats(exact_uv >= 0 ? exact_uv : uv, 2, where + " TEXCOORD_0");
+        std::vector<float> t2 =
+            reader.Floats(exact_uv >= 0 ? exact_uv : uv, 2, where + " TEXCOORD_0");
         check_count(exact_uv >= 0 ? exact_uv : uv, t2.size() / 2, where + " TEXCOORD_0");
         if (exact_uv < 0) {
           for (size_t i = 1; i < t2.size(); i += 2) t2[i] = FlipV(t2[i]);
@@ -619,18 +644,20 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
       for (size_t i = 0; i < set->count; ++i) indices[i] = static_cast<uint32_t>(i);
     }
     if (indices.size() % 3 != 0) {
-      reader.Fail(where + ": " + std::to_string(indices.size()) + " indices is not a whole number of triangles");
+      reader.Fail(where + ": " + std::to_string(indices.size()) +
+                  " indices is not a whole number of triangles");
     }
     for (uint32_t index : indices) {
       if (index >= set->count) {
-        reader.Fail(where + ": index " + std::to_string(index) + " is out of range (the primitive has " +
-                    std::to_string(set->count) + " vertices)");
+        reader.Fail(where + ": index " + std::to_string(index) +
+                    " is out of range (the primitive has " + std::to_string(set->count) +
+                    " vertices)");
       }
       triangles.push_back(static_cast<uint32_t>(set->first + index));
     }
     if (primitive.material >= static_cast<int>(model.materials.size())) {
-      reader.Fail(where + ": names material " + std::to_string(primitive.material) + ", but the file has " +
-                  std::to_string(model.materials.size()));
+      reader.Fail(where + ": names material " + std::to_string(primitive.material) +
+                  ", but the file has " + std::to_string(model.materials.size()));
     }
     triangle_materials.insert(triangle_materials.end(), indices.size() / 3, primitive.material);
   }
@@ -646,7 +673,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
     for (uint32_t id : ids) max_id = std::max(max_id, id);
     if (max_id >= num_file_vertices) {
       reader.Fail(std::string(kVertexIdAttribute) + " " + std::to_string(max_id) +
-                  " is out of range (the file has " + std::to_string(num_file_vertices) + " vertices)");
+                  " is out of range (the file has " + std::to_string(num_file_vertices) +
+                  " vertices)");
     }
     mesh.positions.resize(max_id + 1, 3);
     std::vector<int64_t> first_of(max_id + 1, -1);
@@ -658,7 +686,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
         for (int i = 0; i < 3; ++i) mesh.positions(id, i) = positions[3 * g + i];
       } else if (!BitEqual3(&positions[3 * g], &positions[3 * first_of[id]])) {
         reader.Fail("glTF vertices " + std::to_string(first_of[id]) + " and " + std::to_string(g) +
-                    " share " + kVertexIdAttribute + " " + std::to_string(id) + " but not their position");
+                    " share " + kVertexIdAttribute + " " + std::to_string(id) +
+                    " but not their position");
       }
     }
     for (uint32_t id = 0; id <= max_id; ++id) {
@@ -676,7 +705,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
   const size_t num_triangles = triangles.size() / 3;
   std::vector<uint32_t> face_sizes;
   if (record.is_object() && record.contains("faceSizes")) {
-    if (!record["faceSizes"].is_number_integer()) reader.Fail("mesh.extras.facies.faceSizes: expected an accessor index");
+    if (!record["faceSizes"].is_number_integer())
+      reader.Fail("mesh.extras.facies.faceSizes: expected an accessor index");
     face_sizes = reader.Uints(record["faceSizes"].get<int>(), "face sizes");
   } else {
     face_sizes.assign(num_triangles, 3);
@@ -694,7 +724,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
       const uint32_t* next = &triangles[3 * (t + k)];
       if (next[0] != first[0] || next[1] != face_corners.back() ||
           triangle_materials[t + k] != triangle_materials[t]) {
-        reader.Fail("face sizes do not match the triangles (face " + std::to_string(f) + " is not a fan)");
+        reader.Fail("face sizes do not match the triangles (face " + std::to_string(f) +
+                    " is not a fan)");
       }
       face_corners.push_back(next[2]);
     }
@@ -714,7 +745,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
   }
 
   for (const tinygltf::Material& m : model.materials) mesh.materials.push_back(FromGltf(m, source));
-  if (std::all_of(mesh.face_materials.begin(), mesh.face_materials.end(), [](int m) { return m < 0; })) {
+  if (std::all_of(mesh.face_materials.begin(), mesh.face_materials.end(),
+                  [](int m) { return m < 0; })) {
     mesh.face_materials.clear();
   }
 
@@ -724,7 +756,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
   }
   for (size_t target = 0; target < num_targets; ++target) {
     MorphTarget out;
-    out.name = target < names.size() && !names[target].empty() ? names[target] : "target_" + std::to_string(target);
+    out.name = target < names.size() && !names[target].empty() ? names[target]
+                                                               : "target_" + std::to_string(target);
     out.deltas.resize(mesh.NumVertices(), 3);
     for (size_t g = 0; g < num_file_vertices; ++g) {
       for (int i = 0; i < 3; ++i) out.deltas(vertex_of[g], i) = target_deltas[target][3 * g + i];
@@ -754,29 +787,32 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
     for (const tinygltf::AnimationChannel& channel : animation.channels) {
       if (channel.target_path != "weights" || channel.target_node != mesh_node) continue;
       const std::string where = "animation " + std::to_string(a);
-      if (channel.sampler < 0 || static_cast<size_t>(channel.sampler) >= animation.samplers.size()) {
+      if (channel.sampler < 0 ||
+          static_cast<size_t>(channel.sampler) >= animation.samplers.size()) {
         reader.Fail(where + ": a channel names a missing sampler");
       }
       const tinygltf::AnimationSampler& sampler = animation.samplers[channel.sampler];
       MorphAnimation out;
       out.name = animation.name;
       try {
-        out.interpolation = InterpolationFromString(sampler.interpolation.empty() ? "LINEAR" : sampler.interpolation);
+        out.interpolation = InterpolationFromString(
+            sampler.interpolation.empty() ? "LINEAR" : sampler.interpolation);
       } catch (const Error& e) {
         reader.Fail(where + ": " + e.what());
       }
       out.times = reader.Floats(sampler.input, 1, where + " times");
       for (size_t k = 1; k < out.times.size(); ++k) {
-        if (!(out.times[k] > out.times[k - 1])) reader.Fail(where + ": key times must increase (key " + std::to_string(k) + ")");
+        if (!(out.times[k] > out.times[k - 1]))
+          reader.Fail(where + ": key times must increase (key " + std::to_string(k) + ")");
       }
       const std::vector<float> values = reader.Floats(sampler.output, 1, where + " weights");
       const bool cubic = out.interpolation == Interpolation::kCubicSpline;
       const size_t keys = out.times.size(), per_key = num_targets * (cubic ? 3 : 1);
       if (values.size() != keys * per_key) {
         reader.Fail("accessor " + std::to_string(sampler.output) + " (" + where + " weights) has " +
-                    std::to_string(values.size()) + " values, expected " + std::to_string(keys * per_key) +
-                    " (" + std::to_string(keys) + " keys by " + std::to_string(num_targets) + " morph targets" +
-                    (cubic ? " by 3" : "") + ")");
+                    std::to_string(values.size()) + " values, expected " +
+                    std::to_string(keys * per_key) + " (" + std::to_string(keys) + " keys by " +
+                    std::to_string(num_targets) + " morph targets" + (cubic ? " by 3" : "") + ")");
       }
       out.weights.resize(keys, num_targets);
       if (cubic) {
@@ -805,7 +841,8 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source, co
 
 GltfScene ReadGltf(const fs::path& path) {
   const std::string bytes = ReadFileToString(path);
-  return ReadGltfFromMemory(bytes, path.string(), path.has_parent_path() ? path.parent_path() : fs::path("."));
+  return ReadGltfFromMemory(bytes, path.string(),
+                            path.has_parent_path() ? path.parent_path() : fs::path("."));
 }
 
 }  // namespace facies

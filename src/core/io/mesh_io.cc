@@ -31,7 +31,8 @@ std::optional<MeshFormat> MeshFormatFromString(std::string_view name) {
   std::string lower(name);
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (MeshFormat format : {MeshFormat::kObj, MeshFormat::kPly, MeshFormat::kGltf, MeshFormat::kGlb}) {
+  for (MeshFormat format :
+       {MeshFormat::kObj, MeshFormat::kPly, MeshFormat::kGltf, MeshFormat::kGlb}) {
     if (lower == ToString(format)) return format;
   }
   return std::nullopt;

@@ -145,18 +145,21 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
       mesh->parts.push_back(std::move(out));
     }
   }
-  if (const auto landmarks = record.find("landmarks"); landmarks != record.end() && !landmarks->is_null()) {
+  if (const auto landmarks = record.find("landmarks");
+      landmarks != record.end() && !landmarks->is_null()) {
     mesh->landmarks.clear();
     reader.Array(*landmarks, "landmarks");
     for (size_t i = 0; i < landmarks->size(); ++i) {
       const json& landmark = (*landmarks)[i];
       const std::string field = "landmarks[" + std::to_string(i) + "]";
-      if (!landmark.is_object() || !landmark.contains("vertex")) reader.Fail(field, "{name, vertex}");
-      mesh->landmarks.push_back(
-          {reader.String(landmark, "name", field), reader.Index(landmark["vertex"], field + ".vertex")});
+      if (!landmark.is_object() || !landmark.contains("vertex"))
+        reader.Fail(field, "{name, vertex}");
+      mesh->landmarks.push_back({reader.String(landmark, "name", field),
+                                 reader.Index(landmark["vertex"], field + ".vertex")});
     }
   }
-  if (const auto materials = record.find("materials"); materials != record.end() && !materials->is_null()) {
+  if (const auto materials = record.find("materials");
+      materials != record.end() && !materials->is_null()) {
     mesh->materials.clear();
     reader.Array(*materials, "materials");
     for (size_t i = 0; i < materials->size(); ++i) {
@@ -167,8 +170,10 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
       out.name = reader.String(m, "name", field);
       out.diffuse = reader.Color(m.value("diffuse", json()), field + ".diffuse");
       out.specular = reader.Color(m.value("specular", json()), field + ".specular");
-      out.shininess = static_cast<float>(reader.Number(m.value("shininess", json()), field + ".shininess"));
-      out.opacity = static_cast<float>(reader.Number(m.value("opacity", json()), field + ".opacity"));
+      out.shininess =
+          static_cast<float>(reader.Number(m.value("shininess", json()), field + ".shininess"));
+      out.opacity =
+          static_cast<float>(reader.Number(m.value("opacity", json()), field + ".opacity"));
       mesh->materials.push_back(std::move(out));
     }
   }

@@ -33,12 +33,12 @@ std::string ScanText(std::string_view text, std::string_view source) {
       return true;
     }
     for (char c : line.substr(line[1] == 't' ? 2 : 1)) {
-      const bool numeric = (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' ||
-                           c == 'e' || c == 'E' || c == ' ' || c == '\t';
+      const bool numeric = (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' ||
+                           c == 'E' || c == ' ' || c == '\t';
       if (!numeric) {
-        throw Error(std::string(source) + ":" + std::to_string(number) +
-                    ": expected numbers in '" + std::string(line.substr(0, line[1] == 't' ? 2 : 1)) +
-                    "', got '" + std::string(line) + "'");
+        throw Error(std::string(source) + ":" + std::to_string(number) + ": expected numbers in '" +
+                    std::string(line.substr(0, line[1] == 't' ? 2 : 1)) + "', got '" +
+                    std::string(line) + "'");
       }
     }
     return true;
@@ -271,8 +271,9 @@ std::vector<std::string> WriteObj(const Mesh& mesh, const fs::path& path) {
       AppendInt(&out, mesh.corner_vertices[c] + 1);
       if (layout != UvLayout::kNone) {
         out += '/';
-        AppendInt(&out, (layout == UvLayout::kPerCorner ? mesh.corner_uvs[c]
-                                                        : mesh.corner_vertices[c]) + 1);
+        AppendInt(
+            &out,
+            (layout == UvLayout::kPerCorner ? mesh.corner_uvs[c] : mesh.corner_vertices[c]) + 1);
       }
     }
     out += '\n';

@@ -35,9 +35,9 @@ struct Element {
 struct Header {
   Format format = Format::kAscii;
   std::vector<Element> elements;
-  std::string record;   // facies' own comment, if any
-  size_t body = 0;      // byte offset of the data
-  int body_line = 0;    // line number where ASCII data starts
+  std::string record;  // facies' own comment, if any
+  size_t body = 0;     // byte offset of the data
+  int body_line = 0;   // line number where ASCII data starts
 };
 
 int SizeOf(Type type) {
@@ -60,11 +60,11 @@ int SizeOf(Type type) {
 
 bool ParseType(std::string_view name, Type* type) {
   static const std::pair<const char*, Type> kNames[] = {
-      {"char", Type::kInt8},     {"int8", Type::kInt8},       {"uchar", Type::kUint8},
-      {"uint8", Type::kUint8},   {"short", Type::kInt16},     {"int16", Type::kInt16},
-      {"ushort", Type::kUint16}, {"uint16", Type::kUint16},   {"int", Type::kInt32},
-      {"int32", Type::kInt32},   {"uint", Type::kUint32},     {"uint32", Type::kUint32},
-      {"float", Type::kFloat32}, {"float32", Type::kFloat32}, {"double", Type::kFloat64},
+      {"char", Type::kInt8},      {"int8", Type::kInt8},       {"uchar", Type::kUint8},
+      {"uint8", Type::kUint8},    {"short", Type::kInt16},     {"int16", Type::kInt16},
+      {"ushort", Type::kUint16},  {"uint16", Type::kUint16},   {"int", Type::kInt32},
+      {"int32", Type::kInt32},    {"uint", Type::kUint32},     {"uint32", Type::kUint32},
+      {"float", Type::kFloat32},  {"float32", Type::kFloat32}, {"double", Type::kFloat64},
       {"float64", Type::kFloat64}};
   for (const auto& [text, value] : kNames) {
     if (name == text) {
@@ -172,7 +172,10 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
 class BodyReader {
  public:
   BodyReader(std::string_view bytes, const Header& header, std::string_view source)
-      : bytes_(bytes), format_(header.format), pos_(header.body), line_(header.body_line - 1),
+      : bytes_(bytes),
+        format_(header.format),
+        pos_(header.body),
+        line_(header.body_line - 1),
         source_(source) {}
 
   void BeginItem(const std::string& element, int64_t index) {
@@ -239,7 +242,8 @@ class BodyReader {
       result = std::from_chars(begin, end, i);
       value = static_cast<double>(i);
     }
-    if (result.ec != std::errc() || (result.ptr != end && *result.ptr != ' ' && *result.ptr != '\t')) {
+    if (result.ec != std::errc() ||
+        (result.ptr != end && *result.ptr != ' ' && *result.ptr != '\t')) {
       const std::string_view word = rest.substr(0, rest.find_first_of(" \t"));
       Fail("expected a number, got '" + std::string(word) + "'");
     }
@@ -257,14 +261,40 @@ class BodyReader {
       std::reverse(raw, raw + size);
     }
     switch (type) {
-      case Type::kInt8: return static_cast<double>(std::bit_cast<int8_t>(raw[0]));
-      case Type::kUint8: return raw[0];
-      case Type::kInt16: { int16_t v; std::memcpy(&v, raw, 2); return v; }
-      case Type::kUint16: { uint16_t v; std::memcpy(&v, raw, 2); return v; }
-      case Type::kInt32: { int32_t v; std::memcpy(&v, raw, 4); return v; }
-      case Type::kUint32: { uint32_t v; std::memcpy(&v, raw, 4); return v; }
-      case Type::kFloat32: { float v; std::memcpy(&v, raw, 4); return v; }
-      case Type::kFloat64: { double v; std::memcpy(&v, raw, 8); return v; }
+      case Type::kInt8:
+        return static_cast<double>(std::bit_cast<int8_t>(raw[0]));
+      case Type::kUint8:
+        return raw[0];
+      case Type::kInt16: {
+        int16_t v;
+        std::memcpy(&v, raw, 2);
+        return v;
+      }
+      case Type::kUint16: {
+        uint16_t v;
+        std::memcpy(&v, raw, 2);
+        return v;
+      }
+      case Type::kInt32: {
+        int32_t v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Type::kUint32: {
+        uint32_t v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Type::kFloat32: {
+        float v;
+        std::memcpy(&v, raw, 4);
+        return v;
+      }
+      case Type::kFloat64: {
+        double v;
+        std::memcpy(&v, raw, 8);
+        return v;
+      }
     }
     return 0;
   }
@@ -313,7 +343,8 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
     // before anything is allocated for it.
     if (static_cast<uint64_t>(element.count) > reader.remaining()) {
       throw Error(std::string(source) + ": element '" + element.name + "' declares " +
-                  std::to_string(element.count) + " items, more than the file can hold (truncated?)");
+                  std::to_string(element.count) +
+                  " items, more than the file can hold (truncated?)");
     }
     const bool is_vertex = element.name == "vertex";
     const bool is_face = element.name == "face";
@@ -369,13 +400,15 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
           for (double index : values) mesh.corner_vertices.push_back(ToIndex(reader, index));
           mesh.face_offsets.push_back(static_cast<int32_t>(mesh.corner_vertices.size()));
         } else if (is_face && p == texcoord) {
-          const size_t corners = mesh.corner_vertices.size() - mesh.face_offsets[mesh.face_offsets.size() - 2];
+          const size_t corners =
+              mesh.corner_vertices.size() - mesh.face_offsets[mesh.face_offsets.size() - 2];
           if (values.size() != 2 * corners) {
             reader.Fail("texcoord has " + std::to_string(values.size()) + " values, expected " +
                         std::to_string(2 * corners) + " (two per corner)");
           }
           for (size_t k = 0; k < corners; ++k) {
-            const float uv[2] = {static_cast<float>(values[2 * k]), static_cast<float>(values[2 * k + 1])};
+            const float uv[2] = {static_cast<float>(values[2 * k]),
+                                 static_cast<float>(values[2 * k + 1])};
             uint64_t key;
             std::memcpy(&key, uv, sizeof(key));
             const auto [it, inserted] =
@@ -402,13 +435,16 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
   return mesh;
 }
 
-Mesh ReadPly(const fs::path& path) { return ReadPlyFromString(ReadFileToString(path), path.string()); }
+Mesh ReadPly(const fs::path& path) {
+  return ReadPlyFromString(ReadFileToString(path), path.string());
+}
 
 namespace {
 
 template <typename T>
 void AppendBinary(std::string* out, T value) {
-  static_assert(std::endian::native == std::endian::little, "facies writes PLY on little-endian hosts");
+  static_assert(std::endian::native == std::endian::little,
+                "facies writes PLY on little-endian hosts");
   char raw[sizeof(T)];
   std::memcpy(raw, &value, sizeof(T));
   out->append(raw, sizeof(T));
