@@ -149,6 +149,24 @@ TEST(GltfTest, AccessorsPastTheirBufferAreRefused) {
       HasSubstr("idx.gltf: not a valid glTF file: primitive indices accessor out of bounds"));
 }
 
+TEST(GltfTest, NonFiniteCoordinatesAreRefused) {
+  test::TempDir dir;
+  WriteGltf(test::MakeCube(), dir / "cube.glb");
+  std::string bytes = test::ReadBytes(dir / "cube.glb");
+  // GLB: 12-byte header, then the JSON chunk (length, type, text), then the BIN chunk.
+  uint32_t json_length;
+  std::memcpy(&json_length, bytes.data() + 12, 4);
+  const json gltf = json::parse(bytes.substr(20, json_length));
+  const int position = gltf["meshes"][0]["primitives"][0]["attributes"]["POSITION"];
+  const json& view = gltf["bufferViews"][gltf["accessors"][position]["bufferView"].get<int>()];
+  const size_t offset = 20 + json_length + 8 + view.value("byteOffset", 0) + 4 * 3 * 5 + 4;
+  const float nan = NAN;
+  std::memcpy(bytes.data() + offset, &nan, 4);  // y of glTF vertex 5
+  EXPECT_THAT(ErrorOf([&] { ReadGltfFromMemory(bytes, "nan.glb"); }),
+              HasSubstr("nan.glb: accessor " + std::to_string(position) +
+                        " (primitive 0 POSITION): vertex 5 has a non-finite coordinate"));
+}
+
 TEST(GltfTest, TruncatedGlbIsRefused) {
   test::TempDir dir;
   WriteGltf(test::MakeCube(), dir / "cube.glb");

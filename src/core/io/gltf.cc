@@ -591,6 +591,13 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
       added.first = positions.size() / 3;
       const std::vector<float> p3 = reader.Floats(position->second, 3, where + " POSITION");
       added.count = p3.size() / 3;
+      for (size_t i = 0; i < p3.size(); ++i) {
+        if (!std::isfinite(p3[i])) {
+          reader.Fail("accessor " + std::to_string(position->second) + " (" + where +
+                      " POSITION): vertex " + std::to_string(i / 3) +
+                      " has a non-finite coordinate");
+        }
+      }
       positions.insert(positions.end(), p3.begin(), p3.end());
       auto attribute = [&](const char* name) {
         const auto it = primitive.attributes.find(name);
