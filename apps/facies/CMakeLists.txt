@@ -3,7 +3,10 @@ add_executable(facies
   commands/common.cc
   commands/convert.cc
   commands/head.cc
-  commands/info.cc)
+  commands/info.cc
+  commands/pose.cc
+  commands/rig.cc
+  commands/rig_common.cc)
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facies PRIVATE facies::facies CLI11::CLI11 facies_flags)
 target_compile_definitions(facies PRIVATE FACIES_VERSION="${PROJECT_VERSION}")

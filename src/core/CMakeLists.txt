@@ -8,6 +8,7 @@ facies_add_library(NAME core
     kd_tree.cc
     mesh.cc
     morph_animation.cc
+    names.cc
     normals.cc
     triangulation.cc
     io/gltf.cc

@@ -1,8 +1,11 @@
 #include "facies/model/ict_head.h"
 
+#include <nlohmann/json.hpp>
+
 #include "facies/core/check.h"
 #include "facies/core/data_dir.h"
 #include "facies/core/error.h"
+#include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
 #include "facies/core/io/obj.h"
 
@@ -127,6 +130,33 @@ Mesh BuildHeadFromKit(const std::filesystem::path& kit_dir) {
       if (inside) part.faces.push_back(f);
     }
     mesh.parts.push_back(std::move(part));
+  }
+  {
+    const std::filesystem::path indices_path = kit_dir / "vertex_indices.json";
+    const nlohmann::json indices =
+        nlohmann::json::parse(ReadFileToString(indices_path), nullptr, /*allow_exceptions=*/false);
+    if (indices.is_discarded() || !indices.contains("idx_to_rigid_verts") ||
+        !indices["idx_to_rigid_verts"].is_array()) {
+      throw Error(indices_path.string() + ": expected an object with idx_to_rigid_verts");
+    }
+    Part rigid;
+    rigid.name = ict_part::kRigid;
+    std::vector<uint8_t> is_rigid(mesh.NumVertices(), 0);
+    for (const auto& v : indices["idx_to_rigid_verts"]) {
+      if (!v.is_number_integer() || v.get<int>() < 0 || v.get<int>() >= mesh.NumVertices()) {
+        throw Error(indices_path.string() + ": idx_to_rigid_verts: expected vertex indices");
+      }
+      is_rigid[v.get<int>()] = 1;
+    }
+    for (int v = 0; v < mesh.NumVertices(); ++v) {
+      if (is_rigid[v]) rigid.vertices.push_back(v);
+    }
+    for (int f = 0; f < mesh.NumFaces(); ++f) {
+      bool inside = true;
+      for (int32_t v : mesh.Face(f)) inside = inside && is_rigid[v];
+      if (inside) rigid.faces.push_back(f);
+    }
+    mesh.parts.push_back(std::move(rigid));
   }
   mesh.landmarks.clear();
   for (int i = 0; i < kIctLandmarkCount; ++i) {

@@ -41,7 +41,8 @@ TEST(IctHeadTest, StoredHeadEqualsTheKit) {
 
 TEST(IctHeadTest, PartsFollowTheKitsTable) {
   const Mesh& head = Head();
-  ASSERT_EQ(head.parts.size(), kIctParts.size());
+  ASSERT_EQ(head.parts.size(), kIctParts.size() + 1);  // + the rigid skull vertices
+  EXPECT_EQ(head.GetPart(ict_part::kRigid).vertices.size(), 1487u);
   for (const IctPartRange& range : kIctParts) {
     const Part& part = head.GetPart(range.name);
     EXPECT_EQ(part.vertices.front(), range.first_vertex) << range.name;

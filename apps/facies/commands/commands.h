@@ -9,5 +9,7 @@ namespace facies::cli {
 void AddInfoCommand(CLI::App& app);
 void AddConvertCommand(CLI::App& app);
 void AddHeadCommand(CLI::App& app);
+void AddPoseCommand(CLI::App& app);
+void AddRigCommand(CLI::App& app);
 
 }  // namespace facies::cli

@@ -52,6 +52,9 @@ inline constexpr std::string_view kEyeOcclusionLeft = "eye_occlusion_left";
 inline constexpr std::string_view kEyeOcclusionRight = "eye_occlusion_right";
 inline constexpr std::string_view kEyelashesLeft = "eyelashes_left";
 inline constexpr std::string_view kEyelashesRight = "eyelashes_right";
+// The kit's vertices that move only rigidly with the skull (vertex_indices.json,
+// idx_to_rigid_verts): not a range, so it is not in kIctParts.
+inline constexpr std::string_view kRigid = "rigid";
 }  // namespace ict_part
 
 // The kit's parts (its README's table), in vertex order; nested parts follow their parent.
@@ -167,8 +170,9 @@ int IctLandmarkVertex(IctLandmark landmark);
 Mesh LoadBuiltinHead();
 Mesh LoadBuiltinHead(const std::filesystem::path& data_dir);
 
-// Builds the same head from the kit's own files (generic_neutral_mesh.obj and its MTL in
-// `kit_dir`): how head.glb is made (tools/bake_builtin_head) and checked against the kit.
+// Builds the same head from the kit's own files (generic_neutral_mesh.obj, its MTL and
+// vertex_indices.json in `kit_dir`): how head.glb is made (tools/bake_builtin_head) and checked
+// against the kit.
 Mesh BuildHeadFromKit(const std::filesystem::path& kit_dir);
 
 }  // namespace facies

@@ -1,0 +1,22 @@
+// What the rig verbs share: loading a rig for a mesh and reading NAME=VALUE lists.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "facies/rig/rig.h"
+
+namespace facies::cli {
+
+// The rig (a file, or the default rig) fitted to the mesh (a file, or the built-in head).
+Rig LoadRig(const std::string& mesh_path, const std::string& rig_path);
+// "name=value" items; throws facies::Error naming the option and the item.
+std::vector<std::pair<std::string, float>> ParseAssignments(const std::vector<std::string>& items,
+                                                            const std::string& option);
+// Sets rig parameters by name: unknown names list close matches; values outside a parameter's
+// range are refused unless `clamp`.
+void SetParams(const Rig& rig, const std::vector<std::pair<std::string, float>>& values, bool clamp,
+               RigParams* params);
+
+}  // namespace facies::cli

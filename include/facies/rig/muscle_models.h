@@ -1,0 +1,65 @@
+// The muscle models of facies, as pure functions of one skin point, so that each formula can
+// be checked by hand. The Rig (rig.h) evaluates them once per vertex at build time.
+#pragma once
+
+#include "facies/core/types.h"
+
+namespace facies {
+
+// Waters' linear muscle (K. Waters, "A Muscle Model for Animating Three-Dimensional Facial
+// Expression", SIGGRAPH 1987). The bony attachment `bone` is fixed and is the origin of all
+// measures; the zone of influence is the cone of half-angle `omega` (radians, in (0, pi/2])
+// around the axis from `bone` to `skin`, cut off at distance `rf` from `bone`.
+struct LinearMuscleGeometry {
+  Vec3f bone = Vec3f::Zero();
+  Vec3f skin = Vec3f::UnitX();
+  float omega = 0.5f;  // zone half-angle, radians
+  float rs = 1.0f;     // fall-off start radius (mesh units)
+  float rf = 2.0f;     // fall-off finish radius (mesh units), rf > rs
+};
+
+// A * R for a point p at distance D from the bony end and angle mu from the axis:
+//   A = cos(mu / omega * pi/2),
+//   R = cos((1 - D / rs) * pi/2)           for D < rs,
+//   R = cos((D - rs) / (rf - rs) * pi/2)   for rs <= D <= rf,
+// and 0 outside the cone (mu > omega) or beyond rf.
+float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p);
+
+// The displacement of p: toward the bony end by K * A * R * max_pull, where K in [0, 1] is the
+// contraction and max_pull (mesh units) the displacement at full contraction where A = R = 1
+// (with max_pull = 1 this is Waters' K * A * R).
+Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
+                               float contraction, float max_pull);
+
+// Waters' sphincter muscle (Waters 1987; the elliptic form of Parke and Waters, "Computer
+// Facial Animation", 2nd ed., 2008, sec. 9.x). An elliptic zone with centre c, in-plane unit
+// axes u and v and semi-axes a (along u) and b (along v). For a point whose in-plane offset
+// from c is (x, y), the elliptic radius is e = sqrt(x^2 / a^2 + y^2 / b^2) and the fall-off
+// f = 1 - e inside the ellipse (e < 1), 0 outside.
+struct SphincterGeometry {
+  Vec3f centre = Vec3f::Zero();
+  Vec3f axis_u = Vec3f::UnitX();  // unit, direction of semi-axis a
+  Vec3f axis_v = Vec3f::UnitY();  // unit, orthogonal to axis_u, direction of semi-axis b
+  float a = 1.0f;
+  float b = 1.0f;
+};
+
+float WatersSphincterFactor(const SphincterGeometry& muscle, const Vec3f& p);
+
+// The displacement of p: K * f * (squeeze * (c - p) in the plane + protrusion * n), with n =
+// u x v (the outward normal of the zone). squeeze in [0, 1] is the fraction of the way to the
+// centre a point at f = 1 travels at full contraction; protrusion (mesh units) pushes the
+// zone out along n, as the lips do in a pucker.
+Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& p,
+                                  float contraction, float squeeze, float protrusion);
+
+// The simplified Lee model (Y. Lee, D. Terzopoulos, K. Waters, "Realistic Modeling for Facial
+// Animation", SIGGRAPH 1995, as simplified for direct deformation):
+//   x' = x + f(x, k) * l * g(x) * m,   f = (|m_F - x| / |m_A - m_F|)^k,
+// with m_F the fixed (bony) end, m_A the skin attachment, m the unit direction of the muscle's
+// pull (from m_A toward m_F), l the muscle's maximum length change, k the spring coefficient
+// and g(x) in [0, 1] the point's membership of the muscle. `contraction` K scales the result.
+Vec3f LeeDisplacement(const Vec3f& fixed_end, const Vec3f& attachment, const Vec3f& x, float spring,
+                      float max_length, float membership, float contraction);
+
+}  // namespace facies

@@ -1,0 +1,89 @@
+// A rig fitted to one head: what each parameter (muscle contraction, jaw) does to each vertex,
+// precomputed so that a deformation touches only the vertices that move and allocates nothing.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "facies/core/mesh.h"
+#include "facies/rig/face_regions.h"
+#include "facies/rig/muscle_models.h"
+#include "facies/rig/rig_spec.h"
+
+namespace facies {
+
+// Values of a rig's parameters, in the order of Rig::params().
+struct RigParams {
+  std::vector<float> values;
+};
+
+// One parameter: a muscle's contraction or a jaw motion, with its range.
+struct RigParam {
+  std::string name;
+  float min = 0.0f;
+  float max = 1.0f;
+};
+
+// The jaw parameters every rig has, after its muscles.
+inline constexpr std::string_view kJawOpen = "jaw_open";        // 0..1: closed to fully open
+inline constexpr std::string_view kJawForward = "jaw_forward";  // 0..1
+inline constexpr std::string_view kJawSide =
+    "jaw_side";  // -1..1: toward the subject's right .. left
+
+class Rig {
+ public:
+  // Fits `spec` to `mesh` (which needs the landmarks the spec names) and precomputes every
+  // muscle's influenced vertices. Throws facies::Error naming the muscle and field, such as an
+  // unknown landmark.
+  static Rig Build(const RigSpec& spec, const Mesh& mesh);
+
+  const std::vector<RigParam>& params() const { return params_; }
+  // Index of a parameter, or -1.
+  int FindParam(std::string_view name) const;
+  // All parameters at rest (0).
+  RigParams Neutral() const;
+  // Throws facies::Error naming the first parameter outside its range (or a wrong count).
+  void CheckParams(const RigParams& params) const;
+
+  // The posed positions, #V by 3: muscles (combined as the spec says), then the jaw. Does not
+  // allocate when `positions` already has that size (kIndependent mode).
+  void Deform(const RigParams& params, Positions* positions) const;
+  // Deform() into a copy of the rest mesh.
+  Mesh Pose(const RigParams& params) const;
+
+  float face_scale() const { return face_scale_; }
+  const Mesh& rest() const { return rest_; }
+  const FaceRegions& regions() const { return regions_; }
+  const RigSpec& spec() const { return spec_; }
+  // Vertices a muscle may move and their displacement at full contraction (independent mode).
+  struct Influence {
+    std::vector<int32_t> vertices;
+    std::vector<Vec3f> displacement;
+    std::vector<float> mask;  // the region/part mask of each vertex (for sequential mode)
+  };
+  const Influence& influence(int muscle) const { return influences_[muscle]; }
+  // Number of (vertex, muscle) pairs that move: the work of one deformation.
+  size_t NumInfluences() const;
+
+ private:
+  Vec3f Resolve(const RigPoint& point, const std::string& where) const;
+  void ApplySequential(const RigParams& params, Positions* positions) const;
+  void ApplyJaw(const RigParams& params, Positions* positions) const;
+
+  RigSpec spec_;
+  Mesh rest_;
+  float face_scale_ = 1.0f;
+  FaceRegions regions_;
+  std::vector<RigParam> params_;
+  std::vector<Influence> influences_;  // one per muscle
+  // Fitted geometry per muscle (mesh units), for sequential mode.
+  std::vector<LinearMuscleGeometry> linear_;
+  std::vector<SphincterGeometry> sphincter_;
+  Vec3f jaw_pivot_ = Vec3f::Zero();
+  Vec3f jaw_axis_ = Vec3f::UnitX();
+  std::vector<int32_t> jaw_vertices_;
+  std::vector<float> jaw_weights_;
+};
+
+}  // namespace facies

@@ -1,0 +1,93 @@
+// The rig file: what moves a face, written against named landmarks and the face scale so that
+// one rig fits any head whose landmarks are known (docs/formats.md, "Rig files").
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "facies/core/types.h"
+
+namespace facies {
+
+inline constexpr int kRigSpecVersion = 1;
+
+// A point of the rig: a landmark's position plus an offset in face-scale units, in the head's
+// frame (+x the subject's left, +y up, +z forward).
+struct RigPoint {
+  std::string landmark;
+  Vec3f offset = Vec3f::Zero();
+};
+
+enum class MuscleType { kLinear, kSphincter };
+// Which linear-muscle model the rig uses (muscle_models.h).
+enum class LinearModel { kWaters, kLee };
+// How contractions combine: each from the rest pose and summed (order does not matter), or
+// each applied to the mesh the previous one left, in file order (Waters' original).
+enum class CombineMode { kIndependent, kSequential };
+// The skin a muscle may move, on top of its parts (face_regions.h).
+enum class MuscleRegion { kFace, kUpperLip, kLowerLip };
+
+const char* ToString(MuscleType value);
+const char* ToString(LinearModel value);
+const char* ToString(CombineMode value);
+const char* ToString(MuscleRegion value);
+
+struct MuscleSpec {
+  std::string name;
+  MuscleType type = MuscleType::kLinear;
+  MuscleRegion region = MuscleRegion::kFace;
+  std::vector<std::string> parts = {"face"};  // mesh parts it may move (all, if the mesh has none)
+  float min = 0.0f, max = 1.0f;               // contraction range
+
+  // Linear muscles (Waters 1987 / Lee et al. 1995).
+  RigPoint bone, skin;
+  float zone_angle_deg = 30.0f;  // Omega, in (0, 90]
+  float rs = 1.0f;               // fall-off start, in muscle lengths (|skin - bone|) from bone
+  float rf = 1.4f;               // fall-off finish, in muscle lengths, > rs
+  float max_pull = 0.05f;        // displacement at full contraction, face-scale units
+  float lee_spring = 1.0f;       // k of Lee's f(x, k)
+
+  // Sphincter muscles.
+  RigPoint centre;
+  Vec3f axis_u = Vec3f::UnitX();       // direction of semi-axis a (head frame, need not be unit)
+  Vec3f axis_v = Vec3f::UnitY();       // direction of semi-axis b (made orthogonal to axis_u)
+  float semi_a = 0.3f, semi_b = 0.2f;  // face-scale units
+  float squeeze = 0.3f;                // fraction of the way to the centre, at f = 1
+  float protrusion = 0.0f;             // face-scale units along axis_u x axis_v
+};
+
+// The jaw: a rotation about the temporomandibular axis through the two pivots, plus forward
+// and sideways slides; per-vertex weights come from the face regions.
+struct JawSpec {
+  RigPoint pivot_left, pivot_right;
+  float max_open_deg = 20.0f;
+  float max_forward = 0.08f;  // face-scale units
+  float max_side = 0.06f;     // face-scale units, each way
+};
+
+struct RigSpec {
+  std::string name;
+  // The face scale is the distance between these two landmarks (the inter-ocular distance).
+  std::string scale_from = "right_eye_outer_corner";
+  std::string scale_to = "left_eye_outer_corner";
+  LinearModel linear_model = LinearModel::kWaters;
+  CombineMode combine = CombineMode::kIndependent;
+  std::vector<MuscleSpec> muscles;
+  JawSpec jaw;
+};
+
+// Parses a rig file. Muscles marked "mirror": true also give their right twin (x flipped,
+// "left" and "right" swapped in names and landmarks). Throws facies::Error naming the file,
+// the muscle and the field: a missing field, Rf <= Rs, a zero-length muscle, a zone angle
+// outside (0, 90] degrees, an unknown type or region.
+RigSpec ParseRigSpec(std::string_view json_text, std::string_view source);
+RigSpec ReadRigSpec(const std::filesystem::path& path);
+// The default rig of the built-in head (DataDir()/rigs/ict_default.json).
+RigSpec DefaultRigSpec();
+
+// The mirror image of a name or landmark: "left" and "right" swapped ("" when it has neither).
+std::string MirrorName(std::string_view name);
+
+}  // namespace facies

@@ -1,0 +1,8 @@
+facies_add_library(NAME rig
+  SOURCES
+    face_regions.cc
+    muscle_models.cc
+    rig.cc
+    rig_spec.cc
+  PUBLIC_DEPS facies::core facies::model
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,0 +1,60 @@
+#include "facies/rig/muscle_models.h"
+
+#include <cmath>
+
+namespace facies {
+namespace {
+constexpr float kHalfPi = static_cast<float>(M_PI / 2);
+}
+
+float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p) {
+  const Vec3f axis = muscle.skin - muscle.bone;
+  const Vec3f offset = p - muscle.bone;
+  const float distance = offset.norm();
+  if (distance > muscle.rf || distance == 0.0f) return 0.0f;
+  const float cos_mu = std::clamp(axis.dot(offset) / (axis.norm() * distance), -1.0f, 1.0f);
+  const float mu = std::acos(cos_mu);
+  if (mu > muscle.omega) return 0.0f;
+  const float angular = std::cos(mu / muscle.omega * kHalfPi);
+  const float radial = distance < muscle.rs
+                           ? std::cos((1.0f - distance / muscle.rs) * kHalfPi)
+                           : std::cos((distance - muscle.rs) / (muscle.rf - muscle.rs) * kHalfPi);
+  return std::max(0.0f, angular * radial);
+}
+
+Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
+                               float contraction, float max_pull) {
+  const float factor = WatersLinearFactor(muscle, p);
+  if (factor == 0.0f) return Vec3f::Zero();
+  return contraction * factor * max_pull * (muscle.bone - p).normalized();
+}
+
+float WatersSphincterFactor(const SphincterGeometry& muscle, const Vec3f& p) {
+  const Vec3f offset = p - muscle.centre;
+  const float x = offset.dot(muscle.axis_u) / muscle.a;
+  const float y = offset.dot(muscle.axis_v) / muscle.b;
+  const float e = std::sqrt(x * x + y * y);
+  return e < 1.0f ? 1.0f - e : 0.0f;
+}
+
+Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& p,
+                                  float contraction, float squeeze, float protrusion) {
+  const float f = WatersSphincterFactor(muscle, p);
+  if (f == 0.0f) return Vec3f::Zero();
+  const Vec3f offset = p - muscle.centre;
+  const Vec3f in_plane =
+      offset.dot(muscle.axis_u) * muscle.axis_u + offset.dot(muscle.axis_v) * muscle.axis_v;
+  const Vec3f normal = muscle.axis_u.cross(muscle.axis_v);
+  return contraction * f * (-squeeze * in_plane + protrusion * normal);
+}
+
+Vec3f LeeDisplacement(const Vec3f& fixed_end, const Vec3f& attachment, const Vec3f& x, float spring,
+                      float max_length, float membership, float contraction) {
+  const float length = (attachment - fixed_end).norm();
+  if (length == 0.0f || membership == 0.0f) return Vec3f::Zero();
+  const float f = std::pow((fixed_end - x).norm() / length, spring);
+  const Vec3f m = (fixed_end - attachment) / length;
+  return contraction * f * max_length * membership * m;
+}
+
+}  // namespace facies

@@ -1,0 +1,227 @@
+#include "facies/rig/rig.h"
+
+#include <cmath>
+
+#include "facies/core/check.h"
+#include "facies/core/error.h"
+
+namespace facies {
+namespace {
+
+constexpr float kDegrees = static_cast<float>(M_PI / 180.0);
+
+// The allowed-part mask of a muscle: 1 on its parts (every vertex when the mesh has none of
+// them), times its region, 0 where nothing may move.
+std::vector<float> MuscleMask(const MuscleSpec& muscle, const Mesh& mesh,
+                              const FaceRegions& regions) {
+  std::vector<float> mask(mesh.NumVertices(), 0.0f);
+  bool any_part = false;
+  for (const std::string& name : muscle.parts) {
+    if (const Part* part = mesh.FindPart(name)) {
+      any_part = true;
+      for (int32_t v : part->vertices) mask[v] = 1.0f;
+    }
+  }
+  if (!any_part) mask.assign(mesh.NumVertices(), 1.0f);
+  for (int v = 0; v < mesh.NumVertices(); ++v) {
+    if (muscle.region == MuscleRegion::kUpperLip) mask[v] *= regions.upper_lip[v];
+    if (muscle.region == MuscleRegion::kLowerLip) mask[v] *= regions.lower_lip[v];
+    if (regions.fixed[v]) mask[v] = 0.0f;
+  }
+  return mask;
+}
+
+}  // namespace
+
+Vec3f Rig::Resolve(const RigPoint& point, const std::string& where) const {
+  const Landmark* landmark = rest_.FindLandmark(point.landmark);
+  if (landmark == nullptr) {
+    throw Error(where + ": unknown landmark '" + point.landmark + "'");
+  }
+  return Vec3f(rest_.positions.row(landmark->vertex)) + face_scale_ * point.offset;
+}
+
+Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
+  Rig rig;
+  rig.spec_ = spec;
+  rig.rest_ = mesh;
+  const std::string name = spec.name.empty() ? "rig" : "rig '" + spec.name + "'";
+  const Landmark* from = mesh.FindLandmark(spec.scale_from);
+  const Landmark* to = mesh.FindLandmark(spec.scale_to);
+  if (from == nullptr || to == nullptr) {
+    throw Error(name + ": face_scale: unknown landmark '" +
+                (from ? spec.scale_to : spec.scale_from) + "'");
+  }
+  rig.face_scale_ = (mesh.positions.row(from->vertex) - mesh.positions.row(to->vertex)).norm();
+  if (!(rig.face_scale_ > 0)) throw Error(name + ": face_scale: the two landmarks coincide");
+
+  const Vec3f left = rig.Resolve(spec.jaw.pivot_left, name + ": jaw: pivot_left");
+  const Vec3f right = rig.Resolve(spec.jaw.pivot_right, name + ": jaw: pivot_right");
+  if ((left - right).norm() < 1e-3f * rig.face_scale_)
+    throw Error(name + ": jaw: the pivots coincide");
+  rig.jaw_pivot_ = 0.5f * (left + right);
+  rig.jaw_axis_ = (left - right).normalized();  // toward the subject's left
+  rig.regions_ = ComputeFaceRegions(mesh, rig.face_scale_, rig.jaw_pivot_);
+  const int n = mesh.NumVertices();
+  for (const MuscleSpec& muscle : spec.muscles) {
+    const std::string where = name + ": muscle '" + muscle.name + "'";
+    rig.params_.push_back({muscle.name, muscle.min, muscle.max});
+    const std::vector<float> mask = MuscleMask(muscle, mesh, rig.regions_);
+    Influence influence;
+    LinearMuscleGeometry linear;
+    SphincterGeometry sphincter;
+    if (muscle.type == MuscleType::kLinear) {
+      linear.bone = rig.Resolve(muscle.bone, where + ": bone");
+      linear.skin = rig.Resolve(muscle.skin, where + ": skin");
+      const float length = (linear.skin - linear.bone).norm();
+      if (length < 1e-6f * rig.face_scale_)
+        throw Error(where + ": skin: the muscle has zero length");
+      linear.omega = muscle.zone_angle_deg * kDegrees;
+      linear.rs = muscle.rs * length;
+      linear.rf = muscle.rf * length;
+    } else {
+      sphincter.centre = rig.Resolve(muscle.centre, where + ": centre");
+      sphincter.axis_u = muscle.axis_u.normalized();
+      sphincter.axis_v =
+          (muscle.axis_v - muscle.axis_v.dot(sphincter.axis_u) * sphincter.axis_u).normalized();
+      sphincter.a = muscle.semi_a * rig.face_scale_;
+      sphincter.b = muscle.semi_b * rig.face_scale_;
+    }
+    const float pull = muscle.max_pull * rig.face_scale_;
+    for (int v = 0; v < n; ++v) {
+      if (mask[v] == 0.0f) continue;
+      const Vec3f p = rig.rest_.positions.row(v);
+      Vec3f d = Vec3f::Zero();
+      if (muscle.type == MuscleType::kSphincter) {
+        d = WatersSphincterDisplacement(sphincter, p, 1.0f, muscle.squeeze,
+                                        muscle.protrusion * rig.face_scale_);
+      } else if (spec.linear_model == LinearModel::kWaters) {
+        d = WatersLinearDisplacement(linear, p, 1.0f, pull);
+      } else if (WatersLinearFactor(linear, p) > 0.0f) {  // Lee: g = 1 inside the zone
+        d = LeeDisplacement(linear.bone, linear.skin, p, muscle.lee_spring, pull, 1.0f, 1.0f);
+      }
+      if (d.squaredNorm() == 0.0f) continue;
+      influence.vertices.push_back(v);
+      influence.displacement.push_back(mask[v] * d);
+      influence.mask.push_back(mask[v]);
+    }
+    rig.influences_.push_back(std::move(influence));
+    rig.linear_.push_back(linear);
+    rig.sphincter_.push_back(sphincter);
+  }
+
+  rig.params_.push_back({std::string(kJawOpen), 0.0f, 1.0f});
+  rig.params_.push_back({std::string(kJawForward), 0.0f, 1.0f});
+  rig.params_.push_back({std::string(kJawSide), -1.0f, 1.0f});
+  for (int v = 0; v < n; ++v) {
+    if (rig.regions_.jaw[v] > 0.0f) {
+      rig.jaw_vertices_.push_back(v);
+      rig.jaw_weights_.push_back(rig.regions_.jaw[v]);
+    }
+  }
+  return rig;
+}
+
+int Rig::FindParam(std::string_view name) const {
+  for (size_t i = 0; i < params_.size(); ++i) {
+    if (params_[i].name == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+RigParams Rig::Neutral() const { return {std::vector<float>(params_.size(), 0.0f)}; }
+
+void Rig::CheckParams(const RigParams& params) const {
+  if (params.values.size() != params_.size()) {
+    throw Error("got " + std::to_string(params.values.size()) + " rig parameters, the rig has " +
+                std::to_string(params_.size()));
+  }
+  for (size_t i = 0; i < params_.size(); ++i) {
+    const float value = params.values[i];
+    if (!(value >= params_[i].min && value <= params_[i].max)) {
+      throw Error(params_[i].name + " = " + std::to_string(value) + " is outside [" +
+                  std::to_string(params_[i].min) + ", " + std::to_string(params_[i].max) + "]");
+    }
+  }
+}
+
+size_t Rig::NumInfluences() const {
+  size_t count = jaw_vertices_.size();
+  for (const Influence& influence : influences_) count += influence.vertices.size();
+  return count;
+}
+
+void Rig::ApplySequential(const RigParams& params, Positions* positions) const {
+  // Waters' original: each muscle acts on the mesh the previous one left, in file order, over
+  // the vertices its zone held at rest.
+  for (size_t m = 0; m < influences_.size(); ++m) {
+    const float k = params.values[m];
+    if (k == 0.0f) continue;
+    const MuscleSpec& muscle = spec_.muscles[m];
+    const Influence& influence = influences_[m];
+    const float pull = muscle.max_pull * face_scale_;
+    for (size_t i = 0; i < influence.vertices.size(); ++i) {
+      const int v = influence.vertices[i];
+      const Vec3f p = positions->row(v);
+      Vec3f d;
+      if (muscle.type == MuscleType::kSphincter) {
+        d = WatersSphincterDisplacement(sphincter_[m], p, k, muscle.squeeze,
+                                        muscle.protrusion * face_scale_);
+      } else if (spec_.linear_model == LinearModel::kWaters) {
+        d = WatersLinearDisplacement(linear_[m], p, k, pull);
+      } else {
+        d = WatersLinearFactor(linear_[m], p) > 0.0f
+                ? LeeDisplacement(linear_[m].bone, linear_[m].skin, p, muscle.lee_spring, pull,
+                                  1.0f, k)
+                : Vec3f::Zero();
+      }
+      positions->row(v) += influence.mask[i] * d.transpose();
+    }
+  }
+}
+
+void Rig::ApplyJaw(const RigParams& params, Positions* positions) const {
+  const size_t first = influences_.size();
+  const float open = params.values[first], forward = params.values[first + 1],
+              side = params.values[first + 2];
+  if (open == 0.0f && forward == 0.0f && side == 0.0f) return;
+  // The rigid motion of the mandible: rotation about the temporomandibular axis, then slides.
+  const Eigen::Matrix3f rotation =
+      Eigen::AngleAxisf(open * spec_.jaw.max_open_deg * kDegrees, jaw_axis_).toRotationMatrix();
+  const Vec3f up = Vec3f::UnitY();
+  const Vec3f ahead = jaw_axis_.cross(up).normalized();  // forward (+z for the built-in head)
+  const Vec3f slide = face_scale_ * (forward * spec_.jaw.max_forward * ahead +
+                                     side * spec_.jaw.max_side * jaw_axis_);
+  for (size_t i = 0; i < jaw_vertices_.size(); ++i) {
+    const int v = jaw_vertices_[i];
+    const Vec3f p = positions->row(v);
+    const Vec3f moved = jaw_pivot_ + rotation * (p - jaw_pivot_) + slide;
+    positions->row(v) = (p + jaw_weights_[i] * (moved - p)).transpose();
+  }
+}
+
+void Rig::Deform(const RigParams& params, Positions* positions) const {
+  FACIES_CHECK(params.values.size() == params_.size());
+  *positions = rest_.positions;  // no allocation when the size matches
+  if (spec_.combine == CombineMode::kSequential) {
+    ApplySequential(params, positions);
+  } else {
+    for (size_t m = 0; m < influences_.size(); ++m) {
+      const float k = params.values[m];
+      if (k == 0.0f) continue;
+      const Influence& influence = influences_[m];
+      for (size_t i = 0; i < influence.vertices.size(); ++i) {
+        positions->row(influence.vertices[i]) += k * influence.displacement[i].transpose();
+      }
+    }
+  }
+  ApplyJaw(params, positions);
+}
+
+Mesh Rig::Pose(const RigParams& params) const {
+  Mesh mesh = rest_;
+  Deform(params, &mesh.positions);
+  return mesh;
+}
+
+}  // namespace facies

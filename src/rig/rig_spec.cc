@@ -1,0 +1,259 @@
+#include "facies/rig/rig_spec.h"
+
+#include <nlohmann/json.hpp>
+
+#include "facies/core/data_dir.h"
+#include "facies/core/error.h"
+#include "facies/core/file.h"
+
+namespace facies {
+namespace {
+
+using nlohmann::json;
+
+template <typename Enum, size_t N>
+Enum EnumFromString(const std::string& text, const Enum (&values)[N], const std::string& where) {
+  std::string known;
+  for (Enum value : values) {
+    if (text == ToString(value)) return value;
+    known += (known.empty() ? "" : ", ") + std::string(ToString(value));
+  }
+  throw Error(where + ": unknown value '" + text + "' (expected " + known + ")");
+}
+
+// Reads fields of one JSON object, naming "<source>: <context>: <field>" in errors.
+class Fields {
+ public:
+  Fields(const json& object, std::string context) : object_(object), context_(std::move(context)) {
+    if (!object_.is_object()) throw Error(context_ + ": expected a JSON object");
+  }
+  std::string Where(const std::string& field) const { return context_ + ": " + field; }
+  bool Has(const char* field) const { return object_.contains(field); }
+
+  const json& Get(const char* field) const {
+    const auto it = object_.find(field);
+    if (it == object_.end()) throw Error(Where(field) + ": missing");
+    return *it;
+  }
+  std::string String(const char* field) const {
+    const json& value = Get(field);
+    if (!value.is_string()) throw Error(Where(field) + ": expected a string");
+    return value.get<std::string>();
+  }
+  float Number(const char* field, std::optional<float> fallback = std::nullopt) const {
+    if (!Has(field) && fallback) return *fallback;
+    const json& value = Get(field);
+    if (!value.is_number()) throw Error(Where(field) + ": expected a number");
+    return value.get<float>();
+  }
+  Vec3f Vector(const char* field, std::optional<Vec3f> fallback = std::nullopt) const {
+    if (!Has(field) && fallback) return *fallback;
+    return ToVector(Get(field), Where(field));
+  }
+  static Vec3f ToVector(const json& value, const std::string& where) {
+    if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() ||
+        !value[2].is_number()) {
+      throw Error(where + ": expected [x, y, z]");
+    }
+    return Vec3f(value[0].get<float>(), value[1].get<float>(), value[2].get<float>());
+  }
+  RigPoint Point(const char* field) const {
+    const Fields point(Get(field), Where(field));
+    return {point.String("landmark"), point.Vector("offset", Vec3f::Zero())};
+  }
+
+ private:
+  const json& object_;
+  std::string context_;
+};
+
+MuscleSpec ParseMuscle(const json& object, const std::string& context) {
+  const Fields f(object, context);
+  MuscleSpec m;
+  m.name = f.String("name");
+  const Fields named(object, context + " (muscle '" + m.name + "')");
+  m.type = EnumFromString(named.String("type"), {MuscleType::kLinear, MuscleType::kSphincter},
+                          named.Where("type"));
+  if (named.Has("region")) {
+    m.region =
+        EnumFromString(named.String("region"),
+                       {MuscleRegion::kFace, MuscleRegion::kUpperLip, MuscleRegion::kLowerLip},
+                       named.Where("region"));
+  }
+  if (named.Has("parts")) {
+    const json& parts = named.Get("parts");
+    if (!parts.is_array()) throw Error(named.Where("parts") + ": expected an array of part names");
+    m.parts.clear();
+    for (const json& part : parts) {
+      if (!part.is_string())
+        throw Error(named.Where("parts") + ": expected an array of part names");
+      m.parts.push_back(part.get<std::string>());
+    }
+  }
+  m.min = named.Number("min", 0.0f);
+  m.max = named.Number("max", 1.0f);
+  if (!(m.min < m.max)) throw Error(named.Where("min") + ": must be below max");
+  if (m.type == MuscleType::kLinear) {
+    m.bone = named.Point("bone");
+    m.skin = named.Point("skin");
+    m.zone_angle_deg = named.Number("zone_angle_deg");
+    m.rs = named.Number("rs");
+    m.rf = named.Number("rf");
+    m.max_pull = named.Number("max_pull");
+    m.lee_spring = named.Number("lee_spring", 1.0f);
+    if (!(m.zone_angle_deg > 0.0f && m.zone_angle_deg <= 90.0f)) {
+      throw Error(named.Where("zone_angle_deg") + ": " + std::to_string(m.zone_angle_deg) +
+                  " is outside (0, 90] degrees");
+    }
+    if (!(m.rs > 0.0f)) throw Error(named.Where("rs") + ": must be positive");
+    if (!(m.rf > m.rs)) {
+      throw Error(named.Where("rf") + ": must be greater than rs (" + std::to_string(m.rs) + ")");
+    }
+    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
+      throw Error(named.Where("skin") +
+                  ": the muscle has zero length (bone and skin are the same point)");
+    }
+    if (!(m.lee_spring > 0.0f)) throw Error(named.Where("lee_spring") + ": must be positive");
+  } else {
+    m.centre = named.Point("centre");
+    m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
+    m.axis_v = named.Vector("axis_v", Vec3f::UnitY());
+    m.semi_a = named.Number("semi_a");
+    m.semi_b = named.Number("semi_b");
+    m.squeeze = named.Number("squeeze", 0.3f);
+    m.protrusion = named.Number("protrusion", 0.0f);
+    if (!(m.semi_a > 0.0f)) throw Error(named.Where("semi_a") + ": must be positive");
+    if (!(m.semi_b > 0.0f)) throw Error(named.Where("semi_b") + ": must be positive");
+    if (m.axis_u.norm() < 1e-6f || m.axis_v.norm() < 1e-6f ||
+        m.axis_u.cross(m.axis_v).norm() < 1e-6f) {
+      throw Error(named.Where("axis_v") + ": axis_u and axis_v must be non-zero and not parallel");
+    }
+    if (!(m.squeeze >= 0.0f && m.squeeze <= 1.0f))
+      throw Error(named.Where("squeeze") + ": expected 0 to 1");
+  }
+  return m;
+}
+
+RigPoint Mirror(const RigPoint& point) {
+  const std::string name = MirrorName(point.landmark);
+  return {name.empty() ? point.landmark : name,
+          Vec3f(-point.offset.x(), point.offset.y(), point.offset.z())};
+}
+
+MuscleSpec Mirror(const MuscleSpec& m) {
+  MuscleSpec out = m;
+  out.name = MirrorName(m.name);
+  out.bone = Mirror(m.bone);
+  out.skin = Mirror(m.skin);
+  out.centre = Mirror(m.centre);
+  // A mirror flips handedness: flipping u keeps u x v pointing the same way out of the face.
+  out.axis_u = Vec3f(m.axis_u.x(), -m.axis_u.y(), -m.axis_u.z());
+  out.axis_v = Vec3f(-m.axis_v.x(), m.axis_v.y(), m.axis_v.z());
+  return out;
+}
+
+}  // namespace
+
+const char* ToString(MuscleType value) {
+  return value == MuscleType::kLinear ? "linear" : "sphincter";
+}
+const char* ToString(LinearModel value) { return value == LinearModel::kWaters ? "waters" : "lee"; }
+const char* ToString(CombineMode value) {
+  return value == CombineMode::kIndependent ? "independent" : "sequential";
+}
+const char* ToString(MuscleRegion value) {
+  switch (value) {
+    case MuscleRegion::kFace:
+      return "face";
+    case MuscleRegion::kUpperLip:
+      return "upper_lip";
+    case MuscleRegion::kLowerLip:
+      return "lower_lip";
+  }
+  return "face";
+}
+
+std::string MirrorName(std::string_view name) {
+  std::string out(name);
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"left", "right"}, {"right", "left"}}) {
+    if (const size_t at = std::string(name).find(from); at != std::string::npos) {
+      out = std::string(name.substr(0, at)) + to + std::string(name.substr(at + from.size()));
+      return out;
+    }
+  }
+  return {};
+}
+
+RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
+  const std::string src(source);
+  json root = json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
+  if (root.is_discarded()) throw Error(src + ": not valid JSON");
+  const Fields f(root, src);
+  const json& version = f.Get("facies_rig");
+  if (!version.is_number_integer() || version.get<int>() < 1) {
+    throw Error(f.Where("facies_rig") + ": expected the rig format's version number");
+  }
+  if (version.get<int>() > kRigSpecVersion) {
+    throw Error(src + ": rig format version " + std::to_string(version.get<int>()) +
+                " is newer than this facies reads (" + std::to_string(kRigSpecVersion) + ")");
+  }
+  RigSpec spec;
+  spec.name = f.Has("name") ? f.String("name") : "";
+  if (f.Has("face_scale")) {
+    const json& scale = f.Get("face_scale");
+    if (!scale.is_array() || scale.size() != 2 || !scale[0].is_string() || !scale[1].is_string()) {
+      throw Error(f.Where("face_scale") + ": expected [landmark, landmark]");
+    }
+    spec.scale_from = scale[0].get<std::string>();
+    spec.scale_to = scale[1].get<std::string>();
+  }
+  if (f.Has("linear_model")) {
+    spec.linear_model =
+        EnumFromString(f.String("linear_model"), {LinearModel::kWaters, LinearModel::kLee},
+                       f.Where("linear_model"));
+  }
+  if (f.Has("combine")) {
+    spec.combine =
+        EnumFromString(f.String("combine"), {CombineMode::kIndependent, CombineMode::kSequential},
+                       f.Where("combine"));
+  }
+  const Fields jaw(f.Get("jaw"), f.Where("jaw"));
+  spec.jaw.pivot_left = jaw.Point("pivot_left");
+  spec.jaw.pivot_right = jaw.Point("pivot_right");
+  spec.jaw.max_open_deg = jaw.Number("max_open_deg");
+  spec.jaw.max_forward = jaw.Number("max_forward");
+  spec.jaw.max_side = jaw.Number("max_side");
+  if (!(spec.jaw.max_open_deg > 0 && spec.jaw.max_open_deg <= 45)) {
+    throw Error(jaw.Where("max_open_deg") + ": expected 0 to 45 degrees");
+  }
+  const json& muscles = f.Get("muscles");
+  if (!muscles.is_array()) throw Error(f.Where("muscles") + ": expected an array");
+  for (size_t i = 0; i < muscles.size(); ++i) {
+    const std::string context = src + ": muscles[" + std::to_string(i) + "]";
+    MuscleSpec muscle = ParseMuscle(muscles[i], context);
+    const bool mirror = muscles[i].value("mirror", false);
+    if (mirror && MirrorName(muscle.name).empty()) {
+      throw Error(context + " (muscle '" + muscle.name +
+                  "'): mirror: the name has no 'left' or 'right'");
+    }
+    spec.muscles.push_back(muscle);
+    if (mirror) spec.muscles.push_back(Mirror(muscle));
+  }
+  for (size_t i = 0; i < spec.muscles.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (spec.muscles[i].name == spec.muscles[j].name) {
+        throw Error(src + ": muscle '" + spec.muscles[i].name + "' is defined twice");
+      }
+    }
+  }
+  return spec;
+}
+
+RigSpec ReadRigSpec(const std::filesystem::path& path) {
+  return ParseRigSpec(ReadFileToString(path), path.string());
+}
+
+RigSpec DefaultRigSpec() { return ReadRigSpec(DataDir() / "rigs" / "ict_default.json"); }
+
+}  // namespace facies
