@@ -1,5 +1,7 @@
 facies_add_library(NAME rig
   SOURCES
+    expressions.cc
+    eye_rig.cc
     face_regions.cc
     muscle_models.cc
     rig.cc

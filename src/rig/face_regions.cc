@@ -93,6 +93,7 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
   regions.lower_lip.assign(n, 0.0f);
   regions.jaw.assign(n, 0.0f);
   regions.fixed.assign(n, 0);
+  regions.tongue.assign(n, 0.0f);
 
   const std::vector<uint8_t> skin = PartMask(mesh, "face", true);
   std::vector<int> upper_seeds, lower_seeds;
@@ -183,12 +184,22 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
     const KdTree upper_tree(positions_of(upper_teeth)), lower_tree(positions_of(lower_teeth));
     {
       const std::vector<uint8_t> mask = PartMask(mesh, "gums_and_tongue", false);
+      float z_min = std::numeric_limits<float>::infinity(), z_max = -z_min;
+      for (int v = 0; v < n; ++v) {
+        if (mask[v])
+          z_min = std::min(z_min, mesh.positions(v, 2)),
+          z_max = std::max(z_max, mesh.positions(v, 2));
+      }
       for (int v = 0; v < n; ++v) {
         if (!mask[v]) continue;
         const Vec3f p = mesh.positions.row(v);
         const float du = std::sqrt(upper_tree.Nearest(p).squared_distance);
         const float dl = std::sqrt(lower_tree.Nearest(p).squared_distance);
         regions.jaw[v] = SmoothStep(0.4f, 0.6f, du / (du + dl + 1e-12f));
+        // The gums hug the teeth; the tongue lies away from them, its tip at the front.
+        regions.tongue[v] = regions.jaw[v] *
+                            SmoothStep(0.02f * face_scale, 0.06f * face_scale, std::min(du, dl)) *
+                            SmoothStep(z_min, z_max, p.z());
       }
     }
     for (int v = 0; v < n; ++v) {

@@ -34,7 +34,9 @@ float WatersSphincterFactor(const SphincterGeometry& muscle, const Vec3f& p) {
   const float x = offset.dot(muscle.axis_u) / muscle.a;
   const float y = offset.dot(muscle.axis_v) / muscle.b;
   const float e = std::sqrt(x * x + y * y);
-  return e < 1.0f ? 1.0f - e : 0.0f;
+  if (e >= 1.0f) return 0.0f;
+  const float c = std::cos(e * kHalfPi);
+  return c * c;
 }
 
 Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& p,

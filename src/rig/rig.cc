@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "eye_rig.h"
 #include "facies/core/check.h"
 #include "facies/core/error.h"
 
@@ -32,6 +33,12 @@ std::vector<float> MuscleMask(const MuscleSpec& muscle, const Mesh& mesh,
 }
 
 }  // namespace
+
+Rig::Rig() = default;
+Rig::~Rig() = default;
+Rig::Rig(Rig&&) noexcept = default;
+Rig& Rig::operator=(Rig&&) noexcept = default;
+Rig::Rig(const Rig&) = default;
 
 Vec3f Rig::Resolve(const RigPoint& point, const std::string& where) const {
   const Landmark* landmark = rest_.FindLandmark(point.landmark);
@@ -113,7 +120,24 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   rig.params_.push_back({std::string(kJawOpen), 0.0f, 1.0f});
   rig.params_.push_back({std::string(kJawForward), 0.0f, 1.0f});
   rig.params_.push_back({std::string(kJawSide), -1.0f, 1.0f});
+  rig.params_.push_back({std::string(kTongueOut), 0.0f, 1.0f});
+  rig.first_eye_param_ = static_cast<int>(rig.params_.size());
+  for (const char* side : {"left", "right"}) {
+    for (const char* control : {"eyelid_blink_", "eyelid_wide_", "eyelid_squint_"}) {
+      rig.params_.push_back({std::string(control) + side, 0.0f, 1.0f});
+    }
+    rig.params_.push_back({std::string("eye_yaw_") + side, -1.0f, 1.0f});
+    rig.params_.push_back({std::string("eye_pitch_") + side, -1.0f, 1.0f});
+    const bool has_eye = mesh.FindPart(std::string("eyeball_") + side) != nullptr;
+    rig.eyes_.push_back(
+        has_eye ? internal::BuildEyeRig(mesh, side == std::string("left"), rig.face_scale_)
+                : internal::EyeRig{});
+  }
   for (int v = 0; v < n; ++v) {
+    if (rig.regions_.tongue[v] > 0.0f) {
+      rig.tongue_vertices_.push_back(v);
+      rig.tongue_weights_.push_back(rig.regions_.tongue[v]);
+    }
     if (rig.regions_.jaw[v] > 0.0f) {
       rig.jaw_vertices_.push_back(v);
       rig.jaw_weights_.push_back(rig.regions_.jaw[v]);
@@ -147,6 +171,8 @@ void Rig::CheckParams(const RigParams& params) const {
 
 size_t Rig::NumInfluences() const {
   size_t count = jaw_vertices_.size();
+  for (const internal::EyeRig& eye : eyes_)
+    count += eye.upper.size() + eye.lower.size() + eye.eyeball.size();
   for (const Influence& influence : influences_) count += influence.vertices.size();
   return count;
 }
@@ -200,6 +226,13 @@ void Rig::ApplyJaw(const RigParams& params, Positions* positions) const {
   }
 }
 
+void Rig::ApplyEyes(const RigParams& params, Positions* positions) const {
+  for (size_t e = 0; e < eyes_.size(); ++e) {
+    const float* k = &params.values[first_eye_param_ + 5 * e];
+    internal::ApplyEye(eyes_[e], {k[0], k[1], k[2], k[3], k[4]}, positions);
+  }
+}
+
 void Rig::Deform(const RigParams& params, Positions* positions) const {
   FACIES_CHECK(params.values.size() == params_.size());
   *positions = rest_.positions;  // no allocation when the size matches
@@ -216,6 +249,7 @@ void Rig::Deform(const RigParams& params, Positions* positions) const {
     }
   }
   ApplyJaw(params, positions);
+  ApplyEyes(params, positions);
 }
 
 Mesh Rig::Pose(const RigParams& params) const {

@@ -128,10 +128,31 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
         m.axis_u.cross(m.axis_v).norm() < 1e-6f) {
       throw Error(named.Where("axis_v") + ": axis_u and axis_v must be non-zero and not parallel");
     }
-    if (!(m.squeeze >= 0.0f && m.squeeze <= 1.0f))
-      throw Error(named.Where("squeeze") + ": expected 0 to 1");
+    if (!(m.squeeze >= -1.0f && m.squeeze <= 1.0f))
+      throw Error(named.Where("squeeze") + ": expected -1 to 1");
   }
   return m;
+}
+
+std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Fields& root,
+                                                              const char* field) {
+  std::vector<std::pair<std::string, ParamConfig>> out;
+  if (!root.Has(field)) return out;
+  const json& configs = root.Get(field);
+  if (!configs.is_object())
+    throw Error(root.Where(field) + ": expected an object of name: {parameter: value}");
+  for (const auto& [name, config] : configs.items()) {
+    if (!config.is_object())
+      throw Error(root.Where(field) + "." + name + ": expected {parameter: value}");
+    ParamConfig params;
+    for (const auto& [param, value] : config.items()) {
+      if (!value.is_number())
+        throw Error(root.Where(field) + "." + name + "." + param + ": expected a number");
+      params.emplace_back(param, value.get<float>());
+    }
+    out.emplace_back(name, std::move(params));
+  }
+  return out;
 }
 
 RigPoint Mirror(const RigPoint& point) {
@@ -240,6 +261,8 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
     spec.muscles.push_back(muscle);
     if (mirror) spec.muscles.push_back(Mirror(muscle));
   }
+  spec.action_units = ParseConfigs(f, "action_units");
+  spec.arkit = ParseConfigs(f, "arkit");
   for (size_t i = 0; i < spec.muscles.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (spec.muscles[i].name == spec.muscles[j].name) {

@@ -4,6 +4,7 @@
 #include "commands/commands.h"
 #include "commands/common.h"
 #include "commands/rig_common.h"
+#include "facies/rig/expressions.h"
 
 namespace facies::cli {
 namespace {
@@ -23,14 +24,23 @@ void RunRigInfo(const RigInfoOptions& options) {
   std::printf("parameters  %zu\n", rig.params().size());
   for (size_t i = 0; i < rig.params().size(); ++i) {
     const RigParam& param = rig.params()[i];
-    const char* type = i < spec.muscles.size() ? ToString(spec.muscles[i].type) : "jaw";
+    const std::string type = i < spec.muscles.size() ? ToString(spec.muscles[i].type)
+                                                     : param.name.substr(0, param.name.find('_'));
     const size_t moved =
         i < spec.muscles.size() ? rig.influence(static_cast<int>(i)).vertices.size() : 0;
-    std::printf("  %-44s %-9s [%g, %g]", param.name.c_str(), type, param.min, param.max);
+    std::printf("  %-44s %-9s [%g, %g]", param.name.c_str(), type.c_str(), param.min, param.max);
     if (i < spec.muscles.size())
       std::printf("  %6s vertices", WithThousands(static_cast<long long>(moved)).c_str());
     std::printf("\n");
   }
+  std::printf("action units %zu:", spec.action_units.size());
+  for (const auto& [number, config] : spec.action_units) std::printf(" %s", number.c_str());
+  std::printf("\n  (each also as L<n> and R<n>; intensity 0..1 or A-E)\n");
+  std::printf("emotions    ");
+  for (Emotion emotion : kEmotions) std::printf(" %s", ToString(emotion));
+  std::printf("\narkit       %zu blendshapes:", spec.arkit.size());
+  for (const auto& [name, config] : spec.arkit) std::printf(" %s", name.c_str());
+  std::printf("\n");
 }
 
 }  // namespace

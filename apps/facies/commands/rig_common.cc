@@ -6,6 +6,7 @@
 #include "commands/common.h"
 #include "facies/core/error.h"
 #include "facies/core/names.h"
+#include "facies/rig/expressions.h"
 
 namespace facies::cli {
 
@@ -49,6 +50,66 @@ void SetParams(const Rig& rig, const std::vector<std::pair<std::string, float>>&
     }
     params->values[index] = std::clamp(value, param.min, param.max);
   }
+}
+
+namespace {
+
+float CheckUnit(const std::string& option, const std::string& name, float value, bool clamp) {
+  if (value >= 0.0f && value <= 1.0f) return value;
+  if (!clamp) {
+    throw Error(option + ": " + name + "=" + std::to_string(value) +
+                " is outside [0, 1] (use --clamp to clamp it)");
+  }
+  return std::clamp(value, 0.0f, 1.0f);
+}
+
+// Splits "name=value" where the value may be a FACS letter.
+std::pair<std::string, std::string> SplitAssignment(const std::string& item,
+                                                    const std::string& option) {
+  const size_t eq = item.find('=');
+  if (eq == 0 || eq + 1 == item.size())
+    throw Error(option + ": expected NAME=VALUE, got '" + item + "'");
+  if (eq == std::string::npos) return {item, ""};  // full intensity
+  return {item.substr(0, eq), item.substr(eq + 1)};
+}
+
+}  // namespace
+
+RigParams BuildExpression(const Rig& rig, const std::vector<std::string>& aus,
+                          const std::vector<std::string>& emotions,
+                          const std::vector<std::string>& arkit,
+                          const std::vector<std::string>& muscles, bool clamp) {
+  ExpressionBuilder builder(rig);
+  for (const std::string& item : aus) {
+    const auto [name, intensity] = SplitAssignment(item, "--au");
+    ActionUnit unit;
+    try {
+      unit = ParseActionUnit(name, intensity);
+    } catch (const Error& e) {
+      throw Error(std::string("--au: ") + e.what());
+    }
+    unit.intensity = CheckUnit("--au", name, unit.intensity, clamp);
+    builder.AddActionUnit(unit);
+  }
+  for (const std::string& item : emotions) {
+    const auto [name, intensity] = SplitAssignment(item, "--emotion");
+    float value = 1.0f;
+    try {
+      value = intensity.empty() ? 1.0f : FacsIntensity(intensity);
+    } catch (const Error& e) {
+      throw Error(std::string("--emotion: ") + e.what());
+    }
+    builder.AddEmotion(EmotionFromString(name), CheckUnit("--emotion", name, value, clamp));
+  }
+  for (const auto& [name, value] : ParseAssignments(arkit, "--arkit")) {
+    builder.AddArkit(name, CheckUnit("--arkit", name, value, clamp));
+  }
+  RigParams direct = rig.Neutral();
+  SetParams(rig, ParseAssignments(muscles, "--muscle"), clamp, &direct);
+  for (size_t i = 0; i < direct.values.size(); ++i) {
+    if (direct.values[i] != 0.0f) builder.AddParam(rig.params()[i].name, direct.values[i]);
+  }
+  return builder.Finish();
 }
 
 }  // namespace facies::cli

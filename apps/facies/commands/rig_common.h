@@ -19,4 +19,12 @@ std::vector<std::pair<std::string, float>> ParseAssignments(const std::vector<st
 void SetParams(const Rig& rig, const std::vector<std::pair<std::string, float>>& values, bool clamp,
                RigParams* params);
 
+// Rig parameters from the pose options: --au, --emotion, --arkit and --muscle lists, added up
+// and clamped to each parameter's range. Single values outside their range (an AU at 1.5, a
+// muscle at -0.2) are refused unless `clamp`.
+RigParams BuildExpression(const Rig& rig, const std::vector<std::string>& aus,
+                          const std::vector<std::string>& emotions,
+                          const std::vector<std::string>& arkit,
+                          const std::vector<std::string>& muscles, bool clamp);
+
 }  // namespace facies::cli

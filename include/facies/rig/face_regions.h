@@ -21,6 +21,8 @@ struct FaceRegions {
   // How far each vertex follows the jaw, in [0, 1]: the lower face, lower teeth, tongue and
   // lower gums; 0 for the upper teeth, the upper lip and the skull.
   std::vector<float> jaw;
+  // How far each vertex of the tongue comes out with tongue_out, in [0, 1] (0 off the tongue).
+  std::vector<float> tongue;
   // 1 for vertices nothing may move (the kit's rigid skull vertices, the upper teeth).
   std::vector<uint8_t> fixed;
 };

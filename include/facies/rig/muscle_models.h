@@ -31,11 +31,12 @@ float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p);
 Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
                                float contraction, float max_pull);
 
-// Waters' sphincter muscle (Waters 1987; the elliptic form of Parke and Waters, "Computer
-// Facial Animation", 2nd ed., 2008, sec. 9.x). An elliptic zone with centre c, in-plane unit
-// axes u and v and semi-axes a (along u) and b (along v). For a point whose in-plane offset
-// from c is (x, y), the elliptic radius is e = sqrt(x^2 / a^2 + y^2 / b^2) and the fall-off
-// f = 1 - e inside the ellipse (e < 1), 0 outside.
+// Waters' sphincter muscle (Waters 1987; Parke and Waters, "Computer Facial Animation", 2nd
+// ed., 2008): an elliptic zone with centre c, in-plane unit axes u and v and semi-axes a
+// (along u) and b (along v). For a point whose in-plane offset from c is (x, y), the elliptic
+// radius is e = sqrt(x^2 / a^2 + y^2 / b^2); inside the ellipse (e < 1) the fall-off is
+// f = cos^2(e * pi/2), outside 0. (Parke and Waters use f = 1 - e; its slope at the rim shows
+// as a crease, cos^2 falls to the rim with zero slope.)
 struct SphincterGeometry {
   Vec3f centre = Vec3f::Zero();
   Vec3f axis_u = Vec3f::UnitX();  // unit, direction of semi-axis a

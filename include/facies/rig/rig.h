@@ -11,6 +11,10 @@
 #include "facies/rig/muscle_models.h"
 #include "facies/rig/rig_spec.h"
 
+namespace facies::internal {
+struct EyeRig;
+}
+
 namespace facies {
 
 // Values of a rig's parameters, in the order of Rig::params().
@@ -25,11 +29,15 @@ struct RigParam {
   float max = 1.0f;
 };
 
-// The jaw parameters every rig has, after its muscles.
-inline constexpr std::string_view kJawOpen = "jaw_open";        // 0..1: closed to fully open
-inline constexpr std::string_view kJawForward = "jaw_forward";  // 0..1
-inline constexpr std::string_view kJawSide =
-    "jaw_side";  // -1..1: toward the subject's right .. left
+// The parameters every rig has after its muscles: the jaw (open 0..1, forward 0..1, side
+// -1..1 toward the subject's right .. left), the tongue (0..1), then for each eye (<side> is
+// left, then right; the subject's own) eyelid_blink_<side>, eyelid_wide_<side>,
+// eyelid_squint_<side> (0..1), eye_yaw_<side> (-1..1, toward the subject's left) and
+// eye_pitch_<side> (-1..1, up).
+inline constexpr std::string_view kJawOpen = "jaw_open";
+inline constexpr std::string_view kJawForward = "jaw_forward";
+inline constexpr std::string_view kJawSide = "jaw_side";
+inline constexpr std::string_view kTongueOut = "tongue_out";
 
 class Rig {
  public:
@@ -37,6 +45,10 @@ class Rig {
   // muscle's influenced vertices. Throws facies::Error naming the muscle and field, such as an
   // unknown landmark.
   static Rig Build(const RigSpec& spec, const Mesh& mesh);
+  ~Rig();
+  Rig(Rig&&) noexcept;
+  Rig& operator=(Rig&&) noexcept;
+  Rig(const Rig&);
 
   const std::vector<RigParam>& params() const { return params_; }
   // Index of a parameter, or -1.
@@ -67,9 +79,11 @@ class Rig {
   size_t NumInfluences() const;
 
  private:
+  Rig();
   Vec3f Resolve(const RigPoint& point, const std::string& where) const;
   void ApplySequential(const RigParams& params, Positions* positions) const;
   void ApplyJaw(const RigParams& params, Positions* positions) const;
+  void ApplyEyes(const RigParams& params, Positions* positions) const;
 
   RigSpec spec_;
   Mesh rest_;
@@ -84,6 +98,10 @@ class Rig {
   Vec3f jaw_axis_ = Vec3f::UnitX();
   std::vector<int32_t> jaw_vertices_;
   std::vector<float> jaw_weights_;
+  std::vector<int32_t> tongue_vertices_;
+  std::vector<float> tongue_weights_;
+  std::vector<internal::EyeRig> eyes_;  // left, right
+  int first_eye_param_ = 0;
 };
 
 }  // namespace facies

@@ -54,8 +54,8 @@ struct MuscleSpec {
   Vec3f axis_u = Vec3f::UnitX();       // direction of semi-axis a (head frame, need not be unit)
   Vec3f axis_v = Vec3f::UnitY();       // direction of semi-axis b (made orthogonal to axis_u)
   float semi_a = 0.3f, semi_b = 0.2f;  // face-scale units
-  float squeeze = 0.3f;                // fraction of the way to the centre, at f = 1
-  float protrusion = 0.0f;             // face-scale units along axis_u x axis_v
+  float squeeze = 0.3f;     // fraction of the way to the centre at f = 1; negative pushes out
+  float protrusion = 0.0f;  // face-scale units along axis_u x axis_v
 };
 
 // The jaw: a rotation about the temporomandibular axis through the two pivots, plus forward
@@ -67,6 +67,10 @@ struct JawSpec {
   float max_side = 0.06f;     // face-scale units, each way
 };
 
+// A named configuration of rig parameters (an action unit, an ARKit shape): parameter name
+// and value at full intensity.
+using ParamConfig = std::vector<std::pair<std::string, float>>;
+
 struct RigSpec {
   std::string name;
   // The face scale is the distance between these two landmarks (the inter-ocular distance).
@@ -76,6 +80,10 @@ struct RigSpec {
   CombineMode combine = CombineMode::kIndependent;
   std::vector<MuscleSpec> muscles;
   JawSpec jaw;
+  // FACS action units by number ("12") and ARKit blendshapes by name ("jawOpen"), each as
+  // rig parameters at full intensity (expressions.h uses them).
+  std::vector<std::pair<std::string, ParamConfig>> action_units;
+  std::vector<std::pair<std::string, ParamConfig>> arkit;
 };
 
 // Parses a rig file. Muscles marked "mirror": true also give their right twin (x flipped,

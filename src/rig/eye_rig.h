@@ -1,0 +1,35 @@
+// The eyes of a rig (private to the rig): lids that rotate about the eyeball's centre, so they
+// slide over it, and eyeballs that rotate rigidly for gaze.
+#pragma once
+
+#include <vector>
+
+#include "facies/core/mesh.h"
+
+namespace facies::internal {
+
+struct EyeRig {
+  Vec3f centre = Vec3f::Zero();  // of the eyeball sphere
+  float radius = 0.0f;
+  // Per lid vertex: how many radians it turns for a full blink (down for the upper lid, up for
+  // the lower), from its weight and the lid opening above it.
+  std::vector<int32_t> upper, lower;
+  std::vector<float> upper_blink, lower_blink;
+  std::vector<float> upper_weight, lower_weight;  // 0..1, for wide, squint and gaze following
+  std::vector<int32_t> eyeball;                   // rotates rigidly with gaze
+};
+
+struct EyeControls {
+  float blink = 0, wide = 0, squint = 0;
+  float yaw = 0, pitch = 0;  // -1..1: toward the subject's left, up
+};
+
+// `left`: the subject's left eye. Needs the eye landmarks and the parts "eyeball_<side>",
+// "sclera_<side>" (or the eyeball) and "face"; lashes, eye blend, eye occlusion and lacrimal
+// fluid follow the nearest lid skin. Throws facies::Error when the eyeball part is missing.
+EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale);
+
+// Applies lids then gaze to `positions` (the rest pose plus what came before).
+void ApplyEye(const EyeRig& eye, const EyeControls& controls, Positions* positions);
+
+}  // namespace facies::internal
