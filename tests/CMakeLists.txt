@@ -25,3 +25,7 @@ add_test(NAME install.FindPackageConsumer
     -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install.FindPackageConsumer PROPERTIES LABELS install
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
+facies_add_test(NAME rig
+  SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc
+  DEPS facies_test_support facies::rig nlohmann_json::nlohmann_json)

@@ -130,7 +130,7 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
       low_weight[v] = w;
       low_blink[v] = w * gap;
     }
-    if (up_weight[v] > 0 || low_weight[v] > 0) lid_skin.push_back(v);
+    lid_skin.push_back(v);  // weight 0 included, so the kernel below is continuous
   }
   // Lashes, eye blend, eye occlusion and lacrimal fluid move with the nearest lid skin.
   if (!lid_skin.empty()) {
@@ -143,11 +143,25 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
       const Part* part = mesh.FindPart(name);
       if (part == nullptr) continue;
       for (int32_t v : part->vertices) {
-        const int nearest = lid_skin[tree.Nearest(mesh.positions.row(v)).index];
-        up_blink[v] = up_blink[nearest];
-        low_blink[v] = low_blink[nearest];
-        up_weight[v] = up_weight[nearest];
-        low_weight[v] = low_weight[nearest];
+        // A smooth average of the lid skin nearby (a kernel of radius r), so that the lashes
+        // bend as smoothly as the skin and the two sides stay mirror images.
+        const float r = 0.05f * face_scale;
+        float total = 0.0f, ub = 0.0f, lb = 0.0f, uw = 0.0f, lw = 0.0f;
+        for (const Neighbor& n : tree.WithinRadius(mesh.positions.row(v), r)) {
+          const float k = std::pow(1.0f - std::sqrt(n.squared_distance) / r, 2.0f);
+          const int s_v = lid_skin[n.index];
+          total += k;
+          ub += k * up_blink[s_v], lb += k * low_blink[s_v], uw += k * up_weight[s_v],
+              lw += k * low_weight[s_v];
+        }
+        if (total == 0.0f) {
+          const int nearest = lid_skin[tree.Nearest(mesh.positions.row(v)).index];
+          up_blink[v] = up_blink[nearest], low_blink[v] = low_blink[nearest];
+          up_weight[v] = up_weight[nearest], low_weight[v] = low_weight[nearest];
+          continue;
+        }
+        up_blink[v] = ub / total, low_blink[v] = lb / total, up_weight[v] = uw / total,
+        low_weight[v] = lw / total;
       }
     }
   }
@@ -156,7 +170,8 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
       eye.upper.push_back(v);
       eye.upper_blink.push_back(up_blink[v]);
       eye.upper_weight.push_back(up_weight[v]);
-    } else if (low_weight[v] > 0) {
+    }
+    if (low_weight[v] > 0) {
       eye.lower.push_back(v);
       eye.lower_blink.push_back(low_blink[v]);
       eye.lower_weight.push_back(low_weight[v]);

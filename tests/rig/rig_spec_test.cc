@@ -1,0 +1,89 @@
+#include "facies/rig/rig_spec.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+json MinimalRig() {
+  return json::parse(R"({
+    "facies_rig": 1, "name": "test",
+    "jaw": {"pivot_left": {"landmark": "jaw_left_0"}, "pivot_right": {"landmark": "jaw_right_0"},
+            "max_open_deg": 20, "max_forward": 0.05, "max_side": 0.05},
+    "muscles": [
+      {"name": "zyg_left", "type": "linear", "mirror": true,
+       "bone": {"landmark": "jaw_left_1", "offset": [-0.1, 0.1, 0.0]},
+       "skin": {"landmark": "left_mouth_corner"},
+       "zone_angle_deg": 30, "rs": 1.0, "rf": 1.3, "max_pull": 0.1},
+      {"name": "ring", "type": "sphincter", "centre": {"landmark": "upper_lip_inner_center"},
+       "semi_a": 0.3, "semi_b": 0.2, "region": "upper_lip"}
+    ],
+    "action_units": {"12": {"zyg_left": 1, "zyg_right": 1}}
+  })");
+}
+
+std::string ErrorOf(const json& rig) {
+  return test::ErrorOf([&] { ParseRigSpec(rig.dump(), "r.json"); });
+}
+
+TEST(RigSpecTest, ParsesAndMirrors) {
+  const RigSpec spec = ParseRigSpec(MinimalRig().dump(), "r.json");
+  ASSERT_EQ(spec.muscles.size(), 3u);
+  EXPECT_EQ(spec.muscles[1].name, "zyg_right");
+  EXPECT_EQ(spec.muscles[1].bone.landmark, "jaw_right_1");
+  EXPECT_EQ(spec.muscles[1].bone.offset, Vec3f(0.1f, 0.1f, 0.0f));
+  EXPECT_EQ(spec.muscles[2].region, MuscleRegion::kUpperLip);
+  EXPECT_EQ(spec.action_units.at(0).first, "12");
+  EXPECT_EQ(MirrorName("eye_left_yaw"), "eye_right_yaw");
+  EXPECT_EQ(MirrorName("procerus"), "");
+}
+
+TEST(RigSpecTest, ErrorsNameTheMuscleAndField) {
+  json missing = MinimalRig();
+  missing["muscles"][0].erase("rf");
+  EXPECT_EQ(ErrorOf(missing), "r.json: muscles[0] (muscle 'zyg_left'): rf: missing");
+
+  json order = MinimalRig();
+  order["muscles"][0]["rf"] = 0.9;
+  EXPECT_EQ(ErrorOf(order),
+            "r.json: muscles[0] (muscle 'zyg_left'): rf: must be greater than rs (1.000000)");
+
+  json zero = MinimalRig();
+  zero["muscles"][0]["bone"] = zero["muscles"][0]["skin"];
+  EXPECT_THAT(ErrorOf(zero), HasSubstr("muscle 'zyg_left'): skin: the muscle has zero length"));
+
+  for (double angle : {0.0, 95.0}) {
+    json zone = MinimalRig();
+    zone["muscles"][0]["zone_angle_deg"] = angle;
+    EXPECT_THAT(ErrorOf(zone), HasSubstr("muscle 'zyg_left'): zone_angle_deg: ")) << angle;
+    EXPECT_THAT(ErrorOf(zone), HasSubstr("is outside (0, 90] degrees"));
+  }
+
+  json type = MinimalRig();
+  type["muscles"][1]["type"] = "spiral";
+  EXPECT_EQ(ErrorOf(type),
+            "r.json: muscles[1] (muscle 'ring'): type: unknown value 'spiral' (expected linear, "
+            "sphincter)");
+
+  json twice = MinimalRig();
+  twice["muscles"][1]["name"] = "zyg_right";
+  EXPECT_THAT(ErrorOf(twice), HasSubstr("muscle 'zyg_right' is defined twice"));
+
+  json version = MinimalRig();
+  version["facies_rig"] = 7;
+  EXPECT_THAT(ErrorOf(version), HasSubstr("rig format version 7 is newer"));
+
+  EXPECT_THAT(test::ErrorOf([] { ParseRigSpec("{oops", "bad.json"); }),
+              HasSubstr("bad.json: not valid JSON"));
+}
+
+}  // namespace
+}  // namespace facies

@@ -1,0 +1,306 @@
+#include "facies/rig/rig.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "facies/core/kd_tree.h"
+#include "facies/model/ict_head.h"
+#include "facies/rig/rig_spec.h"
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::filesystem::path kData = FACIES_TEST_DATA_DIR;
+
+class RigTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    head_ = new Mesh(LoadBuiltinHead(kData));
+    spec_ = new RigSpec(ReadRigSpec(kData / "rigs" / "ict_default.json"));
+    rig_ = new Rig(Rig::Build(*spec_, *head_));
+  }
+  static void TearDownTestSuite() {
+    delete rig_;
+    delete spec_;
+    delete head_;
+  }
+  static Positions Displacement(const RigParams& params) {
+    Positions posed;
+    rig_->Deform(params, &posed);
+    return posed - rig_->rest().positions;
+  }
+  static RigParams With(std::initializer_list<std::pair<const char*, float>> values) {
+    RigParams params = rig_->Neutral();
+    for (const auto& [name, value] : values) {
+      const int index = rig_->FindParam(name);
+      EXPECT_GE(index, 0) << name;
+      params.values[index] = value;
+    }
+    return params;
+  }
+  static Vec3f At(IctLandmark landmark, const Positions& positions) {
+    return positions.row(IctLandmarkVertex(landmark));
+  }
+  static Mesh* head_;
+  static RigSpec* spec_;
+  static Rig* rig_;
+};
+Mesh* RigTest::head_ = nullptr;
+RigSpec* RigTest::spec_ = nullptr;
+Rig* RigTest::rig_ = nullptr;
+
+TEST_F(RigTest, NeutralIsTheRestPose) {
+  EXPECT_EQ(Displacement(rig_->Neutral()).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_NEAR(rig_->face_scale(), 8.918f, 1e-3f);
+}
+
+// The kit's head is symmetric to about 5e-3 cm (a few lid points differ by that much).
+// Mirror the subject's left half onto the right, part by part, so that the test measures the
+// rig's symmetry and not the mesh's; `twin` gets each vertex's mirror image.
+Mesh Symmetrize(const Mesh& head, std::vector<int>* twin) {
+  Mesh out = head;
+  twin->assign(head.NumVertices(), -1);
+  for (const IctPartRange& range : kIctParts) {
+    if (range.first_face < 0) continue;  // nested parts are covered by their parent
+    // The twin of a left part's vertex is in the right part.
+    const std::string mirror_name = MirrorName(range.name);
+    const IctPartRange* mirror = &range;
+    for (const IctPartRange& other : kIctParts) {
+      if (!mirror_name.empty() && other.name == mirror_name) mirror = &other;
+    }
+    const int count = mirror->last_vertex - mirror->first_vertex + 1;
+    Positions points(count, 3);
+    for (int i = 0; i < count; ++i) points.row(i) = head.positions.row(mirror->first_vertex + i);
+    const KdTree tree(points);
+    for (int v = range.first_vertex; v <= range.last_vertex; ++v) {
+      const Vec3f mirrored(-head.positions(v, 0), head.positions(v, 1), head.positions(v, 2));
+      const Neighbor n = tree.Nearest(mirrored);
+      if (n.squared_distance < 1e-4f) (*twin)[v] = mirror->first_vertex + n.index;  // 0.01 cm
+    }
+  }
+  // Only mutual pairs count: a vertex whose image's image is itself.
+  std::vector<int> mutual(twin->size(), -1);
+  for (size_t v = 0; v < twin->size(); ++v) {
+    const int t = (*twin)[v];
+    if (t >= 0 && (*twin)[t] == static_cast<int>(v)) mutual[v] = t;
+  }
+  *twin = mutual;
+  for (int v = 0; v < head.NumVertices(); ++v) {
+    const int t = (*twin)[v];
+    if (t < 0) continue;
+    if (t == v) out.positions(v, 0) = 0.0f;
+    if (head.positions(v, 0) > 0 && t != v) {
+      out.positions.row(t) << -head.positions(v, 0), head.positions(v, 1), head.positions(v, 2);
+    }
+  }
+  return out;
+}
+
+TEST_F(RigTest, LeftAndRightTwinsMirrorEachOther) {
+  std::vector<int> twin;
+  const Mesh symmetric = Symmetrize(*head_, &twin);
+  const Rig rig = Rig::Build(*spec_, symmetric);
+  auto displacement = [&](const std::string& name, float value = 1.0f) {
+    RigParams params = rig.Neutral();
+    params.values[rig.FindParam(name)] = value;
+    Positions posed;
+    rig.Deform(params, &posed);
+    return Positions(posed - symmetric.positions);
+  };
+  std::vector<std::string> left;
+  for (const RigParam& param : rig.params()) {
+    if (param.name.find("left") != std::string::npos) left.push_back(param.name);
+  }
+  for (const std::string& name : left) {
+    const float tolerance = 1e-5f * rig.face_scale();
+    // Yaw is toward the subject's left for both eyes: its mirror image is the opposite value.
+    const float mirrored_value = name.find("yaw") != std::string::npos ? -1.0f : 1.0f;
+    const Positions left_d = displacement(name),
+                    right_d = displacement(MirrorName(name), mirrored_value);
+    int checked = 0;
+    for (int v = 0; v < symmetric.NumVertices(); ++v) {
+      if (twin[v] < 0 || left_d.row(v).squaredNorm() == 0.0f) continue;
+      const Vec3f expected(-left_d(v, 0), left_d(v, 1), left_d(v, 2));
+      ASSERT_LT((Vec3f(right_d.row(twin[v])) - expected).norm(), tolerance)
+          << name << " vertex " << v;
+      ++checked;
+    }
+    EXPECT_GT(checked, 10) << name;
+  }
+  EXPECT_GE(left.size(), 20u);  // every paired muscle, lid and eye control
+}
+
+TEST_F(RigTest, LowerLipMusclesNeverMoveTheUpperLipAndViceVersa) {
+  RigParams lower = rig_->Neutral(), upper = rig_->Neutral();
+  int lower_count = 0, upper_count = 0;
+  for (size_t m = 0; m < spec_->muscles.size(); ++m) {
+    if (spec_->muscles[m].region == MuscleRegion::kLowerLip) lower.values[m] = 1.0f, ++lower_count;
+    if (spec_->muscles[m].region == MuscleRegion::kUpperLip) upper.values[m] = 1.0f, ++upper_count;
+  }
+  ASSERT_GE(lower_count, 3);
+  ASSERT_GE(upper_count, 5);
+  const Positions from_lower = Displacement(lower), from_upper = Displacement(upper);
+  const std::vector<float>& side = rig_->regions().lip_side;
+  int upper_lip = 0, lower_lip = 0;
+  for (int v = 0; v < from_lower.rows(); ++v) {
+    if (side[v] < 0) continue;
+    if (side[v] <= 0.5f) {
+      ++upper_lip;
+      ASSERT_EQ(from_lower.row(v).squaredNorm(), 0.0f) << "upper-lip side vertex " << v;
+    }
+    if (side[v] >= 0.5f) {
+      ++lower_lip;
+      ASSERT_EQ(from_upper.row(v).squaredNorm(), 0.0f) << "lower-lip side vertex " << v;
+    }
+  }
+  EXPECT_GT(upper_lip, 1000);
+  EXPECT_GT(lower_lip, 1000);
+  // And they do move their own lip.
+  EXPECT_GT(from_lower.row(IctLandmarkVertex(kLowerLipOuterCenter)).norm(), 0.05f);
+  EXPECT_GT(from_upper.row(IctLandmarkVertex(kUpperLipRightPeak)).norm(), 0.05f);
+}
+
+TEST_F(RigTest, TheSkullAndUpperTeethNeverMove) {
+  RigParams all = rig_->Neutral();
+  for (size_t i = 0; i < all.values.size(); ++i) all.values[i] = rig_->params()[i].max;
+  const Positions d = Displacement(all);
+  for (std::string_view part : {ict_part::kUpperTeeth, ict_part::kHeadAndNeck}) {
+    for (int32_t v : head_->GetPart(part).vertices)
+      ASSERT_EQ(d.row(v).squaredNorm(), 0.0f) << part << " " << v;
+  }
+  int rigid = 0;
+  for (int32_t v : head_->GetPart(ict_part::kRigid).vertices) {
+    if (v <= 9408) continue;  // the kit also lists a few skin points of the chin
+    ASSERT_EQ(d.row(v).squaredNorm(), 0.0f) << "rigid vertex " << v;
+    ++rigid;
+  }
+  EXPECT_GT(rigid, 1400);
+}
+
+TEST_F(RigTest, NoNanForAnyContractionInRange) {
+  std::mt19937_64 engine(3);
+  for (int trial = 0; trial < 40; ++trial) {
+    RigParams params = rig_->Neutral();
+    for (size_t i = 0; i < params.values.size(); ++i) {
+      const RigParam& p = rig_->params()[i];
+      const int pick = trial % 3;
+      params.values[i] = pick == 0   ? p.min
+                         : pick == 1 ? p.max
+                                     : std::uniform_real_distribution<float>(p.min, p.max)(engine);
+    }
+    rig_->CheckParams(params);
+    ASSERT_TRUE(Displacement(params).allFinite()) << "trial " << trial;
+  }
+}
+
+TEST_F(RigTest, FullJawOpeningOpensTheLipsWithoutTeethPassingThrough) {
+  const Positions& rest = rig_->rest().positions;
+  Positions open;
+  rig_->Deform(With({{"jaw_open", 1.0f}}), &open);
+  const float gap = At(kUpperLipInnerCenter, open).y() - At(kLowerLipInnerCenter, open).y();
+  EXPECT_GE(gap, 2.5f);
+  EXPECT_LE(gap, 4.5f);
+  // The front teeth stay behind the lips that cover them.
+  auto front_of = [&](std::string_view part, const Positions& p) {
+    float z = -1e9f;
+    for (int32_t v : head_->GetPart(part).vertices) {
+      if (std::abs(rest(v, 0)) < 1.0f) z = std::max(z, p(v, 2));
+    }
+    return z;
+  };
+  for (const Positions* p : {&rest, static_cast<const Positions*>(&open)}) {
+    EXPECT_LT(front_of(ict_part::kLowerTeeth, *p), At(kLowerLipInnerCenter, *p).z());
+    EXPECT_LT(front_of(ict_part::kUpperTeeth, *p), At(kUpperLipInnerCenter, *p).z());
+  }
+  // The lower front teeth went down with the jaw.
+  int32_t tooth = -1;
+  for (int32_t v : head_->GetPart(ict_part::kLowerTeeth).vertices) {
+    if (tooth < 0 || rest(v, 2) > rest(tooth, 2)) tooth = v;
+  }
+  EXPECT_LT(open(tooth, 1), rest(tooth, 1) - 2.0f);
+}
+
+TEST_F(RigTest, IndependentContractionsAddUpAndSequentialOnesDoNot) {
+  const RigParams both = With({{"zygomaticus_major_left", 1.0f}, {"risorius_left", 1.0f}});
+  const Positions sum = Displacement(With({{"zygomaticus_major_left", 1.0f}})) +
+                        Displacement(With({{"risorius_left", 1.0f}}));
+  EXPECT_LT((Displacement(both) - sum).cwiseAbs().maxCoeff(), 1e-5f);
+
+  RigSpec sequential = *spec_;
+  sequential.combine = CombineMode::kSequential;
+  const Rig waters = Rig::Build(sequential, *head_);
+  Positions in_order;
+  waters.Deform(both, &in_order);
+  std::swap(sequential.muscles[waters.FindParam("zygomaticus_major_left")],
+            sequential.muscles[waters.FindParam("risorius_left")]);
+  const Rig swapped = Rig::Build(sequential, *head_);
+  RigParams swapped_both = swapped.Neutral();
+  swapped_both.values[swapped.FindParam("zygomaticus_major_left")] = 1.0f;
+  swapped_both.values[swapped.FindParam("risorius_left")] = 1.0f;
+  Positions reversed;
+  swapped.Deform(swapped_both, &reversed);
+  // Where the two zones overlap (the mouth corner), the order matters in Waters' original.
+  const int corner = IctLandmarkVertex(kLeftMouthCorner);
+  EXPECT_GT((in_order.row(corner) - reversed.row(corner)).norm(), 1e-4f);
+  EXPECT_GT((in_order - head_->positions - sum).cwiseAbs().maxCoeff(), 1e-4f);
+}
+
+TEST_F(RigTest, LeeModelIsSelectablePerRig) {
+  RigSpec lee = *spec_;
+  lee.linear_model = LinearModel::kLee;
+  const Rig rig = Rig::Build(lee, *head_);
+  RigParams params = rig.Neutral();
+  params.values[rig.FindParam("zygomaticus_major_left")] = 1.0f;
+  Positions posed;
+  rig.Deform(params, &posed);
+  const Positions d = posed - head_->positions;
+  const Positions waters = Displacement(With({{"zygomaticus_major_left", 1.0f}}));
+  EXPECT_TRUE(d.allFinite());
+  EXPECT_GT(d.row(IctLandmarkVertex(kLeftMouthCorner)).norm(), 0.1f);
+  EXPECT_GT((d - waters).cwiseAbs().maxCoeff(), 1e-3f);
+}
+
+TEST_F(RigTest, DeformAllocatesNothingOnceSized) {
+  Positions posed;
+  rig_->Deform(With({{"jaw_open", 0.5f}}), &posed);
+  const float* data = posed.data();
+  rig_->Deform(With({{"eyelid_blink_left", 1.0f}}), &posed);
+  EXPECT_EQ(posed.data(), data);
+}
+
+TEST_F(RigTest, BlinkClosesTheLidOverTheEye) {
+  Positions closed;
+  rig_->Deform(With({{"eyelid_blink_left", 1.0f}}), &closed);
+  const float rest_gap =
+      At(kLeftEyeUpperInner, head_->positions).y() - At(kLeftEyeLowerInner, head_->positions).y();
+  const float closed_gap = At(kLeftEyeUpperInner, closed).y() - At(kLeftEyeLowerInner, closed).y();
+  EXPECT_GT(rest_gap, 0.5f);
+  EXPECT_LT(std::abs(closed_gap), 0.15f * rest_gap);
+  // The right eye did not move.
+  EXPECT_EQ(At(kRightEyeUpperInner, closed), At(kRightEyeUpperInner, head_->positions));
+}
+
+TEST_F(RigTest, ParamsAreCheckedByName) {
+  RigParams params = With({{"jaw_side", -1.0f}});
+  rig_->CheckParams(params);
+  params.values[rig_->FindParam("jaw_open")] = 1.5f;
+  EXPECT_THAT(test::ErrorOf([&] { rig_->CheckParams(params); }),
+              HasSubstr("jaw_open = 1.500000 is outside [0"));
+  EXPECT_EQ(rig_->FindParam("nope"), -1);
+}
+
+TEST_F(RigTest, UnknownLandmarkNamesTheMuscle) {
+  RigSpec bad = *spec_;
+  bad.muscles[3].skin.landmark = "third_eye";
+  EXPECT_EQ(test::ErrorOf([&] { Rig::Build(bad, *head_); }),
+            "rig 'ict_default': muscle '" + bad.muscles[3].name +
+                "': skin: unknown landmark 'third_eye'");
+}
+
+}  // namespace
+}  // namespace facies
