@@ -9,6 +9,7 @@ facies_add_library(NAME core
     mesh.cc
     morph_animation.cc
     names.cc
+    thread_pool.cc
     normals.cc
     triangulation.cc
     io/gltf.cc
@@ -16,7 +17,7 @@ facies_add_library(NAME core
     io/metadata.cc
     io/obj.cc
     io/ply.cc
-  PUBLIC_DEPS Eigen3::Eigen
+  PUBLIC_DEPS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
     nanoflann::nanoflann)
 target_compile_definitions(facies_core PRIVATE

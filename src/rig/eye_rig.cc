@@ -180,31 +180,38 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
   return eye;
 }
 
-void ApplyEye(const EyeRig& eye, const EyeControls& k, Positions* positions) {
-  const Vec3f axis =
-      Vec3f::UnitX();  // positive angles turn the front of the eye upward... see below
-  // Rotating about +x by a positive angle turns +z toward -y: the front goes down.
-  const float squint_upper = 0.15f, squint_lower = 0.35f;
-  for (size_t i = 0; i < eye.upper.size(); ++i) {
+void ApplyEye(const EyeRig& eye, const EyeControls& k, int begin, int end, Positions* positions) {
+  auto range = [begin, end](const std::vector<int32_t>& v) {
+    const auto first = std::lower_bound(v.begin(), v.end(), begin);
+    return std::make_pair(static_cast<size_t>(first - v.begin()),
+                          static_cast<size_t>(std::lower_bound(first, v.end(), end) - v.begin()));
+  };
+  // Rotating about +x by a positive angle turns the front (+z) down (-y).
+  const Vec3f axis = Vec3f::UnitX();
+  constexpr float kSquintUpper = 0.15f, kSquintLower = 0.35f;
+  const auto [u0, u1] = range(eye.upper);
+  for (size_t i = u0; i < u1; ++i) {
     const float down =
-        (kBlinkUpperShare * k.blink + squint_upper * k.squint) * eye.upper_blink[i] -
+        (kBlinkUpperShare * k.blink + kSquintUpper * k.squint) * eye.upper_blink[i] -
         (k.wide * kWideAngle + kLidFollow * k.pitch * kMaxPitch) * eye.upper_weight[i];
     if (down != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(down, axis), positions, eye.upper[i]);
   }
-  for (size_t i = 0; i < eye.lower.size(); ++i) {
+  const auto [l0, l1] = range(eye.lower);
+  for (size_t i = l0; i < l1; ++i) {
     const float up =
-        ((1.0f - kBlinkUpperShare) * k.blink + squint_lower * k.squint) * eye.lower_blink[i] +
+        ((1.0f - kBlinkUpperShare) * k.blink + kSquintLower * k.squint) * eye.lower_blink[i] +
         kLidFollow * k.pitch * kMaxPitch * eye.lower_weight[i];
     if (up != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(-up, axis), positions, eye.lower[i]);
   }
   if (k.yaw != 0.0f || k.pitch != 0.0f) {
     // Yaw about +y turns +z toward +x (the subject's left); pitch up turns +z toward +y.
-    const Eigen::Quaternionf gaze = Eigen::AngleAxisf(k.yaw * kMaxYaw, Vec3f::UnitY()) *
-                                    Eigen::AngleAxisf(-k.pitch * kMaxPitch, Vec3f::UnitX());
-    const Eigen::Matrix3f rotation = gaze.toRotationMatrix();
-    for (int32_t v : eye.eyeball) {
-      const Vec3f p = positions->row(v);
-      positions->row(v) = (eye.centre + rotation * (p - eye.centre)).transpose();
+    const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(k.yaw * kMaxYaw, Vec3f::UnitY()) *
+                                      Eigen::AngleAxisf(-k.pitch * kMaxPitch, Vec3f::UnitX()))
+                                         .toRotationMatrix();
+    const auto [e0, e1] = range(eye.eyeball);
+    for (size_t i = e0; i < e1; ++i) {
+      const Vec3f p = positions->row(eye.eyeball[i]);
+      positions->row(eye.eyeball[i]) = (eye.centre + rotation * (p - eye.centre)).transpose();
     }
   }
 }

@@ -29,7 +29,9 @@ struct EyeControls {
 // fluid follow the nearest lid skin. Throws facies::Error when the eyeball part is missing.
 EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale);
 
-// Applies lids then gaze to `positions` (the rest pose plus what came before).
-void ApplyEye(const EyeRig& eye, const EyeControls& controls, Positions* positions);
+// Applies lids then gaze to the vertices in [begin, end) of `positions` (the rest pose plus
+// what came before). The vertex lists are sorted, so ranges are found by binary search.
+void ApplyEye(const EyeRig& eye, const EyeControls& controls, int begin, int end,
+              Positions* positions);
 
 }  // namespace facies::internal

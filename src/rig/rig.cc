@@ -1,5 +1,6 @@
 #include "facies/rig/rig.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "eye_rig.h"
@@ -177,16 +178,35 @@ size_t Rig::NumInfluences() const {
   return count;
 }
 
-void Rig::ApplySequential(const RigParams& params, Positions* positions) const {
-  // Waters' original: each muscle acts on the mesh the previous one left, in file order, over
-  // the vertices its zone held at rest.
+namespace {
+
+// The entries of a sorted vertex list that lie in [begin, end).
+std::pair<size_t, size_t> InRange(const std::vector<int32_t>& vertices, int begin, int end) {
+  const auto first = std::lower_bound(vertices.begin(), vertices.end(), begin);
+  const auto last = std::lower_bound(first, vertices.end(), end);
+  return {static_cast<size_t>(first - vertices.begin()),
+          static_cast<size_t>(last - vertices.begin())};
+}
+
+}  // namespace
+
+void Rig::ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const {
   for (size_t m = 0; m < influences_.size(); ++m) {
     const float k = params.values[m];
     if (k == 0.0f) continue;
-    const MuscleSpec& muscle = spec_.muscles[m];
     const Influence& influence = influences_[m];
+    const auto [first, last] = InRange(influence.vertices, begin, end);
+    if (spec_.combine == CombineMode::kIndependent) {
+      for (size_t i = first; i < last; ++i) {
+        positions->row(influence.vertices[i]) += k * influence.displacement[i].transpose();
+      }
+      continue;
+    }
+    // Waters' original: each muscle acts on the mesh the previous one left, in file order,
+    // over the vertices its zone held at rest.
+    const MuscleSpec& muscle = spec_.muscles[m];
     const float pull = muscle.max_pull * face_scale_;
-    for (size_t i = 0; i < influence.vertices.size(); ++i) {
+    for (size_t i = first; i < last; ++i) {
       const int v = influence.vertices[i];
       const Vec3f p = positions->row(v);
       Vec3f d;
@@ -206,19 +226,28 @@ void Rig::ApplySequential(const RigParams& params, Positions* positions) const {
   }
 }
 
-void Rig::ApplyJaw(const RigParams& params, Positions* positions) const {
-  const size_t first = influences_.size();
-  const float open = params.values[first], forward = params.values[first + 1],
-              side = params.values[first + 2];
+void Rig::ApplyJaw(const RigParams& params, int begin, int end, Positions* positions) const {
+  const size_t first_param = influences_.size();
+  const float open = params.values[first_param], forward = params.values[first_param + 1];
+  const float side = params.values[first_param + 2], tongue = params.values[first_param + 3];
+  const Vec3f ahead = jaw_axis_.cross(Vec3f::UnitY()).normalized();  // +z for the built-in head
+  if (tongue != 0.0f) {
+    // The tongue comes out along the mouth's forward direction, then rides on the jaw.
+    constexpr float kTongueReach = 0.3f;  // face-scale units
+    const Vec3f step = tongue * kTongueReach * face_scale_ * ahead;
+    const auto [first, last] = InRange(tongue_vertices_, begin, end);
+    for (size_t i = first; i < last; ++i)
+      positions->row(tongue_vertices_[i]) += tongue_weights_[i] * step.transpose();
+  }
   if (open == 0.0f && forward == 0.0f && side == 0.0f) return;
-  // The rigid motion of the mandible: rotation about the temporomandibular axis, then slides.
+  // The rigid motion of the mandible: rotation about the temporomandibular axis, then slides,
+  // blended per vertex by its jaw weight.
   const Eigen::Matrix3f rotation =
       Eigen::AngleAxisf(open * spec_.jaw.max_open_deg * kDegrees, jaw_axis_).toRotationMatrix();
-  const Vec3f up = Vec3f::UnitY();
-  const Vec3f ahead = jaw_axis_.cross(up).normalized();  // forward (+z for the built-in head)
   const Vec3f slide = face_scale_ * (forward * spec_.jaw.max_forward * ahead +
                                      side * spec_.jaw.max_side * jaw_axis_);
-  for (size_t i = 0; i < jaw_vertices_.size(); ++i) {
+  const auto [first, last] = InRange(jaw_vertices_, begin, end);
+  for (size_t i = first; i < last; ++i) {
     const int v = jaw_vertices_[i];
     const Vec3f p = positions->row(v);
     const Vec3f moved = jaw_pivot_ + rotation * (p - jaw_pivot_) + slide;
@@ -226,30 +255,31 @@ void Rig::ApplyJaw(const RigParams& params, Positions* positions) const {
   }
 }
 
-void Rig::ApplyEyes(const RigParams& params, Positions* positions) const {
+void Rig::ApplyEyes(const RigParams& params, int begin, int end, Positions* positions) const {
   for (size_t e = 0; e < eyes_.size(); ++e) {
     const float* k = &params.values[first_eye_param_ + 5 * e];
-    internal::ApplyEye(eyes_[e], {k[0], k[1], k[2], k[3], k[4]}, positions);
+    internal::ApplyEye(eyes_[e], {k[0], k[1], k[2], k[3], k[4]}, begin, end, positions);
   }
 }
 
-void Rig::Deform(const RigParams& params, Positions* positions) const {
+void Rig::DeformRange(const RigParams& params, int begin, int end, Positions* positions) const {
+  positions->middleRows(begin, end - begin) = rest_.positions.middleRows(begin, end - begin);
+  ApplyMuscles(params, begin, end, positions);
+  ApplyJaw(params, begin, end, positions);
+  ApplyEyes(params, begin, end, positions);
+}
+
+void Rig::Deform(const RigParams& params, Positions* positions, ThreadPool* pool) const {
   FACIES_CHECK(params.values.size() == params_.size());
-  *positions = rest_.positions;  // no allocation when the size matches
-  if (spec_.combine == CombineMode::kSequential) {
-    ApplySequential(params, positions);
+  positions->resize(rest_.positions.rows(), 3);  // no allocation when the size matches
+  // Every stage moves each vertex from its own position only, so vertex ranges are
+  // independent and the threads need no locks.
+  if (pool == nullptr || pool->size() == 1) {
+    DeformRange(params, 0, rest_.NumVertices(), positions);
   } else {
-    for (size_t m = 0; m < influences_.size(); ++m) {
-      const float k = params.values[m];
-      if (k == 0.0f) continue;
-      const Influence& influence = influences_[m];
-      for (size_t i = 0; i < influence.vertices.size(); ++i) {
-        positions->row(influence.vertices[i]) += k * influence.displacement[i].transpose();
-      }
-    }
+    pool->ParallelFor(rest_.NumVertices(),
+                      [&](int begin, int end) { DeformRange(params, begin, end, positions); });
   }
-  ApplyJaw(params, positions);
-  ApplyEyes(params, positions);
 }
 
 Mesh Rig::Pose(const RigParams& params) const {

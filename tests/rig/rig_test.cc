@@ -285,6 +285,26 @@ TEST_F(RigTest, BlinkClosesTheLidOverTheEye) {
   EXPECT_EQ(At(kRightEyeUpperInner, closed), At(kRightEyeUpperInner, head_->positions));
 }
 
+TEST_F(RigTest, ThreadsGiveTheSameResult) {
+  RigParams params = rig_->Neutral();
+  for (size_t i = 0; i < params.values.size(); ++i) params.values[i] = 0.5f * rig_->params()[i].max;
+  Positions single, threaded;
+  rig_->Deform(params, &single);
+  ThreadPool pool(2);
+  rig_->Deform(params, &threaded, &pool);
+  EXPECT_EQ((single - threaded).cwiseAbs().maxCoeff(), 0.0f);
+}
+
+TEST_F(RigTest, TongueComesOutWithTheJaw) {
+  const Positions d = Displacement(With({{"tongue_out", 1.0f}}));
+  float forward = 0.0f;
+  for (int32_t v : head_->GetPart(ict_part::kGumsAndTongue).vertices)
+    forward = std::max(forward, d(v, 2));
+  EXPECT_GT(forward, 1.5f);  // cm
+  for (int32_t v : head_->GetPart(ict_part::kFace).vertices)
+    ASSERT_EQ(d.row(v).squaredNorm(), 0.0f);
+}
+
 TEST_F(RigTest, ParamsAreCheckedByName) {
   RigParams params = With({{"jaw_side", -1.0f}});
   rig_->CheckParams(params);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "facies/core/mesh.h"
+#include "facies/core/thread_pool.h"
 #include "facies/rig/face_regions.h"
 #include "facies/rig/muscle_models.h"
 #include "facies/rig/rig_spec.h"
@@ -58,9 +59,10 @@ class Rig {
   // Throws facies::Error naming the first parameter outside its range (or a wrong count).
   void CheckParams(const RigParams& params) const;
 
-  // The posed positions, #V by 3: muscles (combined as the spec says), then the jaw. Does not
-  // allocate when `positions` already has that size (kIndependent mode).
-  void Deform(const RigParams& params, Positions* positions) const;
+  // The posed positions, #V by 3: muscles (combined as the spec says), then the tongue and
+  // jaw, then the lids and eyes. Allocates nothing when `positions` already has that size.
+  // With a pool, vertex ranges are deformed in parallel (the result is the same).
+  void Deform(const RigParams& params, Positions* positions, ThreadPool* pool = nullptr) const;
   // Deform() into a copy of the rest mesh.
   Mesh Pose(const RigParams& params) const;
 
@@ -81,9 +83,11 @@ class Rig {
  private:
   Rig();
   Vec3f Resolve(const RigPoint& point, const std::string& where) const;
-  void ApplySequential(const RigParams& params, Positions* positions) const;
-  void ApplyJaw(const RigParams& params, Positions* positions) const;
-  void ApplyEyes(const RigParams& params, Positions* positions) const;
+  // Each stage over the vertices in [begin, end) only.
+  void DeformRange(const RigParams& params, int begin, int end, Positions* positions) const;
+  void ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const;
+  void ApplyJaw(const RigParams& params, int begin, int end, Positions* positions) const;
+  void ApplyEyes(const RigParams& params, int begin, int end, Positions* positions) const;
 
   RigSpec spec_;
   Mesh rest_;
