@@ -27,5 +27,5 @@ set_tests_properties(install.FindPackageConsumer PROPERTIES LABELS install
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 
 facies_add_test(NAME rig
-  SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc
+  SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc rig/blendshapes_test.cc
   DEPS facies_test_support facies::rig nlohmann_json::nlohmann_json)

@@ -1,8 +1,10 @@
 facies_add_library(NAME rig
   SOURCES
+    blendshapes.cc
     expressions.cc
     eye_rig.cc
     face_regions.cc
+    landmark_fit.cc
     muscle_models.cc
     rig.cc
     rig_spec.cc

@@ -113,5 +113,39 @@ TEST(CliTest, ConvertAndItsErrors) {
   EXPECT_EQ(dir.CountEntries(), entries + 1);  // only broken.ply was added
 }
 
+TEST(CliTest, PoseAndRigVerbs) {
+  test::TempDir dir;
+  const CliRun pose =
+      Facies("pose --emotion happiness=0.8 --au L2=C --muscle jaw_open=0.2 -o happy.glb", dir);
+  ASSERT_EQ(pose.code, 0) << pose.err;
+  const Mesh happy = ReadMesh(dir / "happy.glb");
+  EXPECT_EQ(happy.NumVertices(), 26719);
+
+  const CliRun typo = Facies("pose --muscle zygomaticus_majr_left=0.5 -o x.obj", dir);
+  EXPECT_EQ(typo.code, 1);
+  EXPECT_THAT(typo.err, HasSubstr("did you mean 'zygomaticus_major_left'"));
+  const CliRun range = Facies("pose --au 12=1.5 -o x.obj", dir);
+  EXPECT_EQ(range.code, 1);
+  EXPECT_THAT(range.err, HasSubstr("use --clamp"));
+  EXPECT_EQ(Facies("pose --au 12=1.5 --clamp -o clamped.obj", dir).code, 0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.obj"));
+
+  const CliRun info = Facies("rig info", dir);
+  EXPECT_EQ(info.code, 0);
+  for (const char* name :
+       {"orbicularis_oris", "jaw_open", "eyelid_blink_left", "mouthSmileLeft", "contempt"}) {
+    EXPECT_THAT(info.out, HasSubstr(name));
+  }
+  const CliRun shapes = Facies("rig blendshapes -o head_arkit.glb", dir);
+  ASSERT_EQ(shapes.code, 0) << shapes.err;
+  EXPECT_EQ(ReadMesh(dir / "head_arkit.glb").morph_targets.size(), 52u);
+  EXPECT_EQ(Facies("rig blendshapes -o shapes.obj", dir).code, 1);
+
+  test::WriteText(dir / "bad_rig.json", R"({"facies_rig": 1, "muscles": []})");
+  const CliRun bad = Facies("pose --rig bad_rig.json -o y.obj", dir);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("bad_rig.json: jaw: missing"));
+}
+
 }  // namespace
 }  // namespace facies

@@ -26,6 +26,11 @@ void PrintNotes(const std::vector<std::string>& notes) {
   for (const std::string& note : notes) std::fprintf(stderr, "facies: note: %s\n", note.c_str());
 }
 
+bool IsGltfPath(const std::string& path) {
+  const auto format = MeshFormatFromString(fs::path(path).extension().string());
+  return format == MeshFormat::kGlb || format == MeshFormat::kGltf;
+}
+
 std::string WithThousands(long long value) {
   std::string digits = std::to_string(value < 0 ? -value : value);
   for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");

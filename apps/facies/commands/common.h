@@ -15,6 +15,8 @@ Mesh LoadMeshOrBuiltin(const std::string& path);
 void CheckNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs);
 // Prints the notes a writer returned, one "facies: note: ..." line each, to stderr.
 void PrintNotes(const std::vector<std::string>& notes);
+// Whether the path names a glTF file (.glb or .gltf).
+bool IsGltfPath(const std::string& path);
 // "26,719"
 std::string WithThousands(long long value);
 

@@ -4,7 +4,12 @@
 #include "commands/commands.h"
 #include "commands/common.h"
 #include "commands/rig_common.h"
+#include "facies/core/error.h"
+#include "facies/core/io/gltf.h"
+#include "facies/core/io/mesh_io.h"
+#include "facies/rig/blendshapes.h"
 #include "facies/rig/expressions.h"
+#include "facies/rig/landmark_fit.h"
 
 namespace facies::cli {
 namespace {
@@ -43,10 +48,54 @@ void RunRigInfo(const RigInfoOptions& options) {
   std::printf("\n");
 }
 
+struct BlendshapesOptions {
+  std::string mesh;
+  std::string rig;
+  std::string set = "arkit";
+  std::string output;
+};
+
+void RunBlendshapes(const BlendshapesOptions& options) {
+  if (!IsGltfPath(options.output)) {
+    throw Error(options.output +
+                ": blendshapes need glTF (.glb or .gltf): OBJ and PLY hold no morph targets");
+  }
+  CheckNotAnInput(options.output, {options.mesh, options.rig});
+  const BlendshapeSet set = BlendshapeSetFromString(options.set);
+  const Rig rig = LoadRig(options.mesh, options.rig);
+  const Mesh mesh = MakeBlendshapes(rig, set);
+  WriteGltf(mesh, options.output);
+  std::printf("wrote %s (%zu %s morph targets on %s vertices)\n", options.output.c_str(),
+              mesh.morph_targets.size(), ToString(set), WithThousands(mesh.NumVertices()).c_str());
+}
+
+struct FitOptions {
+  std::string mesh;
+  std::string landmarks;
+  std::string rig;
+  std::string output;
+};
+
+void RunFit(const FitOptions& options) {
+  MeshFormatForPath(options.output);
+  CheckNotAnInput(options.output, {options.mesh, options.landmarks, options.rig});
+  Mesh mesh = ReadMesh(options.mesh);
+  ApplyLandmarkFile(options.landmarks, &mesh);
+  const RigSpec spec = options.rig.empty() ? DefaultRigSpec() : ReadRigSpec(options.rig);
+  const Rig rig = Rig::Build(spec, mesh);  // proves the rig fits, or names what is missing
+  size_t moving = 0;
+  for (size_t m = 0; m < spec.muscles.size(); ++m)
+    moving += rig.influence(static_cast<int>(m)).vertices.empty() ? 0 : 1;
+  PrintNotes(WriteMesh(mesh, options.output));
+  std::printf("wrote %s: %d landmarks, face scale %.3f, %zu of %zu muscles move vertices\n",
+              options.output.c_str(), static_cast<int>(mesh.landmarks.size()), rig.face_scale(),
+              moving, spec.muscles.size());
+}
+
 }  // namespace
 
 void AddRigCommand(CLI::App& app) {
-  CLI::App* rig = app.add_subcommand("rig", "Inspect rigs: 'facies rig info'");
+  CLI::App* rig = app.add_subcommand("rig", "Rigs: info, blendshapes, fit");
   rig->require_subcommand(1);
   auto options = std::make_shared<RigInfoOptions>();
   CLI::App* info =
@@ -54,6 +103,34 @@ void AddRigCommand(CLI::App& app) {
   info->add_option("mesh", options->mesh, "Mesh to fit the rig to (default: the built-in head)");
   info->add_option("--rig", options->rig, "Rig file (default: the built-in head's rig)");
   info->callback([options] { RunRigInfo(*options); });
+
+  auto shapes = std::make_shared<BlendshapesOptions>();
+  CLI::App* blendshapes = rig->add_subcommand(
+      "blendshapes",
+      "Write the head with the rig's shapes as glTF morph targets (ARKit's 52 by default)");
+  blendshapes->add_option("mesh", shapes->mesh,
+                          "Mesh to fit the rig to (default: the built-in head)");
+  blendshapes->add_option("--rig", shapes->rig, "Rig file (default: the built-in head's rig)");
+  blendshapes
+      ->add_option("--set", shapes->set,
+                   "arkit (52, ARKit's names), aus (FACS) or params (each rig parameter)")
+      ->capture_default_str();
+  blendshapes->add_option("-o,--output", shapes->output, "GLB or glTF to write")->required();
+  blendshapes->callback([shapes] { RunBlendshapes(*shapes); });
+
+  auto fit = std::make_shared<FitOptions>();
+  CLI::App* fit_command = rig->add_subcommand(
+      "fit",
+      "Give a head the 68 landmarks the rig is written against, and check that the rig fits it");
+  fit_command->add_option("mesh", fit->mesh, "Head to rig (OBJ, PLY, glTF, GLB)")->required();
+  fit_command->add_option("--landmarks", fit->landmarks, "Landmark file (JSON, docs/formats.md)")
+      ->required();
+  fit_command->add_option("--rig", fit->rig, "Rig file (default: the built-in head's rig)");
+  fit_command
+      ->add_option("-o,--output", fit->output,
+                   "The head with its landmarks (.glb keeps them, as do .obj/.ply)")
+      ->required();
+  fit_command->callback([fit] { RunFit(*fit); });
 }
 
 }  // namespace facies::cli
