@@ -26,6 +26,10 @@ add_test(NAME install.FindPackageConsumer
 set_tests_properties(install.FindPackageConsumer PROPERTIES LABELS install
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 
+add_library(facies_rig_test_support STATIC support/default_rig.cc)
+target_link_libraries(facies_rig_test_support PUBLIC facies_test_support facies::rig PRIVATE facies_flags)
+target_compile_definitions(facies_rig_test_support PRIVATE FACIES_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+
 facies_add_test(NAME rig
   SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc rig/blendshapes_test.cc
-  DEPS facies_test_support facies::rig nlohmann_json::nlohmann_json)
+  DEPS facies_rig_test_support nlohmann_json::nlohmann_json)

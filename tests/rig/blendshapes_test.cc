@@ -9,6 +9,7 @@
 #include "facies/model/ict_head.h"
 #include "facies/rig/expressions.h"
 #include "facies/rig/landmark_fit.h"
+#include "support/default_rig.h"
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -16,13 +17,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::filesystem::path kData = FACIES_TEST_DATA_DIR;
-
-const Rig& DefaultRig() {
-  static const Rig rig =
-      Rig::Build(ReadRigSpec(kData / "rigs" / "ict_default.json"), LoadBuiltinHead(kData));
-  return rig;
-}
+using test::DefaultRig;
 
 TEST(BlendshapesTest, ArkitTargetsAreNamedAsArkitNamesThemAndReadBack) {
   const Mesh mesh = MakeBlendshapes(DefaultRig(), BlendshapeSet::kArkit);
@@ -51,7 +46,7 @@ TEST(BlendshapesTest, EverySetHasItsShapes) {
 }
 
 TEST(LandmarkFitTest, NamesOrPointsInAnyOrder) {
-  const Mesh head = LoadBuiltinHead(kData);
+  const Mesh head = test::BuiltinHead();
   Mesh bare = head;
   bare.landmarks.clear();
   nlohmann::json by_name, by_order = nlohmann::json::array();
@@ -68,7 +63,7 @@ TEST(LandmarkFitTest, NamesOrPointsInAnyOrder) {
 }
 
 TEST(LandmarkFitTest, ErrorsNameTheLandmark) {
-  Mesh mesh = LoadBuiltinHead(kData);
+  Mesh mesh = test::BuiltinHead();
   nlohmann::json partial;
   partial["landmarks"]["nose_tip"] = 4857;
   EXPECT_THAT(test::ErrorOf([&] { ApplyLandmarkJson(partial.dump(), "l.json", &mesh); }),

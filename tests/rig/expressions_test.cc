@@ -6,6 +6,7 @@
 #include <set>
 
 #include "facies/model/ict_head.h"
+#include "support/default_rig.h"
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -13,13 +14,7 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::filesystem::path kData = FACIES_TEST_DATA_DIR;
-
-const Rig& DefaultRig() {
-  static const Rig rig =
-      Rig::Build(ReadRigSpec(kData / "rigs" / "ict_default.json"), LoadBuiltinHead(kData));
-  return rig;
-}
+using test::DefaultRig;
 
 TEST(ActionUnitTest, ParsesNamesSidesAndIntensities) {
   const ActionUnit l12 = ParseActionUnit("L12", "C");
