@@ -30,12 +30,13 @@ set(FACIES_INSTALL_DATA_DIR "${CMAKE_INSTALL_FULL_DATADIR}/facies")
 add_subdirectory(src/core)
 add_subdirectory(src/model)
 add_subdirectory(src/rig)
+add_subdirectory(src/anim)
 
 # The umbrella target that users link: facies::facies.
 add_library(facies_facies INTERFACE)
 add_library(facies::facies ALIAS facies_facies)
 set_target_properties(facies_facies PROPERTIES EXPORT_NAME facies)
-target_link_libraries(facies_facies INTERFACE facies::core facies::model facies::rig)
+target_link_libraries(facies_facies INTERFACE facies::core facies::model facies::rig facies::anim)
 install(TARGETS facies_facies EXPORT faciesTargets)
 
 add_subdirectory(apps/facies)

@@ -33,3 +33,7 @@ target_compile_definitions(facies_rig_test_support PRIVATE FACIES_TEST_DATA_DIR=
 facies_add_test(NAME rig
   SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc rig/blendshapes_test.cc
   DEPS facies_rig_test_support nlohmann_json::nlohmann_json)
+
+facies_add_test(NAME anim
+  SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc
+  DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)

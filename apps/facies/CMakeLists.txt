@@ -1,5 +1,6 @@
 add_executable(facies
   main.cc
+  commands/animate.cc
   commands/common.cc
   commands/convert.cc
   commands/head.cc

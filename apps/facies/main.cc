@@ -12,7 +12,7 @@ namespace {
 // The verb table, in the order `facies --help` lists them.
 constexpr void (*kVerbs[])(CLI::App&) = {
     facies::cli::AddInfoCommand, facies::cli::AddConvertCommand, facies::cli::AddHeadCommand,
-    facies::cli::AddPoseCommand, facies::cli::AddRigCommand,
+    facies::cli::AddPoseCommand, facies::cli::AddRigCommand,     facies::cli::AddAnimateCommand,
 };
 
 }  // namespace

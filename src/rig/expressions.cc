@@ -180,6 +180,32 @@ void ExpressionBuilder::AddParam(std::string_view name, float value) {
   params_.values[index] += value;
 }
 
+std::vector<std::pair<int, float>> ResolveExpression(const Rig& rig, std::string_view name) {
+  ExpressionBuilder builder(rig);
+  if (name.starts_with("au:")) {
+    builder.AddActionUnit(ParseActionUnit(name.substr(3), ""));
+  } else if (name.starts_with("emotion:")) {
+    builder.AddEmotion(EmotionFromString(name.substr(8)), 1.0f);
+  } else if (name.starts_with("arkit:")) {
+    builder.AddArkit(name.substr(6), 1.0f);
+  } else if (rig.FindParam(name) >= 0) {
+    builder.AddParam(name, 1.0f);
+  } else {
+    std::vector<std::string> names;
+    for (const RigParam& param : rig.params()) names.push_back(param.name);
+    for (const std::string& shape : ArkitBlendshapeNames()) names.push_back("arkit:" + shape);
+    for (Emotion emotion : kEmotions) names.push_back(std::string("emotion:") + ToString(emotion));
+    throw Error(UnknownNameMessage("track", name, names) +
+                " (tracks name a rig parameter, au:N, emotion:NAME or arkit:NAME)");
+  }
+  std::vector<std::pair<int, float>> out;
+  for (size_t i = 0; i < builder.raw().values.size(); ++i) {
+    if (builder.raw().values[i] != 0.0f)
+      out.emplace_back(static_cast<int>(i), builder.raw().values[i]);
+  }
+  return out;
+}
+
 RigParams ExpressionBuilder::Finish() const {
   RigParams out = params_;
   for (size_t i = 0; i < out.values.size(); ++i) {

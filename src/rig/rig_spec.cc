@@ -263,6 +263,21 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
   }
   spec.action_units = ParseConfigs(f, "action_units");
   spec.arkit = ParseConfigs(f, "arkit");
+  if (f.Has("groups")) {
+    const json& groups = f.Get("groups");
+    if (!groups.is_object()) throw Error(f.Where("groups") + ": expected {name: [parameter, ...]}");
+    for (const auto& [name, members] : groups.items()) {
+      if (!members.is_array())
+        throw Error(f.Where("groups") + "." + name + ": expected an array of parameter names");
+      std::vector<std::string> params;
+      for (const json& member : members) {
+        if (!member.is_string())
+          throw Error(f.Where("groups") + "." + name + ": expected parameter names");
+        params.push_back(member.get<std::string>());
+      }
+      spec.groups.emplace_back(name, std::move(params));
+    }
+  }
   for (size_t i = 0; i < spec.muscles.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (spec.muscles[i].name == spec.muscles[j].name) {

@@ -11,5 +11,6 @@ void AddConvertCommand(CLI::App& app);
 void AddHeadCommand(CLI::App& app);
 void AddPoseCommand(CLI::App& app);
 void AddRigCommand(CLI::App& app);
+void AddAnimateCommand(CLI::App& app);
 
 }  // namespace facies::cli

@@ -55,6 +55,11 @@ std::vector<ActionUnit> EmotionActionUnits(Emotion emotion, float intensity);
 // ARKit's 52 blendshape names, in ARKit's order (exact spelling).
 const std::vector<std::string>& ArkitBlendshapeNames();
 
+// The rig parameters an expression name moves, with their weights at value 1: a rig
+// parameter ("jaw_open"), "au:12" / "au:L12", "emotion:happiness" or "arkit:jawOpen". Throws
+// facies::Error with close matches for an unknown name.
+std::vector<std::pair<int, float>> ResolveExpression(const Rig& rig, std::string_view name);
+
 // Builds rig parameters from expressions: contributions add up, and Finish() clamps every
 // parameter to its range. Unknown names throw facies::Error with close matches.
 class ExpressionBuilder {
@@ -65,6 +70,8 @@ class ExpressionBuilder {
   void AddArkit(std::string_view name, float weight);
   void AddParam(std::string_view name, float value);
   RigParams Finish() const;
+  // The sums before clamping.
+  const RigParams& raw() const { return params_; }
 
  private:
   void AddConfig(const ParamConfig& config, float scale, char side, const std::string& what);

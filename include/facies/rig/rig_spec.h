@@ -84,6 +84,9 @@ struct RigSpec {
   // rig parameters at full intensity (expressions.h uses them).
   std::vector<std::pair<std::string, ParamConfig>> action_units;
   std::vector<std::pair<std::string, ParamConfig>> arkit;
+  // Named groups of rig parameters ("mouth", "brows", ...), which timeline layers can be
+  // limited to.
+  std::vector<std::pair<std::string, std::vector<std::string>>> groups;
 };
 
 // Parses a rig file. Muscles marked "mirror": true also give their right twin (x flipped,

@@ -1,0 +1,125 @@
+// facies animate SCENE|TIMELINE|CSV -o OUT: evaluates an animation and writes it for engines
+// and tools: GLB/glTF (morph targets + weight animation, or baked), JSON timeline, ARKit CSV,
+// PC2 point cache.
+#include <cstdio>
+
+#include "commands/commands.h"
+#include "commands/common.h"
+#include "commands/rig_common.h"
+#include "facies/anim/animation_export.h"
+#include "facies/anim/scene.h"
+#include "facies/anim/timeline_io.h"
+#include "facies/core/error.h"
+#include "facies/core/file.h"
+
+namespace facies::cli {
+namespace {
+
+struct AnimateOptions {
+  std::string input;
+  std::string mesh;
+  std::string rig;
+  double fps = 0.0;
+  std::string targets;
+  bool baked = false;
+  std::string output;
+};
+
+bool AllArkit(const Timeline& timeline) {
+  for (const Layer& layer : timeline.layers) {
+    for (const Track& track : layer.tracks) {
+      if (!track.name.starts_with("arkit:")) return false;
+    }
+  }
+  return true;
+}
+
+void RunAnimate(const AnimateOptions& options) {
+  const std::string extension = std::filesystem::path(options.output).extension().string();
+  const bool gltf = extension == ".glb" || extension == ".gltf";
+  if (!gltf && extension != ".json" && extension != ".csv" && extension != ".pc2") {
+    throw Error(options.output + ": unknown animation format '" + extension +
+                "' (expected .glb, .gltf, .json, .csv or .pc2)");
+  }
+  CheckNotAnInput(options.output, {options.input, options.mesh, options.rig});
+  const std::string in_extension = std::filesystem::path(options.input).extension().string();
+  const Timeline timeline =
+      in_extension == ".csv" ? ReadArkitCsv(options.input) : ReadSceneOrTimeline(options.input);
+  const double fps = options.fps > 0 ? options.fps : timeline.fps;
+  if (extension == ".json") {
+    WriteTimeline(timeline, options.output);
+    std::printf("wrote %s (%zu layers, %.2f s)\n", options.output.c_str(), timeline.layers.size(),
+                timeline.duration);
+    return;
+  }
+  if (extension == ".csv") {
+    if (!AllArkit(timeline)) {
+      throw Error(options.input +
+                  ": an ARKit CSV holds ARKit weights, and this animation has other tracks "
+                  "(muscles, action units or emotions); export it to .glb, .json or .pc2");
+    }
+    const auto frames = SampleArkitWeights(timeline, fps);
+    WriteFileAtomically(options.output, ArkitCsvToString(frames, fps));
+    std::printf("wrote %s (%zu frames at %g fps)\n", options.output.c_str(), frames.size(), fps);
+    return;
+  }
+  const Rig rig = LoadRig(options.mesh, options.rig);
+  const TimelineSampler sampler(timeline, rig);
+  if (extension == ".pc2") {
+    std::vector<Positions> frames(sampler.NumFrames(fps));
+    RigParams params;
+    for (size_t f = 0; f < frames.size(); ++f) {
+      sampler.Sample(static_cast<double>(f) / fps, &params);
+      rig.Deform(params, &frames[f]);
+    }
+    WritePointCache(frames, fps, options.output);
+    std::printf("wrote %s (%zu frames of %s points; set the scene to %g fps)\n",
+                options.output.c_str(), frames.size(),
+                WithThousands(rig.rest().NumVertices()).c_str(), fps);
+    return;
+  }
+  std::string targets =
+      options.targets.empty() ? (AllArkit(timeline) ? "arkit" : "params") : options.targets;
+  GltfScene scene;
+  if (options.baked) {
+    scene = MakeBakedAnimation(rig, sampler, fps);
+    targets = "baked";
+  } else if (targets == "arkit") {
+    scene = MakeArkitAnimation(rig, timeline, fps);
+  } else if (targets == "params") {
+    scene = MakeParamsAnimation(rig, sampler, fps);
+  } else {
+    throw Error("--targets: unknown value '" + targets + "' (expected params or arkit)");
+  }
+  WriteGltf(scene, options.output);
+  std::printf("wrote %s (%zu %s morph targets, %d frames at %g fps)\n", options.output.c_str(),
+              scene.mesh.morph_targets.size(), targets.c_str(), sampler.NumFrames(fps), fps);
+}
+
+}  // namespace
+
+void AddAnimateCommand(CLI::App& app) {
+  auto options = std::make_shared<AnimateOptions>();
+  CLI::App* command = app.add_subcommand("animate",
+                                         "Evaluate a scene, timeline or ARKit CSV and write it as "
+                                         "GLB, JSON timeline, ARKit CSV or PC2");
+  command
+      ->add_option("input", options->input, "Scene (.json), timeline (.json) or Live Link Face CSV")
+      ->required();
+  command->add_option("--mesh", options->mesh,
+                      "Head with the 68 landmarks (default: the built-in head)");
+  command->add_option("--rig", options->rig, "Rig file (default: the built-in head's rig)");
+  command->add_option("--fps", options->fps, "Frame rate of the output (default: the input's)")
+      ->check(CLI::Range(1.0, 240.0));
+  command->add_option(
+      "--targets", options->targets,
+      "glTF morph targets: params (the rig's own shapes) or arkit (the 52; needs arkit: tracks). "
+      "Default: arkit for ARKit-only animations, else params");
+  command->add_flag("--baked", options->baked,
+                    "glTF with one exact morph target per frame (large; docs/formats.md)");
+  command->add_option("-o,--output", options->output, "Output (.glb, .gltf, .json, .csv, .pc2)")
+      ->required();
+  command->callback([options] { RunAnimate(*options); });
+}
+
+}  // namespace facies::cli

@@ -1,0 +1,50 @@
+// anim::Timeline, the one animation type of facies: layers of tracks over time. Every source
+// (keyframes, scene scripts, speech, motion capture) produces one, and the sampler turns it
+// into rig parameters per frame.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "facies/anim/track.h"
+
+namespace facies {
+
+// How a layer combines with the layers below it (layers apply in order, first at the bottom).
+enum class LayerMode {
+  kOverride,  // its parameters replace what is below, blended by the layer's weight
+  kAdditive,  // its parameters are added, times the weight
+  kMultiply,  // what is below is scaled by (1 - weight) + weight * value
+};
+const char* ToString(LayerMode mode);  // "override", "additive", "multiply"
+LayerMode LayerModeFromString(const std::string& name);
+
+struct Layer {
+  std::string name;
+  LayerMode mode = LayerMode::kAdditive;
+  float weight = 1.0f;
+  // Rig parameter groups the layer may touch ("mouth", "brows", ...: the rig file's groups);
+  // empty means all.
+  std::vector<std::string> groups;
+  // Track names: a rig parameter ("jaw_open"), "au:12" (also "au:L12"), "emotion:happiness"
+  // or "arkit:jawOpen"; the value scales that expression.
+  std::vector<Track> tracks;
+
+  bool operator==(const Layer&) const = default;
+};
+
+struct Timeline {
+  double duration = 0.0;  // seconds; sampling covers [0, duration]
+  double fps = 30.0;      // the rate exports use unless told otherwise
+  std::vector<Layer> layers;
+
+  // Throws facies::Error naming the layer, track and key when a track is invalid, a weight or
+  // the duration is not finite, or a track name repeats in a layer.
+  void Validate(const std::string& where) const;
+  // The latest key time of any track.
+  double LastKeyTime() const;
+
+  bool operator==(const Timeline&) const = default;
+};
+
+}  // namespace facies

@@ -1,0 +1,57 @@
+#include "facies/anim/timeline.h"
+
+#include <cmath>
+#include <set>
+
+#include "facies/core/error.h"
+
+namespace facies {
+
+const char* ToString(LayerMode mode) {
+  switch (mode) {
+    case LayerMode::kOverride:
+      return "override";
+    case LayerMode::kAdditive:
+      return "additive";
+    case LayerMode::kMultiply:
+      return "multiply";
+  }
+  return "additive";
+}
+
+LayerMode LayerModeFromString(const std::string& name) {
+  for (LayerMode mode : {LayerMode::kOverride, LayerMode::kAdditive, LayerMode::kMultiply}) {
+    if (name == ToString(mode)) return mode;
+  }
+  throw Error("unknown layer mode '" + name + "' (expected override, additive or multiply)");
+}
+
+void Timeline::Validate(const std::string& where) const {
+  if (!std::isfinite(duration) || duration < 0)
+    throw Error(where + ": duration must be a finite number >= 0");
+  if (!std::isfinite(fps) || fps <= 0) throw Error(where + ": fps must be positive");
+  for (size_t l = 0; l < layers.size(); ++l) {
+    const Layer& layer = layers[l];
+    const std::string at = where + ": layer " + std::to_string(l) +
+                           (layer.name.empty() ? "" : " ('" + layer.name + "')");
+    if (!std::isfinite(layer.weight)) throw Error(at + ": weight is not finite");
+    std::set<std::string> names;
+    for (const Track& track : layer.tracks) {
+      if (!names.insert(track.name).second)
+        throw Error(at + ": track '" + track.name + "' appears twice");
+      track.Validate(at);
+    }
+  }
+}
+
+double Timeline::LastKeyTime() const {
+  double last = 0.0;
+  for (const Layer& layer : layers) {
+    for (const Track& track : layer.tracks) {
+      if (!track.keys.empty()) last = std::max(last, track.keys.back().time);
+    }
+  }
+  return last;
+}
+
+}  // namespace facies
