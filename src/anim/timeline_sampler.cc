@@ -68,7 +68,7 @@ TimelineSampler::TimelineSampler(const Timeline& timeline, ParamSpace space)
     }
     std::vector<uint8_t> touched(num_params, 0);
     for (const Track& track : layer.tracks) {
-      ResolvedTrack rt{&track, {}};
+      ResolvedTrack rt{&track, {}, 0};
       try {
         rt.params = space_.resolve(track.name);
       } catch (const Error& e) {
@@ -95,7 +95,7 @@ void TimelineSampler::Sample(double t, RigParams* params) const {
   for (const ResolvedLayer& layer : layers_) {
     for (int p : layer.touched) scratch_[p] = 0.0f;
     for (const ResolvedTrack& track : layer.tracks) {
-      const float value = track.track->Evaluate(t);
+      const float value = track.track->Evaluate(t, &track.segment);
       for (const auto& [index, weight] : track.params) scratch_[index] += value * weight;
     }
     const float w = layer.layer->weight;

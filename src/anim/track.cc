@@ -13,19 +13,30 @@ constexpr const char* kNames[] = {"step", "linear", "cubic", "bezier"};
 
 bool SameFloat(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0 || a == b; }
 
-// The y of a CSS cubic-bezier timing curve at x in [0, 1]: solve x(u) = x by bisection on u
-// (x(u) is monotonic for x1, x2 in [0, 1]), then return y(u).
+// The y of a CSS cubic-bezier timing curve at x in [0, 1]: solve x(u) = x for u by Newton's
+// method (x(u) is monotonic for x1, x2 in [0, 1]), falling back to bisection where the slope
+// vanishes, then return y(u).
 float BezierEase(const float control[4], float x) {
-  auto coordinate = [](float p1, float p2, float u) {
-    const float v = 1.0f - u;
-    return 3.0f * v * v * u * p1 + 3.0f * v * u * u * p2 + u * u * u;
-  };
-  float lo = 0.0f, hi = 1.0f;
-  for (int i = 0; i < 30; ++i) {
-    const float mid = 0.5f * (lo + hi);
-    (coordinate(control[0], control[2], mid) < x ? lo : hi) = mid;
+  const float ax = 1.0f + 3.0f * (control[0] - control[2]),
+              bx = 3.0f * (control[2] - 2.0f * control[0]), cx = 3.0f * control[0];
+  const float ay = 1.0f + 3.0f * (control[1] - control[3]),
+              by = 3.0f * (control[3] - 2.0f * control[1]), cy = 3.0f * control[1];
+  auto curve_x = [&](float u) { return ((ax * u + bx) * u + cx) * u; };
+  float u = x;
+  for (int i = 0; i < 6; ++i) {
+    const float error = curve_x(u) - x;
+    if (std::abs(error) < 1e-6f) return ((ay * u + by) * u + cy) * u;
+    const float slope = (3.0f * ax * u + 2.0f * bx) * u + cx;
+    if (std::abs(slope) < 1e-6f) break;
+    u -= error / slope;
   }
-  return coordinate(control[1], control[3], 0.5f * (lo + hi));
+  float lo = 0.0f, hi = 1.0f;
+  u = x;
+  for (int i = 0; i < 30 && hi - lo > 1e-7f; ++i) {
+    (curve_x(u) < x ? lo : hi) = u;
+    u = 0.5f * (lo + hi);
+  }
+  return ((ay * u + by) * u + cy) * u;
 }
 
 }  // namespace
@@ -48,12 +59,26 @@ bool Key::operator==(const Key& o) const {
 }
 
 float Track::Evaluate(double t) const {
+  size_t hint = 0;
+  return Evaluate(t, &hint);
+}
+
+float Track::Evaluate(double t, size_t* segment) const {
   if (keys.empty()) return 0.0f;
   if (t <= keys.front().time) return keys.front().value;
   if (t >= keys.back().time) return keys.back().value;
-  const auto next = std::upper_bound(keys.begin(), keys.end(), t,
-                                     [](double time, const Key& key) { return time < key.time; });
-  const size_t i = static_cast<size_t>(next - keys.begin()) - 1;
+  size_t i = *segment;
+  // Frames come in order: the segment is nearly always the last one or the next.
+  if (i + 1 >= keys.size() || !(keys[i].time <= t && t < keys[i + 1].time)) {
+    if (i + 2 < keys.size() && keys[i + 1].time <= t && t < keys[i + 2].time) {
+      ++i;
+    } else {
+      const auto next = std::upper_bound(
+          keys.begin(), keys.end(), t, [](double time, const Key& key) { return time < key.time; });
+      i = static_cast<size_t>(next - keys.begin()) - 1;
+    }
+  }
+  *segment = i;
   const Key& a = keys[i];
   const Key& b = keys[i + 1];
   const double h = b.time - a.time;

@@ -58,6 +58,17 @@ TEST(TrackTest, BezierEasing) {
   EXPECT_NEAR(track.Evaluate(0.3), 3.0f, 1e-4f);
 }
 
+TEST(TrackTest, TheSegmentHintNeverChangesTheValue) {
+  Track track{"h", {}};
+  for (int k = 0; k < 50; ++k)
+    track.keys.push_back(
+        K(0.1 * k, static_cast<float>(k % 7), static_cast<KeyInterpolation>(k % 4)));
+  size_t hint = 0;
+  for (double t : {0.0, 0.05, 0.31, 0.32, 4.0, 1.0, 1.05, -1.0, 2.2, 2.25, 9.0, 0.5}) {
+    EXPECT_EQ(track.Evaluate(t, &hint), track.Evaluate(t)) << t;
+  }
+}
+
 TEST(TrackTest, ValidateNamesTheKey) {
   const Track order{"jaw_open", {K(0, 0), K(1, 1), K(0.5, 0)}};
   EXPECT_THAT(

@@ -46,6 +46,7 @@ class TimelineSampler {
   struct ResolvedTrack {
     const Track* track;
     std::vector<std::pair<int, float>> params;  // (rig parameter, weight at value 1)
+    mutable size_t segment = 0;                 // where the last sample's key was found
   };
   struct ResolvedLayer {
     const Layer* layer;

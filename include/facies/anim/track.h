@@ -39,6 +39,9 @@ struct Track {
 
   // The value at time t: the first key's before it, the last key's after it.
   float Evaluate(double t) const;
+  // The same, starting the search from *segment (the index of the key that began the last
+  // segment found) and updating it: O(1) when times come in order.
+  float Evaluate(double t, size_t* segment) const;
   // Throws facies::Error "<where>: track '<name>': key <i>: ..." for keys out of order, a
   // non-finite time or value, or a Bezier x outside [0, 1].
   void Validate(const std::string& where) const;
