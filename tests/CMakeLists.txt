@@ -35,5 +35,5 @@ facies_add_test(NAME rig
   DEPS facies_rig_test_support nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME anim
-  SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc
+  SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc anim/key_states_test.cc
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)

@@ -1,6 +1,7 @@
 facies_add_library(NAME anim
   SOURCES
     animation_export.cc
+    key_states.cc
     procedural.cc
     scene.cc
     timeline.cc

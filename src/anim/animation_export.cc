@@ -17,7 +17,19 @@ std::vector<float> FrameTimes(int frames, double fps) {
 
 }  // namespace
 
-GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, double fps) {
+void PoseAt(const Rig& rig, const TimelineSampler& sampler, const KeyStates* states, double t,
+            RigParams* params, Positions* positions) {
+  sampler.Sample(t, params);
+  rig.Deform(*params, positions);
+  if (states != nullptr && !states->empty()) {
+    thread_local Positions base;
+    states->Evaluate(t, &base);
+    *positions += base - rig.rest().positions;
+  }
+}
+
+GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, double fps,
+                              const KeyStates* states) {
   const Mesh all = MakeBlendshapes(rig, BlendshapeSet::kParams);
   const int frames = sampler.NumFrames(fps);
   // Weights of every target of the set, per frame.
@@ -48,14 +60,27 @@ GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, do
       scene.mesh.morph_targets.push_back(all.morph_targets[t]);
     }
   }
+  const size_t num_states = states ? states->size() : 0;
+  for (size_t i = 0; i < num_states; ++i) {
+    scene.mesh.morph_targets.push_back(
+        {"state_" + std::to_string(i), states->state(i) - rig.rest().positions});
+  }
   MorphAnimation animation;
   animation.name = "facies";
   animation.interpolation = Interpolation::kLinear;
   animation.times = FrameTimes(frames, fps);
-  animation.weights.resize(frames, static_cast<Eigen::Index>(used.size()));
-  for (size_t k = 0; k < used.size(); ++k)
+  animation.weights.resize(frames, static_cast<Eigen::Index>(used.size() + num_states));
+  for (size_t k = 0; k < used.size(); ++k) {
     animation.weights.col(static_cast<Eigen::Index>(k)) = weights.col(used[k]);
-  if (!used.empty()) scene.animations.push_back(std::move(animation));
+  }
+  std::vector<float> state_weights;
+  for (int f = 0; f < frames && num_states > 0; ++f) {
+    states->Weights(f / fps, &state_weights);
+    for (size_t i = 0; i < num_states; ++i) {
+      animation.weights(f, static_cast<Eigen::Index>(used.size() + i)) = state_weights[i];
+    }
+  }
+  if (animation.weights.cols() > 0) scene.animations.push_back(std::move(animation));
   return scene;
 }
 
@@ -84,15 +109,15 @@ GltfScene MakeArkitAnimation(const Rig& rig, const Timeline& timeline, double fp
   return scene;
 }
 
-GltfScene MakeBakedAnimation(const Rig& rig, const TimelineSampler& sampler, double fps) {
+GltfScene MakeBakedAnimation(const Rig& rig, const TimelineSampler& sampler, double fps,
+                             const KeyStates* states) {
   GltfScene scene{rig.rest(), {}};
   scene.mesh.morph_targets.clear();
   const int frames = sampler.NumFrames(fps);
   RigParams params;
   Positions posed;
   for (int f = 0; f < frames; ++f) {
-    sampler.Sample(f / fps, &params);
-    rig.Deform(params, &posed);
+    PoseAt(rig, sampler, states, f / fps, &params, &posed);
     scene.mesh.morph_targets.push_back(
         {"frame_" + std::to_string(f), posed - rig.rest().positions});
   }

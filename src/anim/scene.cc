@@ -143,6 +143,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
       life.tracks.push_back(std::move(track));
   }
   if (!life.tracks.empty()) timeline.layers.push_back(std::move(life));
+  ReadKeyStates(root, source, &timeline);
   timeline.Validate(source);
   return timeline;
 }

@@ -30,6 +30,13 @@ void Timeline::Validate(const std::string& where) const {
   if (!std::isfinite(duration) || duration < 0)
     throw Error(where + ": duration must be a finite number >= 0");
   if (!std::isfinite(fps) || fps <= 0) throw Error(where + ": fps must be positive");
+  for (size_t k = 0; k < key_states.size(); ++k) {
+    const std::string at = where + ": key_states[" + std::to_string(k) + "]";
+    if (!std::isfinite(key_states[k].time)) throw Error(at + ": the time is not finite");
+    if (k > 0 && !(key_states[k].time > key_states[k - 1].time))
+      throw Error(at + ": times must increase");
+    if (key_states[k].mesh.empty()) throw Error(at + ": mesh: missing");
+  }
   for (size_t l = 0; l < layers.size(); ++l) {
     const Layer& layer = layers[l];
     const std::string at = where + ": layer " + std::to_string(l) +

@@ -6,6 +6,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/io/gltf.h"
 #include "facies/rig/expressions.h"
 
 namespace facies {
@@ -143,6 +144,28 @@ Key KeyFromJson(const json& j, const std::string& where) {
 
 }  // namespace
 
+void ReadKeyStates(const json& root, const std::string& source, Timeline* timeline) {
+  if (!root.contains("key_states")) return;
+  const json& states = root["key_states"];
+  const std::string where = source + ": key_states";
+  if (!states.is_object() || !states.contains("keys") || !states["keys"].is_array()) {
+    Fail(where,
+         "expected {\"ease\": \"linear\" | \"cubic\", \"keys\": [{\"t\": seconds, \"mesh\": file}, "
+         "...]}");
+  }
+  const std::string ease = states.value("ease", "linear");
+  if (ease != "linear" && ease != "cubic")
+    Fail(where, "ease: expected linear or cubic, got '" + ease + "'");
+  timeline->state_ease = ease == "cubic" ? StateEase::kCubic : StateEase::kLinear;
+  for (size_t k = 0; k < states["keys"].size(); ++k) {
+    const json& key = states["keys"][k];
+    const std::string at = where + ".keys[" + std::to_string(k) + "]";
+    if (!key.is_object() || !key.contains("mesh") || !key["mesh"].is_string())
+      Fail(at, "mesh: expected a file name");
+    timeline->key_states.push_back({Number(key, "t", at), key["mesh"].get<std::string>()});
+  }
+}
+
 std::string TimelineToJson(const Timeline& timeline) {
   json root = {{"facies_timeline", kTimelineVersion},
                {"duration", timeline.duration},
@@ -163,6 +186,13 @@ std::string TimelineToJson(const Timeline& timeline) {
     layers.push_back(std::move(out));
   }
   root["layers"] = std::move(layers);
+  if (!timeline.key_states.empty()) {
+    json states = json::array();
+    for (const KeyStateRef& ref : timeline.key_states)
+      states.push_back({{"t", ref.time}, {"mesh", ref.mesh}});
+    root["key_states"] = {{"ease", timeline.state_ease == StateEase::kCubic ? "cubic" : "linear"},
+                          {"keys", states}};
+  }
   return root.dump(1) + "\n";
 }
 
@@ -229,6 +259,7 @@ Timeline TimelineFromJson(std::string_view text, std::string_view source_view) {
     }
     timeline.layers.push_back(std::move(layer));
   }
+  ReadKeyStates(root, source, &timeline);
   timeline.Validate(source);
   return timeline;
 }
@@ -263,6 +294,58 @@ std::string ArkitCsvToString(const std::vector<std::array<float, 52>>& frames, d
     out += '\n';
   }
   return out;
+}
+
+Timeline TimelineFromGltf(const std::filesystem::path& path) {
+  const GltfScene scene = ReadGltf(path);
+  if (scene.animations.empty()) Fail(path.string(), "the file has no morph-weight animation");
+  const MorphAnimation& animation = scene.animations.front();
+  const std::vector<std::string>& arkit = ArkitBlendshapeNames();
+  Layer layer{animation.name.empty() ? "gltf" : animation.name, LayerMode::kAdditive, 1.0f, {}, {}};
+  for (size_t t = 0; t < scene.mesh.morph_targets.size(); ++t) {
+    std::string name = scene.mesh.morph_targets[t].name;
+    float sign = 1.0f;
+    if (std::find(arkit.begin(), arkit.end(), name) != arkit.end()) {
+      name = "arkit:" + name;
+    } else if (name.size() > 4 && name.ends_with("_min")) {
+      name = name.substr(0, name.size() - 4);
+      sign = -1.0f;
+    }
+    auto track = std::find_if(layer.tracks.begin(), layer.tracks.end(),
+                              [&](const Track& tr) { return tr.name == name; });
+    const bool merge = track != layer.tracks.end();
+    std::vector<Key> keys;
+    for (size_t k = 0; k < animation.times.size(); ++k) {
+      Key key;
+      key.time = animation.times[k];
+      key.value =
+          sign * animation.weights(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(t));
+      key.interpolation = animation.interpolation == Interpolation::kStep ? KeyInterpolation::kStep
+                          : animation.interpolation == Interpolation::kLinear
+                              ? KeyInterpolation::kLinear
+                              : KeyInterpolation::kCubic;
+      if (animation.interpolation == Interpolation::kCubicSpline) {
+        key.in_tangent = sign * animation.in_tangents(static_cast<Eigen::Index>(k),
+                                                      static_cast<Eigen::Index>(t));
+        key.out_tangent = sign * animation.out_tangents(static_cast<Eigen::Index>(k),
+                                                        static_cast<Eigen::Index>(t));
+      }
+      keys.push_back(key);
+    }
+    if (merge) {
+      // A parameter's positive and negative targets: their weights are never both non-zero.
+      for (size_t k = 0; k < keys.size(); ++k) track->keys[k].value += keys[k].value;
+    } else {
+      layer.tracks.push_back({name, std::move(keys)});
+    }
+  }
+  Timeline timeline;
+  timeline.duration = animation.times.empty() ? 0.0 : animation.times.back();
+  if (animation.times.size() > 1)
+    timeline.fps = std::round(1.0 / (animation.times[1] - animation.times[0]));
+  timeline.layers.push_back(std::move(layer));
+  timeline.Validate(path.string());
+  return timeline;
 }
 
 const std::string& ArkitCsvHeader() {

@@ -147,5 +147,28 @@ TEST(CliTest, PoseAndRigVerbs) {
   EXPECT_THAT(bad.err, HasSubstr("bad_rig.json: jaw: missing"));
 }
 
+TEST(CliTest, AnimateWritesEveryFormat) {
+  test::TempDir dir;
+  test::WriteText(dir / "scene.json", R"({"facies_scene": 1, "duration": 1, "fps": 4,
+    "emotions": [{"emotion": "surprise", "start": 0, "end": 1}], "blinks": true})");
+  for (const char* out : {"a.glb", "a.json", "a.pc2", "seq.obj"}) {
+    const CliRun run = Facies(std::string("animate scene.json -o ") + out, dir);
+    EXPECT_EQ(run.code, 0) << out << ": " << run.err;
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "seq_0004.obj"));
+  EXPECT_EQ(Facies("animate a.json -o b.glb", dir).code, 0);
+  EXPECT_EQ(Facies("animate a.glb -o c.json", dir).code, 0);
+  const CliRun csv = Facies("animate scene.json -o a.csv", dir);
+  EXPECT_EQ(csv.code, 1);
+  EXPECT_THAT(csv.err, HasSubstr("an ARKit CSV holds ARKit weights"));
+  test::WriteText(dir / "bad.json",
+                  R"({"facies_scene": 1, "duration": 1, "keys": {"jaw_opn": [[0, 1]]}})");
+  const CliRun bad = Facies("animate bad.json -o bad.glb", dir);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("did you mean 'jaw_open'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.glb"));
+  EXPECT_EQ(Facies("animate scene.json -o a.fbx", dir).code, 1);
+}
+
 }  // namespace
 }  // namespace facies

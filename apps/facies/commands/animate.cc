@@ -11,6 +11,7 @@
 #include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/io/obj.h"
 
 namespace facies::cli {
 namespace {
@@ -37,14 +38,17 @@ bool AllArkit(const Timeline& timeline) {
 void RunAnimate(const AnimateOptions& options) {
   const std::string extension = std::filesystem::path(options.output).extension().string();
   const bool gltf = extension == ".glb" || extension == ".gltf";
-  if (!gltf && extension != ".json" && extension != ".csv" && extension != ".pc2") {
+  if (!gltf && extension != ".json" && extension != ".csv" && extension != ".pc2" &&
+      extension != ".obj") {
     throw Error(options.output + ": unknown animation format '" + extension +
-                "' (expected .glb, .gltf, .json, .csv or .pc2)");
+                "' (expected .glb, .gltf, .json, .csv, .pc2 or .obj for a sequence)");
   }
   CheckNotAnInput(options.output, {options.input, options.mesh, options.rig});
   const std::string in_extension = std::filesystem::path(options.input).extension().string();
-  const Timeline timeline =
-      in_extension == ".csv" ? ReadArkitCsv(options.input) : ReadSceneOrTimeline(options.input);
+  const bool from_gltf = in_extension == ".glb" || in_extension == ".gltf";
+  const Timeline timeline = in_extension == ".csv" ? ReadArkitCsv(options.input)
+                            : from_gltf            ? TimelineFromGltf(options.input)
+                                                   : ReadSceneOrTimeline(options.input);
   const double fps = options.fps > 0 ? options.fps : timeline.fps;
   if (extension == ".json") {
     WriteTimeline(timeline, options.output);
@@ -65,12 +69,31 @@ void RunAnimate(const AnimateOptions& options) {
   }
   const Rig rig = LoadRig(options.mesh, options.rig);
   const TimelineSampler sampler(timeline, rig);
+  const std::filesystem::path input_dir = std::filesystem::path(options.input).has_parent_path()
+                                              ? std::filesystem::path(options.input).parent_path()
+                                              : std::filesystem::path(".");
+  const KeyStates states(timeline, input_dir, rig.rest().NumVertices());
+  if (extension == ".obj") {
+    // An OBJ sequence: OUT_0000.obj, OUT_0001.obj, ... (one MTL shared by all).
+    const std::filesystem::path base = std::filesystem::path(options.output).replace_extension();
+    Mesh frame = rig.rest();
+    RigParams params;
+    const int frames = sampler.NumFrames(fps);
+    char suffix[16];
+    for (int f = 0; f < frames; ++f) {
+      PoseAt(rig, sampler, &states, f / fps, &params, &frame.positions);
+      std::snprintf(suffix, sizeof(suffix), "_%04d.obj", f);
+      WriteObj(frame, base.string() + suffix);
+    }
+    std::printf("wrote %s_0000.obj .. %s_%04d.obj (%d frames at %g fps)\n", base.c_str(),
+                base.c_str(), frames - 1, frames, fps);
+    return;
+  }
   if (extension == ".pc2") {
     std::vector<Positions> frames(sampler.NumFrames(fps));
     RigParams params;
     for (size_t f = 0; f < frames.size(); ++f) {
-      sampler.Sample(static_cast<double>(f) / fps, &params);
-      rig.Deform(params, &frames[f]);
+      PoseAt(rig, sampler, &states, static_cast<double>(f) / fps, &params, &frames[f]);
     }
     WritePointCache(frames, fps, options.output);
     std::printf("wrote %s (%zu frames of %s points; set the scene to %g fps)\n",
@@ -82,12 +105,14 @@ void RunAnimate(const AnimateOptions& options) {
       options.targets.empty() ? (AllArkit(timeline) ? "arkit" : "params") : options.targets;
   GltfScene scene;
   if (options.baked) {
-    scene = MakeBakedAnimation(rig, sampler, fps);
+    scene = MakeBakedAnimation(rig, sampler, fps, &states);
     targets = "baked";
   } else if (targets == "arkit") {
+    if (!states.empty())
+      throw Error(options.input + ": key states need --targets params or --baked, not arkit");
     scene = MakeArkitAnimation(rig, timeline, fps);
   } else if (targets == "params") {
-    scene = MakeParamsAnimation(rig, sampler, fps);
+    scene = MakeParamsAnimation(rig, sampler, fps, &states);
   } else {
     throw Error("--targets: unknown value '" + targets + "' (expected params or arkit)");
   }
@@ -104,7 +129,9 @@ void AddAnimateCommand(CLI::App& app) {
                                          "Evaluate a scene, timeline or ARKit CSV and write it as "
                                          "GLB, JSON timeline, ARKit CSV or PC2");
   command
-      ->add_option("input", options->input, "Scene (.json), timeline (.json) or Live Link Face CSV")
+      ->add_option(
+          "input", options->input,
+          "Scene (.json), timeline (.json), Live Link Face CSV or glTF with a weight animation")
       ->required();
   command->add_option("--mesh", options->mesh,
                       "Head with the 68 landmarks (default: the built-in head)");
@@ -117,7 +144,9 @@ void AddAnimateCommand(CLI::App& app) {
       "Default: arkit for ARKit-only animations, else params");
   command->add_flag("--baked", options->baked,
                     "glTF with one exact morph target per frame (large; docs/formats.md)");
-  command->add_option("-o,--output", options->output, "Output (.glb, .gltf, .json, .csv, .pc2)")
+  command
+      ->add_option("-o,--output", options->output,
+                   "Output (.glb, .gltf, .json, .csv, .pc2, or .obj for an OBJ sequence)")
       ->required();
   command->callback([options] { RunAnimate(*options); });
 }

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "facies/anim/key_states.h"
 #include "facies/anim/timeline_sampler.h"
 #include "facies/core/io/gltf.h"
 #include "facies/rig/blendshapes.h"
@@ -16,13 +17,21 @@ namespace facies {
 // kParams) and an animation of their weights (LINEAR, one key per frame): weight = value /
 // max (or value / min for the "_min" targets). Exact for the muscles in independent mode, which are
 // linear in their contraction; the jaw's, lids' and eyes' rotations become straight-line blends.
-GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, double fps);
+// Key states, when given, become targets "state_<i>" (state - rest) weighted by their blend.
+GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, double fps,
+                              const KeyStates* states = nullptr);
 // The head with ARKit's 52 targets, animated by a timeline of "arkit:" tracks (as read from a
 // Live Link CSV). Throws facies::Error naming the first track that is not an ARKit shape.
 GltfScene MakeArkitAnimation(const Rig& rig, const Timeline& timeline, double fps);
 // Exact shapes: one morph target per frame (posed - rest) and a STEP animation that shows
 // each in turn. Costs #frames x #glTF vertices x 12 bytes (docs/formats.md).
-GltfScene MakeBakedAnimation(const Rig& rig, const TimelineSampler& sampler, double fps);
+GltfScene MakeBakedAnimation(const Rig& rig, const TimelineSampler& sampler, double fps,
+                             const KeyStates* states = nullptr);
+
+// The posed positions at t: the key states' blend (the rest mesh without them) plus the rig's
+// deformation. `params` and `positions` are scratch reused across calls.
+void PoseAt(const Rig& rig, const TimelineSampler& sampler, const KeyStates* states, double t,
+            RigParams* params, Positions* positions);
 
 // The ARKit weights of each frame from a timeline of "arkit:" tracks, in ARKit's order.
 std::vector<std::array<float, 52>> SampleArkitWeights(const Timeline& timeline, double fps);

@@ -33,10 +33,22 @@ struct Layer {
   bool operator==(const Layer&) const = default;
 };
 
+// Parke's "interpolation between key states": whole meshes of the head's topology at given
+// times, blended into the base shape that the rig then deforms (key_states.h).
+enum class StateEase { kLinear, kCubic };  // cubic: a smoothstep ease between consecutive states
+struct KeyStateRef {
+  double time = 0.0;
+  std::string mesh;  // a mesh file, relative to the timeline or scene file's folder
+
+  bool operator==(const KeyStateRef&) const = default;
+};
+
 struct Timeline {
   double duration = 0.0;  // seconds; sampling covers [0, duration]
   double fps = 30.0;      // the rate exports use unless told otherwise
   std::vector<Layer> layers;
+  StateEase state_ease = StateEase::kLinear;
+  std::vector<KeyStateRef> key_states;  // strictly increasing times; none: the rest mesh
 
   // Throws facies::Error naming the layer, track and key when a track is invalid, a weight or
   // the duration is not finite, or a track name repeats in a layer.

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,6 +19,9 @@ std::string TimelineToJson(const Timeline& timeline);
 // Throws facies::Error naming the file and the layer / track / key field that is wrong.
 Timeline TimelineFromJson(std::string_view text, std::string_view source);
 void WriteTimeline(const Timeline& timeline, const std::filesystem::path& path);
+// The "key_states" object of a timeline or scene file into timeline->key_states (shared by
+// both readers).
+void ReadKeyStates(const nlohmann::json& root, const std::string& source, Timeline* timeline);
 Timeline ReadTimeline(const std::filesystem::path& path);
 
 // Live Link Face CSV (the iPhone app's take files): Timecode, BlendShapeCount, then the 52
@@ -28,6 +32,14 @@ Timeline ReadTimeline(const std::filesystem::path& path);
 // not kept.
 Timeline ReadArkitCsv(const std::filesystem::path& path);
 Timeline ArkitCsvFromString(std::string_view text, std::string_view source);
+// A glTF file's morph-weight animation (the first) as a timeline: one track per morph target,
+// named "arkit:<name>" when the target has an ARKit name and by the target's own name
+// otherwise (a rig parameter, as facies writes them; "<name>_min" targets become negative
+// keys of <name>). STEP, LINEAR and CUBICSPLINE keys map to step, linear and cubic (the
+// glTF tangents are Hermite slopes, kept exactly). Throws facies::Error when the file has no
+// weight animation.
+Timeline TimelineFromGltf(const std::filesystem::path& path);
+
 // The header line (without "\n").
 const std::string& ArkitCsvHeader();
 // Frames of the 52 ARKit weights, in ARKit's order (ArkitBlendshapeNames()), as a Live Link
