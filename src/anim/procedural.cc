@@ -59,4 +59,24 @@ std::vector<Track> MakeSaccadeTracks(double duration, const SaccadeOptions& opti
   return tracks;
 }
 
+std::vector<Track> MakeIdleHeadTracks(double duration, const IdleOptions& options) {
+  std::mt19937_64 engine(options.seed);
+  std::vector<Track> tracks = {{"head_yaw", {}}, {"head_pitch", {}}, {"head_roll", {}}};
+  for (size_t a = 0; a < tracks.size(); ++a) {
+    double frequency[3], phase[3];
+    for (int k = 0; k < 3; ++k) {
+      frequency[k] = 0.05 + 0.25 * Uniform(engine);
+      phase[k] = 2.0 * M_PI * Uniform(engine);
+    }
+    const float scale = options.amplitude * (a == 2 ? 0.5f : 1.0f) / 3.0f;  // roll less
+    for (double t = 0.0;; t = std::min(t + 0.25, duration)) {
+      double v = 0.0;
+      for (int k = 0; k < 3; ++k) v += std::sin(2.0 * M_PI * frequency[k] * t + phase[k]);
+      tracks[a].keys.push_back(At(t, static_cast<float>(scale * v), KeyInterpolation::kCubic));
+      if (t >= duration) break;
+    }
+  }
+  return tracks;
+}
+
 }  // namespace facies

@@ -142,6 +142,19 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
     for (Track& track : MakeSaccadeTracks(timeline.duration, options))
       life.tracks.push_back(std::move(track));
   }
+  if (root.contains("idle") && !(root["idle"].is_boolean() && !root["idle"].get<bool>())) {
+    const json& i = root["idle"];
+    IdleOptions options;
+    if (i.is_object()) {
+      options.seed = static_cast<uint64_t>(Number(i, "seed", source + ": idle", 3));
+      options.amplitude =
+          static_cast<float>(Number(i, "amplitude", source + ": idle", options.amplitude));
+    } else if (!i.is_boolean()) {
+      Fail(source, "idle: expected true, false or {\"seed\": N, \"amplitude\": 0..1}");
+    }
+    for (Track& track : MakeIdleHeadTracks(timeline.duration, options))
+      life.tracks.push_back(std::move(track));
+  }
   if (!life.tracks.empty()) timeline.layers.push_back(std::move(life));
   ReadKeyStates(root, source, &timeline);
   timeline.Validate(source);

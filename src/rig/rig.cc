@@ -134,6 +134,23 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
         has_eye ? internal::BuildEyeRig(mesh, side == std::string("left"), rig.face_scale_)
                 : internal::EyeRig{});
   }
+  // The head turns about a point behind the jaw joints, low in the skull; the neck carries it
+  // fully to just below the chin and not at all at the base of the neck.
+  rig.first_head_param_ = static_cast<int>(rig.params_.size());
+  for (const char* name : {"head_yaw", "head_pitch", "head_roll"})
+    rig.params_.push_back({name, -1.0f, 1.0f});
+  rig.neck_pivot_ = rig.jaw_pivot_ + rig.face_scale_ * Vec3f(0.0f, -0.35f, -0.3f);
+  const Landmark* chin = mesh.FindLandmark("chin");
+  const float chin_y =
+      chin ? mesh.positions(chin->vertex, 1) : rig.jaw_pivot_.y() - 1.1f * rig.face_scale_;
+  for (int v = 0; v < n; ++v) {
+    const float w = SmoothStep(chin_y - 1.0f * rig.face_scale_, chin_y - 0.2f * rig.face_scale_,
+                               mesh.positions(v, 1));
+    if (w > 0.0f) {
+      rig.head_vertices_.push_back(v);
+      rig.head_weights_.push_back(w);
+    }
+  }
   for (int v = 0; v < n; ++v) {
     if (rig.regions_.tongue[v] > 0.0f) {
       rig.tongue_vertices_.push_back(v);
@@ -171,7 +188,7 @@ void Rig::CheckParams(const RigParams& params) const {
 }
 
 size_t Rig::NumInfluences() const {
-  size_t count = jaw_vertices_.size();
+  size_t count = jaw_vertices_.size() + head_vertices_.size();
   for (const internal::EyeRig& eye : eyes_)
     count += eye.upper.size() + eye.lower.size() + eye.eyeball.size();
   for (const Influence& influence : influences_) count += influence.vertices.size();
@@ -262,11 +279,28 @@ void Rig::ApplyEyes(const RigParams& params, int begin, int end, Positions* posi
   }
 }
 
+void Rig::ApplyHead(const RigParams& params, int begin, int end, Positions* positions) const {
+  const float* k = &params.values[first_head_param_];
+  if (k[0] == 0.0f && k[1] == 0.0f && k[2] == 0.0f) return;
+  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(k[0] * 30.0f * kDegrees, Vec3f::UnitY()) *
+                                    Eigen::AngleAxisf(-k[1] * 20.0f * kDegrees, Vec3f::UnitX()) *
+                                    Eigen::AngleAxisf(-k[2] * 15.0f * kDegrees, Vec3f::UnitZ()))
+                                       .toRotationMatrix();
+  const auto [first, last] = InRange(head_vertices_, begin, end);
+  for (size_t i = first; i < last; ++i) {
+    const int v = head_vertices_[i];
+    const Vec3f p = positions->row(v);
+    const Vec3f turned = neck_pivot_ + rotation * (p - neck_pivot_);
+    positions->row(v) = (p + head_weights_[i] * (turned - p)).transpose();
+  }
+}
+
 void Rig::DeformRange(const RigParams& params, int begin, int end, Positions* positions) const {
   positions->middleRows(begin, end - begin) = rest_.positions.middleRows(begin, end - begin);
   ApplyMuscles(params, begin, end, positions);
   ApplyJaw(params, begin, end, positions);
   ApplyEyes(params, begin, end, positions);
+  ApplyHead(params, begin, end, positions);
 }
 
 void Rig::Deform(const RigParams& params, Positions* positions, ThreadPool* pool) const {

@@ -105,6 +105,13 @@ TEST(ProceduralTest, BlinksAreSeededAndHumanlyFrequent) {
   EXPECT_LE(blinks, 25);
   a.Validate("blinks");
   for (const Track& t : MakeSaccadeTracks(10.0, {})) t.Validate("saccades");
+  const std::vector<Track> idle = MakeIdleHeadTracks(10.0, {});
+  ASSERT_EQ(idle.size(), 3u);
+  for (const Track& t : idle) {
+    t.Validate("idle");
+    for (const Key& key : t.keys) ASSERT_LE(std::abs(key.value), 0.08f + 1e-6f);
+  }
+  EXPECT_EQ(idle[0].keys.back().time, 10.0);
 }
 
 TEST(SceneTest, EmotionsKeysAndLife) {

@@ -168,6 +168,9 @@ TEST_F(RigTest, LowerLipMusclesNeverMoveTheUpperLipAndViceVersa) {
 TEST_F(RigTest, TheSkullAndUpperTeethNeverMove) {
   RigParams all = rig_->Neutral();
   for (size_t i = 0; i < all.values.size(); ++i) all.values[i] = rig_->params()[i].max;
+  // The head's rigid turn moves the skull by design; everything else must not.
+  for (const char* head : {"head_yaw", "head_pitch", "head_roll"})
+    all.values[rig_->FindParam(head)] = 0.0f;
   const Positions d = Displacement(all);
   for (std::string_view part : {ict_part::kUpperTeeth, ict_part::kHeadAndNeck}) {
     for (int32_t v : head_->GetPart(part).vertices)
@@ -303,6 +306,22 @@ TEST_F(RigTest, TongueComesOutWithTheJaw) {
   EXPECT_GT(forward, 1.5f);  // cm
   for (int32_t v : head_->GetPart(ict_part::kFace).vertices)
     ASSERT_EQ(d.row(v).squaredNorm(), 0.0f);
+}
+
+TEST_F(RigTest, TheHeadTurnsRigidlyAndTheNeckBaseStays) {
+  Positions turned;
+  rig_->Deform(With({{"head_yaw", 1.0f}}), &turned);
+  const Positions& rest = rig_->rest().positions;
+  // The two eye corners keep their distance (rigid) and the nose swings toward +x.
+  EXPECT_NEAR((At(kLeftEyeOuterCorner, turned) - At(kRightEyeOuterCorner, turned)).norm(),
+              rig_->face_scale(), 1e-3f);
+  EXPECT_GT(At(kNoseTip, turned).x(), 4.0f);
+  float lowest_moved = 0.0f;
+  for (int v = 0; v < rest.rows(); ++v) {
+    if (rest(v, 1) < -17.0f)
+      lowest_moved = std::max(lowest_moved, (turned.row(v) - rest.row(v)).norm());
+  }
+  EXPECT_EQ(lowest_moved, 0.0f);  // the base of the neck
 }
 
 TEST_F(RigTest, ParamsAreCheckedByName) {

@@ -31,4 +31,13 @@ struct SaccadeOptions {
 // eye_yaw_left, eye_yaw_right, eye_pitch_left, eye_pitch_right tracks over [0, duration].
 std::vector<Track> MakeSaccadeTracks(double duration, const SaccadeOptions& options);
 
+// A slow idle sway of the head: for each of head_yaw, head_pitch and head_roll, a sum of three
+// sinusoids of 0.05-0.3 Hz with seeded phases, up to `amplitude` of the rig's range, sampled
+// into cubic keys every 0.25 s.
+struct IdleOptions {
+  uint64_t seed = 3;
+  float amplitude = 0.08f;
+};
+std::vector<Track> MakeIdleHeadTracks(double duration, const IdleOptions& options);
+
 }  // namespace facies

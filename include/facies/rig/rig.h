@@ -34,7 +34,9 @@ struct RigParam {
 // -1..1 toward the subject's right .. left), the tongue (0..1), then for each eye (<side> is
 // left, then right; the subject's own) eyelid_blink_<side>, eyelid_wide_<side>,
 // eyelid_squint_<side> (0..1), eye_yaw_<side> (-1..1, toward the subject's left) and
-// eye_pitch_<side> (-1..1, up).
+// eye_pitch_<side> (-1..1, up); last the head: head_yaw (-1..1, 30 degrees toward the
+// subject's left), head_pitch (-1..1, 20 degrees up) and head_roll (-1..1, 15 degrees toward
+// the subject's left shoulder), a rigid turn about the neck that fades down the neck.
 inline constexpr std::string_view kJawOpen = "jaw_open";
 inline constexpr std::string_view kJawForward = "jaw_forward";
 inline constexpr std::string_view kJawSide = "jaw_side";
@@ -88,6 +90,7 @@ class Rig {
   void ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyJaw(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyEyes(const RigParams& params, int begin, int end, Positions* positions) const;
+  void ApplyHead(const RigParams& params, int begin, int end, Positions* positions) const;
 
   RigSpec spec_;
   Mesh rest_;
@@ -106,6 +109,10 @@ class Rig {
   std::vector<float> tongue_weights_;
   std::vector<internal::EyeRig> eyes_;  // left, right
   int first_eye_param_ = 0;
+  int first_head_param_ = 0;
+  Vec3f neck_pivot_ = Vec3f::Zero();
+  std::vector<int32_t> head_vertices_;  // every vertex above the base of the neck, sorted
+  std::vector<float> head_weights_;
 };
 
 }  // namespace facies
