@@ -12,29 +12,21 @@ double Uniform(std::mt19937_64& engine) {
   return (static_cast<double>(engine() >> 11) + 0.5) * 0x1.0p-53;
 }
 
-Key At(double t, float v, KeyInterpolation interpolation = KeyInterpolation::kLinear) {
-  Key key;
-  key.time = t;
-  key.value = v;
-  key.interpolation = interpolation;
-  return key;
-}
-
 }  // namespace
 
 Track MakeBlinkTrack(double duration, const BlinkOptions& options) {
   std::mt19937_64 engine(options.seed);
-  Track track{"au:45", {At(0.0, 0.0f)}};
+  Track track{"au:45", {MakeKey(0.0, 0.0f)}};
   const double wait = std::max(options.mean_interval - options.min_interval, 0.0);
   double t = options.min_interval * Uniform(engine);  // the first blink comes early
   while (t + 0.3 < duration) {
-    track.keys.push_back(At(t, 0.0f, KeyInterpolation::kBezier));
-    track.keys.push_back(At(t + 0.07, options.intensity));
-    track.keys.push_back(At(t + 0.11, options.intensity, KeyInterpolation::kBezier));
-    track.keys.push_back(At(t + 0.30, 0.0f));
+    track.keys.push_back(MakeKey(t, 0.0f, KeyInterpolation::kBezier));
+    track.keys.push_back(MakeKey(t + 0.07, options.intensity));
+    track.keys.push_back(MakeKey(t + 0.11, options.intensity, KeyInterpolation::kBezier));
+    track.keys.push_back(MakeKey(t + 0.30, 0.0f));
     t += 0.30 + options.min_interval - wait * std::log(Uniform(engine));
   }
-  if (track.keys.back().time < duration) track.keys.push_back(At(duration, 0.0f));
+  if (track.keys.back().time < duration) track.keys.push_back(MakeKey(duration, 0.0f));
   return track;
 }
 
@@ -44,7 +36,7 @@ std::vector<Track> MakeSaccadeTracks(double duration, const SaccadeOptions& opti
       {"eye_yaw_left", {}}, {"eye_yaw_right", {}}, {"eye_pitch_left", {}}, {"eye_pitch_right", {}}};
   float yaw = 0.0f, pitch = 0.0f;
   auto hold = [&](double t) {
-    for (int i = 0; i < 4; ++i) tracks[i].keys.push_back(At(t, i < 2 ? yaw : pitch));
+    for (int i = 0; i < 4; ++i) tracks[i].keys.push_back(MakeKey(t, i < 2 ? yaw : pitch));
   };
   hold(0.0);
   double t = options.mean_interval * -std::log(Uniform(engine));
@@ -72,7 +64,7 @@ std::vector<Track> MakeIdleHeadTracks(double duration, const IdleOptions& option
     for (double t = 0.0;; t = std::min(t + 0.25, duration)) {
       double v = 0.0;
       for (int k = 0; k < 3; ++k) v += std::sin(2.0 * M_PI * frequency[k] * t + phase[k]);
-      tracks[a].keys.push_back(At(t, static_cast<float>(scale * v), KeyInterpolation::kCubic));
+      tracks[a].keys.push_back(MakeKey(t, static_cast<float>(scale * v), KeyInterpolation::kCubic));
       if (t >= duration) break;
     }
   }

@@ -26,14 +26,6 @@ double Number(const json& j, const char* field, const std::string& where,
   return j[field].get<double>();
 }
 
-Key MakeKey(double t, float v, KeyInterpolation interpolation) {
-  Key key;
-  key.time = t;
-  key.value = v;
-  key.interpolation = interpolation;
-  return key;
-}
-
 }  // namespace
 
 Timeline SceneFromJson(std::string_view text, std::string_view source_view) {

@@ -52,6 +52,14 @@ KeyInterpolation KeyInterpolationFromString(const std::string& name) {
   throw Error("unknown interpolation '" + name + "' (expected step, linear, cubic or bezier)");
 }
 
+Key MakeKey(double time, float value, KeyInterpolation interpolation) {
+  Key key;
+  key.time = time;
+  key.value = value;
+  key.interpolation = interpolation;
+  return key;
+}
+
 bool Key::operator==(const Key& o) const {
   return time == o.time && value == o.value && interpolation == o.interpolation &&
          SameFloat(out_tangent, o.out_tangent) && SameFloat(in_tangent, o.in_tangent) &&

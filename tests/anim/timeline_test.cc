@@ -14,11 +14,8 @@ namespace {
 using test::DefaultRig;
 using ::testing::HasSubstr;
 
-Key K(double t, float v) {
-  Key key;
-  key.time = t;
-  key.value = v;
-  return key;
+Key K(double t, float v, KeyInterpolation i = KeyInterpolation::kLinear) {
+  return MakeKey(t, v, i);
 }
 
 float Param(const RigParams& p, const char* name) { return p.values[DefaultRig().FindParam(name)]; }

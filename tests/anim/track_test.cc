@@ -11,11 +11,7 @@ namespace facies {
 namespace {
 
 Key K(double t, float v, KeyInterpolation i = KeyInterpolation::kLinear) {
-  Key key;
-  key.time = t;
-  key.value = v;
-  key.interpolation = i;
-  return key;
+  return MakeKey(t, v, i);
 }
 
 TEST(TrackTest, StepAndLinear) {

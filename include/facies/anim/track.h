@@ -33,6 +33,9 @@ struct Key {
   bool operator==(const Key& other) const;
 };
 
+// A key at `time` with `value` whose segment runs with `interpolation`.
+Key MakeKey(double time, float value, KeyInterpolation interpolation = KeyInterpolation::kLinear);
+
 struct Track {
   std::string name;
   std::vector<Key> keys;  // strictly increasing times
