@@ -7,3 +7,7 @@ find_package(tinyobjloader REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
+# libepoxy and stb ship pkg-config files but no CMake configs.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)

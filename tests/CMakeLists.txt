@@ -37,3 +37,8 @@ facies_add_test(NAME rig
 facies_add_test(NAME anim
   SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc anim/key_states_test.cc
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)
+
+facies_add_test(NAME render
+  SOURCES render/renderer_test.cc
+  DEPS facies_rig_test_support facies::render)
+target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

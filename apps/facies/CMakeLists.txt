@@ -6,6 +6,7 @@ add_executable(facies
   commands/head.cc
   commands/info.cc
   commands/pose.cc
+  commands/render.cc
   commands/rig.cc
   commands/rig_common.cc)
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,8 +11,9 @@ namespace {
 
 // The verb table, in the order `facies --help` lists them.
 constexpr void (*kVerbs[])(CLI::App&) = {
-    facies::cli::AddInfoCommand, facies::cli::AddConvertCommand, facies::cli::AddHeadCommand,
-    facies::cli::AddPoseCommand, facies::cli::AddRigCommand,     facies::cli::AddAnimateCommand,
+    facies::cli::AddInfoCommand,   facies::cli::AddConvertCommand, facies::cli::AddHeadCommand,
+    facies::cli::AddPoseCommand,   facies::cli::AddRigCommand,     facies::cli::AddAnimateCommand,
+    facies::cli::AddRenderCommand,
 };
 
 }  // namespace

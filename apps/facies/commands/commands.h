@@ -12,5 +12,6 @@ void AddHeadCommand(CLI::App& app);
 void AddPoseCommand(CLI::App& app);
 void AddRigCommand(CLI::App& app);
 void AddAnimateCommand(CLI::App& app);
+void AddRenderCommand(CLI::App& app);
 
 }  // namespace facies::cli

@@ -1,0 +1,555 @@
+#include "facies/render/renderer.h"
+
+#include <epoxy/gl.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "egl_context.h"
+#include "facies/core/bounding_box.h"
+#include "facies/core/error.h"
+#include "facies/core/normals.h"
+#include "facies/core/triangulation.h"
+
+namespace facies {
+namespace {
+
+constexpr float kPi = static_cast<float>(M_PI);
+
+constexpr const char* kShadingNames[] = {"flat", "gouraud", "phong"};
+constexpr const char* kCameraNames[] = {"front",        "three-quarter-left", "three-quarter-right",
+                                        "profile-left", "profile-right",      "mouth"};
+
+// How the built-in head's materials look without textures. Other meshes use their own
+// material colours.
+struct Look {
+  Vec3f color;
+  float alpha = 1.0f;
+  float specular = 0.1f;
+  float shininess = 20.0f;
+};
+
+Look LookOf(const Material& m) {
+  const std::string& n = m.name;
+  if (n == "M_Face" || n == "M_BackHead") return {Vec3f(0.80f, 0.61f, 0.51f), 1.0f, 0.12f, 24.0f};
+  if (n == "M_ScleraLeft" || n == "M_ScleraRight")
+    return {Vec3f(0.93f, 0.91f, 0.88f), 1.0f, 0.5f, 80.0f};
+  if (n == "M_IrisLeft" || n == "M_IrisRight")
+    return {Vec3f(0.30f, 0.42f, 0.52f), 1.0f, 0.6f, 90.0f};
+  if (n == "M_Teeth") return {Vec3f(0.92f, 0.89f, 0.80f), 1.0f, 0.4f, 60.0f};
+  if (n == "M_GumsTongue") return {Vec3f(0.72f, 0.33f, 0.36f), 1.0f, 0.3f, 40.0f};
+  if (n == "M_EyeLashes") return {Vec3f(0.10f, 0.07f, 0.05f), 0.6f, 0.05f, 10.0f};
+  if (n == "M_EyeOcclusion") return {Vec3f(0.05f, 0.03f, 0.03f), 0.35f, 0.0f, 10.0f};
+  if (n == "M_EyeBlend") return {Vec3f(0.8f, 0.6f, 0.5f), 0.0f, 0.0f, 10.0f};
+  if (n == "M_LacrimalFluid") return {Vec3f(0.9f, 0.9f, 0.95f), 0.12f, 1.0f, 120.0f};
+  return {m.diffuse, m.opacity, std::max(m.specular.maxCoeff(), 0.05f),
+          std::max(m.shininess, 4.0f)};
+}
+
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 normal;
+layout(location = 2) in vec4 color;
+uniform mat4 view;
+uniform mat4 projection;
+uniform int shading;  // 0 flat, 1 gouraud, 2 phong
+uniform float specular;
+uniform float shininess;
+out vec3 view_position;
+out vec3 view_normal;
+out vec3 base_color;
+out vec3 gouraud_color;
+out float coverage;
+vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine);
+void main() {
+  vec4 p = view * vec4(position, 1.0);
+  view_position = p.xyz;
+  view_normal = mat3(view) * normal;
+  base_color = pow(color.rgb, vec3(2.2));  // the palette is sRGB; light in linear
+  coverage = color.a;
+  gouraud_color = shading == 1 ? Light(p.xyz, normalize(view_normal), base_color, specular, shininess) : vec3(0.0);
+  gl_Position = projection * p;
+}
+)";
+
+// A soft three-point rig in view space: a key light high on the left, a dim fill on the
+// right and a rim light from behind, with a little ambient.
+const char* kLighting = R"(
+vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine) {
+  vec3 v = normalize(-p);
+  if (dot(n, v) < 0.0) n = -n;
+  vec3 dirs[3] = vec3[3](normalize(vec3(-0.45, 0.55, 0.70)), normalize(vec3(0.70, 0.10, 0.55)),
+                         normalize(vec3(0.0, 0.55, -0.85)));
+  float power[3] = float[3](0.85, 0.30, 0.40);
+  vec3 result = 0.20 * albedo;
+  for (int i = 0; i < 3; ++i) {
+    float diffuse = max(dot(n, dirs[i]), 0.0);
+    vec3 h = normalize(dirs[i] + v);
+    float spec = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), shine) : 0.0;
+    result += power[i] * (diffuse * albedo + ks * spec);
+  }
+  return result;
+}
+)";
+
+const char* kFragmentShader = R"(#version 330 core
+in vec3 view_position;
+in vec3 view_normal;
+in vec3 base_color;
+in vec3 gouraud_color;
+in float coverage;
+uniform int shading;
+uniform float specular;
+uniform float shininess;
+uniform float alpha;
+uniform vec3 override_color;
+uniform int use_override;
+out vec4 fragment;
+vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine);
+void main() {
+  if (coverage < 0.5) discard;  // the cornea: clear, so the iris behind it shows
+  vec3 color;
+  if (use_override == 1) {
+    color = override_color;
+  } else if (shading == 0) {
+    vec3 n = normalize(cross(dFdx(view_position), dFdy(view_position)));
+    color = Light(view_position, n, base_color, specular, shininess);
+  } else if (shading == 1) {
+    color = gouraud_color;
+  } else {
+    color = Light(view_position, normalize(view_normal), base_color, specular, shininess);
+  }
+  // A gentle tone curve (Reinhard, white at 2.5) and the sRGB gamma.
+  color = color * (1.0 + color / 6.25) / (1.0 + color);
+  color = pow(clamp(color, 0.0, 1.0), vec3(1.0 / 2.2));
+  fragment = vec4(color, alpha);
+}
+)";
+
+const char* kBackgroundVertex = R"(#version 330 core
+out float height;
+void main() {
+  vec2 p = vec2(float((gl_VertexID << 1) & 2), float(gl_VertexID & 2)) * 2.0 - 1.0;
+  height = p.y * 0.5 + 0.5;
+  gl_Position = vec4(p, 0.999, 1.0);
+}
+)";
+const char* kBackgroundFragment = R"(#version 330 core
+in float height;
+uniform vec3 top;
+uniform vec3 bottom;
+out vec4 fragment;
+void main() { fragment = vec4(mix(bottom, top, height), 1.0); }
+)";
+
+GLuint Compile(GLenum type, std::initializer_list<const char*> sources) {
+  const GLuint shader = glCreateShader(type);
+  std::vector<const char*> list(sources);
+  glShaderSource(shader, static_cast<GLsizei>(list.size()), list.data(), nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetShaderInfoLog(shader, sizeof(log), nullptr, log);
+    throw Error(std::string("the renderer's shader does not compile on this OpenGL: ") + log);
+  }
+  return shader;
+}
+
+GLuint Link(std::initializer_list<GLuint> shaders) {
+  const GLuint program = glCreateProgram();
+  for (GLuint s : shaders) glAttachShader(program, s);
+  glLinkProgram(program);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048];
+    glGetProgramInfoLog(program, sizeof(log), nullptr, log);
+    throw Error(std::string("the renderer's shaders do not link: ") + log);
+  }
+  for (GLuint s : shaders) glDeleteShader(s);
+  return program;
+}
+
+Eigen::Matrix4f LookAt(const Vec3f& eye, const Vec3f& target, const Vec3f& up) {
+  const Vec3f f = (target - eye).normalized();
+  const Vec3f s = f.cross(up).normalized();
+  const Vec3f u = s.cross(f);
+  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
+  m.block<1, 3>(0, 0) = s.transpose();
+  m.block<1, 3>(1, 0) = u.transpose();
+  m.block<1, 3>(2, 0) = -f.transpose();
+  m(0, 3) = -s.dot(eye);
+  m(1, 3) = -u.dot(eye);
+  m(2, 3) = f.dot(eye);
+  return m;
+}
+
+Eigen::Matrix4f Perspective(float fov_deg, float aspect, float near, float far) {
+  const float f = 1.0f / std::tan(fov_deg * kPi / 360.0f);
+  Eigen::Matrix4f m = Eigen::Matrix4f::Zero();
+  m(0, 0) = f / aspect;
+  m(1, 1) = f;
+  m(2, 2) = (far + near) / (near - far);
+  m(2, 3) = 2.0f * far * near / (near - far);
+  m(3, 2) = -1.0f;
+  return m;
+}
+
+float Distance(const CameraPose& camera) { return (camera.eye - camera.target).norm(); }
+
+}  // namespace
+
+const char* ToString(Shading shading) { return kShadingNames[static_cast<int>(shading)]; }
+
+Shading ShadingFromString(const std::string& name) {
+  for (int i = 0; i < 3; ++i) {
+    if (name == kShadingNames[i]) return static_cast<Shading>(i);
+  }
+  throw Error("unknown shading '" + name + "' (expected flat, gouraud or phong)");
+}
+
+const char* ToString(CameraPreset camera) { return kCameraNames[static_cast<int>(camera)]; }
+
+CameraPreset CameraPresetFromString(const std::string& name) {
+  if (name == "three-quarter") return CameraPreset::kThreeQuarterLeft;
+  if (name == "profile") return CameraPreset::kProfileLeft;
+  for (int i = 0; i < 6; ++i) {
+    if (name == kCameraNames[i]) return static_cast<CameraPreset>(i);
+  }
+  throw Error("unknown camera '" + name +
+              "' (expected front, three-quarter[-left|-right], profile[-left|-right] or mouth)");
+}
+
+void RenderOptions::Check() const {
+  if (width < 16 || width > 3840)
+    throw Error("width " + std::to_string(width) + " is outside 16..3840");
+  if (height < 16 || height > 2160)
+    throw Error("height " + std::to_string(height) + " is outside 16..2160");
+  if (samples < 1 || samples > 16)
+    throw Error("samples " + std::to_string(samples) + " is outside 1..16");
+  if (!std::isfinite(orbit_yaw) || !std::isfinite(orbit_pitch))
+    throw Error("the orbit angles must be finite");
+}
+
+CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
+  // Frame the face when the mesh has one, else everything.
+  Box3f box;
+  if (const Part* face = mesh.FindPart("face")) {
+    for (int32_t v : face->vertices) box.extend(mesh.positions.row(v).transpose());
+  } else {
+    box = BoundingBox(mesh.positions);
+  }
+  if (box.isEmpty()) box.extend(Vec3f::Zero());
+  CameraPose camera;
+  camera.up = Vec3f::UnitY();
+  const Vec3f size = box.sizes();
+  camera.target = box.center();
+  float height = std::max(size.y(), 1e-6f);
+  float yaw = 0.0f;
+  switch (options.camera) {
+    case CameraPreset::kFront:
+      break;
+    case CameraPreset::kThreeQuarterLeft:
+      yaw = 35.0f;
+      break;
+    case CameraPreset::kThreeQuarterRight:
+      yaw = -35.0f;
+      break;
+    case CameraPreset::kProfileLeft:
+      yaw = 90.0f;
+      break;
+    case CameraPreset::kProfileRight:
+      yaw = -90.0f;
+      break;
+    case CameraPreset::kMouth:
+      camera.target = box.center() - Vec3f(0.0f, 0.22f * size.y(), 0.0f);
+      height = 0.3f * size.y();
+      break;
+  }
+  if (options.camera != CameraPreset::kMouth) {
+    camera.target.y() += 0.08f * size.y();  // the face, not the neck, at the centre
+    height *= 0.75f;
+  }
+  yaw += options.orbit_yaw;
+  const float pitch = options.orbit_pitch * kPi / 180.0f, y = yaw * kPi / 180.0f;
+  const Vec3f direction(std::sin(y) * std::cos(pitch), std::sin(pitch),
+                        std::cos(y) * std::cos(pitch));
+  const float aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
+  const float fit = std::max(0.5f * height, 0.5f * std::max(size.x(), size.z()) * 0.8f / aspect);
+  const float distance = fit * 1.12f / std::tan(camera.fov_deg * kPi / 360.0f) + 0.5f * size.z();
+  camera.eye = camera.target + distance * direction;
+  return camera;
+}
+
+Vec2f ProjectToPixel(const CameraPose& camera, const RenderOptions& options, const Vec3f& point) {
+  const float aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
+  const float distance = Distance(camera);
+  const Eigen::Vector4f clip =
+      Perspective(camera.fov_deg, aspect, 0.05f * distance, 5.0f * distance) *
+      LookAt(camera.eye, camera.target, camera.up) * point.homogeneous();
+  const Vec2f ndc = clip.head<2>() / clip.w();
+  return Vec2f((ndc.x() * 0.5f + 0.5f) * options.width, (0.5f - ndc.y() * 0.5f) * options.height);
+}
+
+struct Renderer::Impl {
+  internal::EglContext context;
+  GLuint program = 0, background = 0, vao = 0, empty_vao = 0;
+  GLuint position_buffer = 0, normal_buffer = 0, color_buffer = 0, index_buffer = 0;
+  // The uploaded topology: triangles grouped by material.
+  size_t topology_key = 0;
+  Triangles triangles;
+  struct Range {
+    Look look;
+    GLsizei first = 0, count = 0;
+  };
+  std::vector<Range> ranges;
+  Positions normals;
+  // Framebuffers for the current size.
+  int width = 0, height = 0, samples = 0;
+  GLuint msaa_fbo = 0, msaa_color = 0, msaa_depth = 0, resolve_fbo = 0, resolve_color = 0;
+
+  void Upload(const Mesh& mesh);
+  void Resize(int w, int h, int s);
+};
+
+void Renderer::Impl::Resize(int w, int h, int s) {
+  if (w == width && h == height && s == samples) return;
+  if (msaa_fbo) {
+    glDeleteFramebuffers(1, &msaa_fbo);
+    glDeleteFramebuffers(1, &resolve_fbo);
+    glDeleteRenderbuffers(1, &msaa_color);
+    glDeleteRenderbuffers(1, &msaa_depth);
+    glDeleteRenderbuffers(1, &resolve_color);
+  }
+  width = w, height = h, samples = s;
+  glGenFramebuffers(1, &msaa_fbo);
+  glGenRenderbuffers(1, &msaa_color);
+  glGenRenderbuffers(1, &msaa_depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa_color);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_RGBA8, w, h);
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth);
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, s, GL_DEPTH_COMPONENT24, w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa_fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, msaa_color);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth);
+  glGenFramebuffers(1, &resolve_fbo);
+  glGenRenderbuffers(1, &resolve_color);
+  glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, resolve_fbo);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw Error("the offscreen framebuffer of " + std::to_string(w) + "x" + std::to_string(h) +
+                " is not supported");
+  }
+}
+
+void Renderer::Impl::Upload(const Mesh& mesh) {
+  const size_t key = static_cast<size_t>(mesh.NumVertices()) * 1000003u +
+                     mesh.corner_vertices.size() * 31u + mesh.materials.size();
+  if (key == topology_key && triangles.rows() > 0) return;
+  topology_key = key;
+  const TriangulatedMesh t = Triangulate(mesh);
+  // Group the triangles by material, opaque ones first, see-through ones after.
+  std::vector<Look> looks;
+  for (const Material& m : mesh.materials) looks.push_back(LookOf(m));
+  const int default_material = static_cast<int>(looks.size());
+  looks.push_back({Vec3f(0.75f, 0.72f, 0.70f), 1.0f, 0.2f, 30.0f});
+  std::vector<int> material_of(t.triangles.rows());
+  for (Eigen::Index i = 0; i < t.triangles.rows(); ++i) {
+    const int f = t.face_of_triangle[i];
+    const int m = mesh.face_materials.empty() ? -1 : mesh.face_materials[f];
+    material_of[i] = m < 0 ? default_material : m;
+  }
+  std::vector<int> order(looks.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return looks[a].alpha > looks[b].alpha; });
+  triangles.resize(t.triangles.rows(), 3);
+  ranges.clear();
+  Eigen::Index row = 0;
+  for (int m : order) {
+    Range range{looks[m], static_cast<GLsizei>(3 * row), 0};
+    for (Eigen::Index i = 0; i < t.triangles.rows(); ++i) {
+      if (material_of[i] == m) triangles.row(row++) = t.triangles.row(i);
+    }
+    range.count = static_cast<GLsizei>(3 * row) - range.first;
+    if (range.count > 0 && range.look.alpha > 0.0f) ranges.push_back(range);
+  }
+  // Per-vertex colours: the material's, with a darker pupil in the middle of each iris.
+  std::vector<float> colors(4 * static_cast<size_t>(mesh.NumVertices()), 1.0f);
+  for (Eigen::Index i = 0; i < t.triangles.rows(); ++i) {
+    const Look& look = looks[material_of[i]];
+    for (int k = 0; k < 3; ++k) {
+      for (int c = 0; c < 3; ++c) colors[4 * t.triangles(i, k) + c] = look.color[c];
+    }
+  }
+  // The kit's eyes are textured spheres: an inner iris sphere inside a sclera sphere whose
+  // front cap is the clear cornea. Without the textures, colour them by the angle from the
+  // eye's forward axis (+z at rest; the colours then turn with the eye): pupil within 7
+  // degrees, iris to 28, a dark limbal ring to 30; the sclera's cap within 30 degrees is cut.
+  for (const char* side : {"left", "right"}) {
+    const Part* iris = mesh.FindPart(std::string("iris_") + side);
+    const Part* sclera = mesh.FindPart(std::string("sclera_") + side);
+    if (iris == nullptr || sclera == nullptr || sclera->vertices.empty()) continue;
+    Vec3f centre = Vec3f::Zero();
+    for (int32_t v : sclera->vertices) centre += mesh.positions.row(v).transpose();
+    centre /= static_cast<float>(sclera->vertices.size());
+    auto angle = [&](int32_t v) {
+      const Vec3f d = (Vec3f(mesh.positions.row(v)) - centre).normalized();
+      return std::acos(std::clamp(d.z(), -1.0f, 1.0f)) * 180.0f / kPi;
+    };
+    for (int32_t v : iris->vertices) {
+      const float a = angle(v);
+      const float pupil = a < 6.0f ? 1.0f : a < 7.5f ? (7.5f - a) / 1.5f : 0.0f;
+      const float ring = a < 26.0f ? 0.0f : std::min((a - 26.0f) / 3.0f, 1.0f);
+      for (int c = 0; c < 3; ++c) {
+        float& value = colors[4 * v + c];
+        value = value * (1.0f - pupil) * (1.0f - 0.75f * ring) + 0.02f * pupil;
+      }
+    }
+    for (int32_t v : sclera->vertices) {
+      if (angle(v) < 30.0f) colors[4 * v + 3] = 0.0f;
+    }
+    // The lower lash cards, untextured, read as a grey crescent under the eye: leave them out
+    // and keep the upper lashes' dark line.
+    if (const Part* lashes = mesh.FindPart(std::string("eyelashes_") + side)) {
+      for (int32_t v : lashes->vertices) {
+        if (mesh.positions(v, 1) < centre.y()) colors[4 * v + 3] = 0.0f;
+      }
+    }
+  }
+  glBindVertexArray(vao);
+  glBindBuffer(GL_ARRAY_BUFFER, color_buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(colors.size() * sizeof(float)),
+               colors.data(), GL_STATIC_DRAW);
+  glVertexAttribPointer(2, 4, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(2);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(triangles.size() * sizeof(int)),
+               triangles.data(), GL_STATIC_DRAW);
+}
+
+Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
+  Impl& r = *impl_;
+  r.program = Link({Compile(GL_VERTEX_SHADER, {kVertexShader, kLighting}),
+                    Compile(GL_FRAGMENT_SHADER, {kFragmentShader, kLighting})});
+  r.background = Link({Compile(GL_VERTEX_SHADER, {kBackgroundVertex}),
+                       Compile(GL_FRAGMENT_SHADER, {kBackgroundFragment})});
+  glGenVertexArrays(1, &r.vao);
+  glGenVertexArrays(1, &r.empty_vao);
+  glGenBuffers(1, &r.position_buffer);
+  glGenBuffers(1, &r.normal_buffer);
+  glGenBuffers(1, &r.color_buffer);
+  glGenBuffers(1, &r.index_buffer);
+}
+
+Renderer::~Renderer() = default;
+
+std::string Renderer::Description() const {
+  impl_->context.MakeCurrent();
+  return std::string("OpenGL ") + reinterpret_cast<const char*>(glGetString(GL_VERSION)) + ", " +
+         reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+}
+
+Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
+  options.Check();
+  Impl& r = *impl_;
+  r.context.MakeCurrent();
+  r.Resize(options.width, options.height, options.samples);
+  r.Upload(mesh);
+  // Positions and normals change every frame (normals recomputed from the posed positions).
+  ComputeVertexNormals(mesh.positions, r.triangles, &r.normals);
+  glBindVertexArray(r.vao);
+  glBindBuffer(GL_ARRAY_BUFFER, r.position_buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.positions.size() * sizeof(float)),
+               mesh.positions.data(), GL_STREAM_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(0);
+  glBindBuffer(GL_ARRAY_BUFFER, r.normal_buffer);
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(r.normals.size() * sizeof(float)),
+               r.normals.data(), GL_STREAM_DRAW);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(1);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, r.msaa_fbo);
+  glViewport(0, 0, options.width, options.height);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glDisable(GL_DEPTH_TEST);
+  glUseProgram(r.background);
+  glUniform3fv(glGetUniformLocation(r.background, "top"), 1, options.background_top.data());
+  glUniform3fv(glGetUniformLocation(r.background, "bottom"), 1, options.background_bottom.data());
+  glBindVertexArray(r.empty_vao);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+
+  const CameraPose camera = FrameCamera(mesh, options);
+  const float distance = Distance(camera);
+  const Eigen::Matrix4f view = LookAt(camera.eye, camera.target, camera.up);
+  const Eigen::Matrix4f projection = Perspective(
+      camera.fov_deg, static_cast<float>(options.width) / static_cast<float>(options.height),
+      0.05f * distance, 5.0f * distance);
+  glUseProgram(r.program);
+  glUniformMatrix4fv(glGetUniformLocation(r.program, "view"), 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(glGetUniformLocation(r.program, "projection"), 1, GL_FALSE, projection.data());
+  glUniform1i(glGetUniformLocation(r.program, "shading"), static_cast<int>(options.shading));
+  glUniform1i(glGetUniformLocation(r.program, "use_override"), 0);
+  const GLint specular = glGetUniformLocation(r.program, "specular"),
+              shininess = glGetUniformLocation(r.program, "shininess");
+  const GLint alpha = glGetUniformLocation(r.program, "alpha");
+  glBindVertexArray(r.vao);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glEnable(GL_POLYGON_OFFSET_FILL);
+  glPolygonOffset(1.0f, 1.0f);
+  for (const Impl::Range& range : r.ranges) {
+    const bool blend = range.look.alpha < 1.0f;
+    if (blend) {
+      glEnable(GL_BLEND);
+      glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+      glDepthMask(GL_FALSE);
+    }
+    glUniform1f(specular, range.look.specular);
+    glUniform1f(shininess, range.look.shininess);
+    glUniform1f(alpha, range.look.alpha);
+    glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
+                   reinterpret_cast<void*>(static_cast<uintptr_t>(range.first) * sizeof(int)));
+    glDisable(GL_BLEND);
+    glDepthMask(GL_TRUE);
+  }
+  glDisable(GL_POLYGON_OFFSET_FILL);
+  if (options.wireframe) {
+    glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
+    glUniform1i(glGetUniformLocation(r.program, "use_override"), 1);
+    const Vec3f line(0.05f, 0.05f, 0.08f);
+    glUniform3fv(glGetUniformLocation(r.program, "override_color"), 1, line.data());
+    glUniform1f(alpha, 1.0f);
+    for (const Impl::Range& range : r.ranges) {
+      if (range.look.alpha < 1.0f) continue;
+      glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
+                     reinterpret_cast<void*>(static_cast<uintptr_t>(range.first) * sizeof(int)));
+    }
+    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  }
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, r.msaa_fbo);
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);
+  glBlitFramebuffer(0, 0, options.width, options.height, 0, 0, options.width, options.height,
+                    GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, r.resolve_fbo);
+  Image image{options.width, options.height,
+              std::vector<uint8_t>(static_cast<size_t>(options.width) * options.height * 3)};
+  std::vector<uint8_t> rgba(static_cast<size_t>(options.width) * options.height * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, options.width, options.height, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
+  for (int y = 0; y < options.height; ++y) {  // OpenGL's rows run bottom to top
+    const uint8_t* src =
+        rgba.data() + 4 * static_cast<size_t>(options.height - 1 - y) * options.width;
+    uint8_t* dst = image.rgb.data() + 3 * static_cast<size_t>(y) * options.width;
+    for (int x = 0; x < options.width; ++x) std::copy(src + 4 * x, src + 4 * x + 3, dst + 3 * x);
+  }
+  if (glGetError() != GL_NO_ERROR) throw Error("OpenGL reported an error while rendering");
+  return image;
+}
+
+}  // namespace facies

@@ -1,0 +1,129 @@
+#include "facies/render/renderer.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "facies/model/ict_head.h"
+#include "support/default_rig.h"
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::filesystem::path kGolden =
+    std::filesystem::path(FACIES_TEST_SOURCE_DIR) / "data" / "golden";
+
+Renderer& SharedRenderer() {
+  static Renderer renderer;
+  return renderer;
+}
+
+RenderOptions Small(CameraPreset camera = CameraPreset::kFront, Shading shading = Shading::kPhong) {
+  RenderOptions options;
+  options.width = options.height = 256;
+  options.camera = camera;
+  options.shading = shading;
+  return options;
+}
+
+// A tolerant comparison, so that llvmpipe and GPUs both pass: the mean difference and the share
+// of pixels that differ by more than a clear step.
+void ExpectSimilar(const Image& image, const std::filesystem::path& golden_path) {
+  if (std::getenv("FACIES_UPDATE_GOLDEN") != nullptr) WritePng(image, golden_path);
+  const Image golden = ReadPng(golden_path);
+  ASSERT_EQ(golden.width, image.width);
+  ASSERT_EQ(golden.height, image.height);
+  double total = 0.0;
+  size_t far = 0;
+  for (size_t i = 0; i < image.rgb.size(); ++i) {
+    const int d = std::abs(static_cast<int>(image.rgb[i]) - static_cast<int>(golden.rgb[i]));
+    total += d;
+    far += d > 32;
+  }
+  EXPECT_LT(total / image.rgb.size(), 4.0) << golden_path;
+  EXPECT_LT(static_cast<double>(far) / image.rgb.size(), 0.02) << golden_path;
+}
+
+TEST(RendererTest, GoldenImagesOfTheBuiltInHead) {
+  const Mesh& head = test::BuiltinHead();
+  ExpectSimilar(SharedRenderer().Render(head, Small()), kGolden / "front_phong.png");
+  ExpectSimilar(
+      SharedRenderer().Render(head, Small(CameraPreset::kThreeQuarterLeft, Shading::kGouraud)),
+      kGolden / "three_quarter_gouraud.png");
+  ExpectSimilar(SharedRenderer().Render(head, Small(CameraPreset::kProfileLeft, Shading::kFlat)),
+                kGolden / "profile_flat.png");
+  ExpectSimilar(SharedRenderer().Render(test::DefaultRig().Pose([] {
+    RigParams p = test::DefaultRig().Neutral();
+    p.values[test::DefaultRig().FindParam("jaw_open")] = 0.6f;
+    return p;
+  }()),
+                                        Small(CameraPreset::kMouth)),
+                kGolden / "mouth_open.png");
+}
+
+TEST(RendererTest, EveryPartShowsWhereItProjects) {
+  const Mesh& head = test::BuiltinHead();
+  const RenderOptions options = Small();
+  const Image image = SharedRenderer().Render(head, options);
+  const CameraPose camera = FrameCamera(head, options);
+  auto at = [&](const Vec3f& p) {
+    const Vec2f pixel = ProjectToPixel(camera, options, p);
+    return image.Pixel(static_cast<int>(pixel.x()), static_cast<int>(pixel.y()));
+  };
+  // The pupils are dark, the irises bluish, the cheeks skin-coloured (red above blue).
+  for (std::string_view iris : {ict_part::kIrisLeft, ict_part::kIrisRight}) {
+    Vec3f front = Vec3f::Zero();
+    float best = -1e9f;
+    for (int32_t v : head.GetPart(iris).vertices) {
+      if (head.positions(v, 2) > best) best = head.positions(v, 2), front = head.positions.row(v);
+    }
+    // Around where the front of the eye projects: a dark pupil and bluish iris pixels.
+    const Vec2f centre = ProjectToPixel(camera, options, front);
+    int darkest = 765, bluish = 0;
+    for (int dy = -6; dy <= 6; ++dy) {
+      for (int dx = -6; dx <= 6; ++dx) {
+        const uint8_t* p =
+            image.Pixel(static_cast<int>(centre.x()) + dx, static_cast<int>(centre.y()) + dy);
+        darkest = std::min(darkest, p[0] + p[1] + p[2]);
+        bluish += p[2] > p[0] + 15;
+      }
+    }
+    EXPECT_LT(darkest, 120) << iris;
+    EXPECT_GT(bluish, 5) << iris;
+  }
+  const uint8_t* cheek =
+      at(head.positions.row(IctLandmarkVertex(kJawLeft3)).transpose() + Vec3f(-1.5f, 1.0f, 1.5f));
+  EXPECT_GT(cheek[0], cheek[2] + 20);
+  // The background is its gradient, lighter at the top.
+  EXPECT_GT(image.Pixel(2, 2)[2], image.Pixel(2, 253)[2]);
+}
+
+TEST(RendererTest, OptionsAndNamesAreChecked) {
+  RenderOptions options;
+  options.width = 5000;
+  EXPECT_THAT(test::ErrorOf([&] { options.Check(); }), HasSubstr("width 5000 is outside 16..3840"));
+  EXPECT_THAT(test::ErrorOf([] { CameraPresetFromString("top"); }),
+              HasSubstr("unknown camera 'top'"));
+  EXPECT_THAT(test::ErrorOf([] { ShadingFromString("toon"); }),
+              HasSubstr("unknown shading 'toon'"));
+  EXPECT_EQ(CameraPresetFromString("three-quarter"), CameraPreset::kThreeQuarterLeft);
+  EXPECT_THAT(SharedRenderer().Description(), HasSubstr("OpenGL"));
+}
+
+TEST(ImageTest, PngRoundTripAndErrors) {
+  test::TempDir dir;
+  Image image{3, 2, {255, 0, 0, 0, 255, 0, 0, 0, 255, 10, 20, 30, 40, 50, 60, 70, 80, 90}};
+  WritePng(image, dir / "a.png");
+  const Image back = ReadPng(dir / "a.png");
+  EXPECT_EQ(back.rgb, image.rgb);
+  EXPECT_THAT(test::ErrorOf([&] { WritePng(image, dir / "no/a.png"); }),
+              HasSubstr("does not exist"));
+  test::WriteText(dir / "bad.png", "not a png");
+  EXPECT_THAT(test::ErrorOf([&] { ReadPng(dir / "bad.png"); }),
+              HasSubstr("bad.png: not a readable PNG"));
+}
+
+}  // namespace
+}  // namespace facies
