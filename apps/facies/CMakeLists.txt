@@ -6,8 +6,10 @@ add_executable(facies
   commands/head.cc
   commands/info.cc
   commands/pose.cc
+  commands/progress.cc
   commands/render.cc
   commands/rig.cc
+  commands/sheet.cc
   commands/rig_common.cc)
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facies PRIVATE facies::facies CLI11::CLI11 facies_flags)

@@ -103,7 +103,11 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
         Fail(where, "start: overlaps the previous " + name);
       it->keys.push_back(MakeKey(start, 0.0f, KeyInterpolation::kBezier));
       it->keys.push_back(MakeKey(start + r, intensity, KeyInterpolation::kLinear));
-      it->keys.push_back(MakeKey(end - r, intensity, KeyInterpolation::kBezier));
+      // A segment shorter than two ramps peaks once instead of holding.
+      if (end - r > start + r)
+        it->keys.push_back(MakeKey(end - r, intensity, KeyInterpolation::kBezier));
+      else
+        it->keys.back().interpolation = KeyInterpolation::kBezier;
       it->keys.push_back(MakeKey(end, 0.0f, KeyInterpolation::kLinear));
     }
     timeline.layers.push_back(std::move(layer));

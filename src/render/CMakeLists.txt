@@ -1,7 +1,9 @@
 facies_add_library(NAME render
   SOURCES
+    contact_sheet.cc
     egl_context.cc
     image.cc
     renderer.cc
+    video_writer.cc
   PUBLIC_DEPS facies::core
   PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::STB)

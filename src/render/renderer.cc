@@ -92,7 +92,10 @@ vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine) {
 }
 )";
 
-const char* kFragmentShader = R"(#version 330 core
+// The fragment shader comes in two builds: with the alpha test (for the sclera's clear cornea
+// and the lashes) and without, because a shader that may discard turns off early depth
+// testing, which llvmpipe needs to skip hidden fragments.
+const char* kFragmentShader = R"(
 in vec3 view_position;
 in vec3 view_normal;
 in vec3 base_color;
@@ -107,7 +110,9 @@ uniform int use_override;
 out vec4 fragment;
 vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine);
 void main() {
+#ifdef ALPHA_TEST
   if (coverage < 0.5) discard;  // the cornea: clear, so the iris behind it shows
+#endif
   vec3 color;
   if (use_override == 1) {
     color = override_color;
@@ -295,7 +300,7 @@ Vec2f ProjectToPixel(const CameraPose& camera, const RenderOptions& options, con
 
 struct Renderer::Impl {
   internal::EglContext context;
-  GLuint program = 0, background = 0, vao = 0, empty_vao = 0;
+  GLuint program = 0, alpha_program = 0, background = 0, vao = 0, empty_vao = 0;
   GLuint position_buffer = 0, normal_buffer = 0, color_buffer = 0, index_buffer = 0;
   // The uploaded topology: triangles grouped by material.
   size_t topology_key = 0;
@@ -303,6 +308,7 @@ struct Renderer::Impl {
   struct Range {
     Look look;
     GLsizei first = 0, count = 0;
+    bool alpha_test = false;  // some of its vertices are cut (cornea, lower lashes)
   };
   std::vector<Range> ranges;
   Positions normals;
@@ -421,6 +427,22 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
       }
     }
   }
+  for (Range& range : ranges) {
+    for (GLsizei i = range.first; i < range.first + range.count && !range.alpha_test; ++i) {
+      range.alpha_test = colors[4 * static_cast<size_t>(triangles.data()[i]) + 3] < 0.5f;
+    }
+  }
+  // Opaque ranges without cuts first (early depth testing culls what they hide), then the cut
+  // ones, then the see-through ones.
+  std::stable_sort(ranges.begin(), ranges.end(), [](const Range& a, const Range& b) {
+    const int ka = a.look.alpha < 1.0f ? 2
+                   : a.alpha_test      ? 1
+                                       : 0,
+              kb = b.look.alpha < 1.0f ? 2
+                   : b.alpha_test      ? 1
+                                       : 0;
+    return ka < kb;
+  });
   glBindVertexArray(vao);
   glBindBuffer(GL_ARRAY_BUFFER, color_buffer);
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(colors.size() * sizeof(float)),
@@ -434,8 +456,12 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   Impl& r = *impl_;
-  r.program = Link({Compile(GL_VERTEX_SHADER, {kVertexShader, kLighting}),
-                    Compile(GL_FRAGMENT_SHADER, {kFragmentShader, kLighting})});
+  r.program =
+      Link({Compile(GL_VERTEX_SHADER, {kVertexShader, kLighting}),
+            Compile(GL_FRAGMENT_SHADER, {"#version 330 core\n", kFragmentShader, kLighting})});
+  r.alpha_program = Link({Compile(GL_VERTEX_SHADER, {kVertexShader, kLighting}),
+                          Compile(GL_FRAGMENT_SHADER, {"#version 330 core\n#define ALPHA_TEST\n",
+                                                       kFragmentShader, kLighting})});
   r.background = Link({Compile(GL_VERTEX_SHADER, {kBackgroundVertex}),
                        Compile(GL_FRAGMENT_SHADER, {kBackgroundFragment})});
   glGenVertexArrays(1, &r.vao);
@@ -490,36 +516,44 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
   const Eigen::Matrix4f projection = Perspective(
       camera.fov_deg, static_cast<float>(options.width) / static_cast<float>(options.height),
       0.05f * distance, 5.0f * distance);
-  glUseProgram(r.program);
-  glUniformMatrix4fv(glGetUniformLocation(r.program, "view"), 1, GL_FALSE, view.data());
-  glUniformMatrix4fv(glGetUniformLocation(r.program, "projection"), 1, GL_FALSE, projection.data());
-  glUniform1i(glGetUniformLocation(r.program, "shading"), static_cast<int>(options.shading));
-  glUniform1i(glGetUniformLocation(r.program, "use_override"), 0);
-  const GLint specular = glGetUniformLocation(r.program, "specular"),
-              shininess = glGetUniformLocation(r.program, "shininess");
-  const GLint alpha = glGetUniformLocation(r.program, "alpha");
+  auto setup = [&](GLuint program) {
+    glUseProgram(program);
+    glUniformMatrix4fv(glGetUniformLocation(program, "view"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(glGetUniformLocation(program, "projection"), 1, GL_FALSE, projection.data());
+    glUniform1i(glGetUniformLocation(program, "shading"), static_cast<int>(options.shading));
+    glUniform1i(glGetUniformLocation(program, "use_override"), 0);
+  };
   glBindVertexArray(r.vao);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   glEnable(GL_POLYGON_OFFSET_FILL);
   glPolygonOffset(1.0f, 1.0f);
+  GLuint current = 0;
   for (const Impl::Range& range : r.ranges) {
+    const GLuint program = range.alpha_test ? r.alpha_program : r.program;
+    if (program != current) setup(current = program);
     const bool blend = range.look.alpha < 1.0f;
+    // Closed opaque surfaces hide their back faces: skip them (cards and cut surfaces are
+    // seen from both sides).
+    if (!blend && !range.alpha_test) glEnable(GL_CULL_FACE);
     if (blend) {
       glEnable(GL_BLEND);
       glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
       glDepthMask(GL_FALSE);
     }
-    glUniform1f(specular, range.look.specular);
-    glUniform1f(shininess, range.look.shininess);
-    glUniform1f(alpha, range.look.alpha);
+    glUniform1f(glGetUniformLocation(program, "specular"), range.look.specular);
+    glUniform1f(glGetUniformLocation(program, "shininess"), range.look.shininess);
+    glUniform1f(glGetUniformLocation(program, "alpha"), range.look.alpha);
     glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                    reinterpret_cast<void*>(static_cast<uintptr_t>(range.first) * sizeof(int)));
     glDisable(GL_BLEND);
+    glDisable(GL_CULL_FACE);
     glDepthMask(GL_TRUE);
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   if (options.wireframe) {
+    setup(r.program);
+    const GLint alpha = glGetUniformLocation(r.program, "alpha");
     glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
     glUniform1i(glGetUniformLocation(r.program, "use_override"), 1);
     const Vec3f line(0.05f, 0.05f, 0.08f);

@@ -147,6 +147,32 @@ TEST(CliTest, PoseAndRigVerbs) {
   EXPECT_THAT(bad.err, HasSubstr("bad_rig.json: jaw: missing"));
 }
 
+TEST(CliTest, RenderAndSheet) {
+  test::TempDir dir;
+  const CliRun still =
+      Facies("render --emotion happiness --camera three-quarter --size 160x120 -o face.png", dir);
+  ASSERT_EQ(still.code, 0) << still.err;
+  EXPECT_THAT(still.out, HasSubstr("160x120, phong, three-quarter-left camera"));
+  test::WriteText(dir / "scene.json", R"({"facies_scene": 1, "duration": 0.5, "fps": 10,
+    "emotions": [{"emotion": "surprise", "start": 0, "end": 0.5}]})");
+  const CliRun video = Facies("render scene.json --size 96x64 -o clip.mp4", dir);
+  ASSERT_EQ(video.code, 0) << video.err;
+  EXPECT_THAT(video.out, HasSubstr("6 frames"));
+  EXPECT_THAT(video.err,
+              HasSubstr("render: 100% (6/6 frames"));  // not a terminal: one line per 10%
+  EXPECT_EQ(Facies("sheet --au 1,2,26 --size 64 -o aus.png", dir).code, 0);
+  const int entries = dir.CountEntries();
+  for (const char* bad :
+       {"render --camera top -o a.png", "render --shading toon -o a.png",
+        "render --size 10x10 -o a.png", "render -o a.jpg", "render --size 64x64 -o no/where.png",
+        "render -o b.mp4", "sheet --au 1 --emotion anger -o s.png"}) {
+    const CliRun run = Facies(bad, dir);
+    EXPECT_EQ(run.code, 1) << bad << ": " << run.err;
+    EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << bad << ": " << run.err;
+  }
+  EXPECT_EQ(dir.CountEntries(), entries);  // no partial output
+}
+
 TEST(CliTest, AnimateWritesEveryFormat) {
   test::TempDir dir;
   test::WriteText(dir / "scene.json", R"({"facies_scene": 1, "duration": 1, "fps": 4,

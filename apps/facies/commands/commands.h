@@ -13,5 +13,6 @@ void AddPoseCommand(CLI::App& app);
 void AddRigCommand(CLI::App& app);
 void AddAnimateCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+void AddSheetCommand(CLI::App& app);
 
 }  // namespace facies::cli

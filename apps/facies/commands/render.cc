@@ -3,15 +3,23 @@
 
 #include "commands/commands.h"
 #include "commands/common.h"
+#include "commands/progress.h"
 #include "commands/rig_common.h"
+#include "facies/anim/animation_export.h"
+#include "facies/anim/scene.h"
+#include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/render/renderer.h"
+#include "facies/render/video_writer.h"
 
 namespace facies::cli {
 namespace {
 
 struct RenderCommandOptions {
+  std::string input;
   std::string mesh;
+  std::string audio;
+  double fps = 0.0;
   std::string rig;
   std::vector<std::string> aus, emotions, arkit, muscles;
   bool clamp = false;
@@ -23,10 +31,7 @@ struct RenderCommandOptions {
   std::string output;
 };
 
-void RunRender(const RenderCommandOptions& o) {
-  const std::string extension = std::filesystem::path(o.output).extension().string();
-  if (extension != ".png") throw Error(o.output + ": facies render writes .png images");
-  CheckNotAnInput(o.output, {o.mesh, o.rig});
+RenderOptions ParseOptions(const RenderCommandOptions& o) {
   RenderOptions options;
   options.camera = CameraPresetFromString(o.camera);
   options.shading = ShadingFromString(o.shading);
@@ -41,11 +46,63 @@ void RunRender(const RenderCommandOptions& o) {
   } catch (const Error& e) {
     throw Error(std::string("--size: ") + e.what());
   }
+  return options;
+}
+
+// An animation (scene, timeline, Live Link CSV or animated glTF) rendered frame by frame into
+// an MP4, with the sound track when given.
+void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
+  const std::string in_extension = std::filesystem::path(o.input).extension().string();
+  const Timeline timeline = in_extension == ".csv" ? ReadArkitCsv(o.input)
+                            : in_extension == ".glb" || in_extension == ".gltf"
+                                ? TimelineFromGltf(o.input)
+                                : ReadSceneOrTimeline(o.input);
+  const Rig rig = LoadRig(o.mesh, o.rig);
+  const TimelineSampler sampler(timeline, rig);
+  const std::filesystem::path input_dir = std::filesystem::path(o.input).has_parent_path()
+                                              ? std::filesystem::path(o.input).parent_path()
+                                              : ".";
+  const KeyStates states(timeline, input_dir, rig.rest().NumVertices());
+  VideoOptions video;
+  video.fps = o.fps > 0 ? o.fps : timeline.fps;
+  video.audio = o.audio;
+  Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
+  VideoWriter writer(o.output, options.width, options.height, video);
+  const int frames = sampler.NumFrames(video.fps);
+  Progress progress("render", frames);
+  Mesh frame = rig.rest();
+  RigParams params;
+  for (int f = 0; f < frames; ++f) {
+    PoseAt(rig, sampler, &states, f / video.fps, &params, &frame.positions);
+    writer.Write(renderer.Render(frame, options));
+    progress.Update(f + 1);
+  }
+  writer.Finish();
+  std::printf("wrote %s (%d frames, %dx%d at %g fps%s; %s)\n", o.output.c_str(), frames,
+              options.width, options.height, video.fps, o.audio.empty() ? "" : ", with sound",
+              renderer.Description().c_str());
+}
+
+void RunRender(const RenderCommandOptions& o) {
+  const std::string extension = std::filesystem::path(o.output).extension().string();
+  if (extension != ".png" && extension != ".mp4")
+    throw Error(o.output + ": facies render writes .png or .mp4");
+  CheckNotAnInput(o.output, {o.input, o.mesh, o.rig, o.audio});
+  const RenderOptions options = ParseOptions(o);
+  if (extension == ".mp4") {
+    if (o.input.empty())
+      throw Error(o.output +
+                  ": a video needs an animation (scene, timeline, CSV or glTF) to render");
+    RenderVideo(o, options);
+    return;
+  }
+  if (!o.audio.empty()) throw Error("--audio: only a video (.mp4) has sound");
+  const std::string mesh_path = o.input.empty() ? o.mesh : o.input;
   Mesh mesh;
   if (o.aus.empty() && o.emotions.empty() && o.arkit.empty() && o.muscles.empty()) {
-    mesh = LoadMeshOrBuiltin(o.mesh);
+    mesh = LoadMeshOrBuiltin(mesh_path);
   } else {
-    const Rig rig = LoadRig(o.mesh, o.rig);
+    const Rig rig = LoadRig(mesh_path, o.rig);
     mesh = rig.Pose(BuildExpression(rig, o.aus, o.emotions, o.arkit, o.muscles, o.clamp));
   }
   Renderer renderer;
@@ -60,7 +117,15 @@ void RunRender(const RenderCommandOptions& o) {
 void AddRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* command = app.add_subcommand("render", "Render a face, posed or not, to a PNG image");
-  command->add_option("mesh", o->mesh, "Mesh to render (default: the built-in head)");
+  command->add_option(
+      "input", o->input,
+      "For a .png: the mesh (default: the built-in head). For an .mp4: the animation "
+      "(scene, timeline, Live Link CSV or animated glTF)");
+  command->add_option("--mesh", o->mesh,
+                      "For a video: the head to animate (default: the built-in head)");
+  command->add_option("--audio", o->audio, "For a video: a sound track (WAV) to mux");
+  command->add_option("--fps", o->fps, "For a video: frames per second (default: the animation's)")
+      ->check(CLI::Range(1.0, 240.0));
   command->add_option("--au", o->aus, "Action units, as for 'facies pose'")->delimiter(',');
   command->add_option("--emotion", o->emotions, "Emotions, as for 'facies pose'")->delimiter(',');
   command->add_option("--arkit", o->arkit, "ARKit shapes, as for 'facies pose'")->delimiter(',');
@@ -77,7 +142,8 @@ void AddRenderCommand(CLI::App& app) {
   command->add_option("--yaw", o->yaw, "Orbit the camera, degrees toward the subject's left");
   command->add_option("--pitch", o->pitch, "Orbit the camera, degrees up");
   command->add_flag("--wireframe", o->wireframe, "Draw the mesh's edges over the shading");
-  command->add_option("-o,--output", o->output, "PNG to write")->required();
+  command->add_option("-o,--output", o->output, "PNG image or MP4 video (H.264, yuv420p, AAC)")
+      ->required();
   command->callback([o] { RunRender(*o); });
 }
 

@@ -1,0 +1,123 @@
+// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|...) -o sheet.png: a labelled
+// grid of renders, one per shape, to check a rig at a glance.
+#include <cstdio>
+
+#include "commands/commands.h"
+#include "commands/common.h"
+#include "commands/progress.h"
+#include "commands/rig_common.h"
+#include "facies/core/error.h"
+#include "facies/render/contact_sheet.h"
+#include "facies/render/renderer.h"
+#include "facies/rig/expressions.h"
+
+namespace facies::cli {
+namespace {
+
+struct SheetOptions {
+  std::string mesh, rig;
+  std::string aus, emotions, arkit;
+  std::string camera = "front";
+  int size = 256;
+  int columns = 6;
+  std::string output;
+};
+
+std::vector<std::string> Split(const std::string& list) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  while (start <= list.size()) {
+    const size_t comma = list.find(',', start);
+    const std::string item =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (!item.empty()) out.push_back(item);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+void RunSheet(const SheetOptions& o) {
+  if (std::filesystem::path(o.output).extension() != ".png")
+    throw Error(o.output + ": a contact sheet is a .png");
+  CheckNotAnInput(o.output, {o.mesh, o.rig});
+  const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty();
+  if (chosen != 1) throw Error("choose one of --au, --emotion or --arkit (a list, or 'all')");
+  const Rig rig = LoadRig(o.mesh, o.rig);
+  std::vector<std::string> labels;
+  std::vector<RigParams> poses;
+  if (!o.aus.empty()) {
+    std::vector<std::string> units = Split(o.aus);
+    if (o.aus == "all") {
+      units.clear();
+      for (int number : kFacsActionUnits) units.push_back(std::to_string(number));
+    }
+    for (const std::string& unit : units) {
+      ExpressionBuilder builder(rig);
+      builder.AddActionUnit(ParseActionUnit(unit, ""));
+      poses.push_back(builder.Finish());
+      labels.push_back("AU" + unit);
+    }
+  } else if (!o.emotions.empty()) {
+    std::vector<std::string> names = Split(o.emotions);
+    if (o.emotions == "all") {
+      names.clear();
+      for (Emotion e : kEmotions) names.push_back(ToString(e));
+    }
+    for (const std::string& name : names) {
+      ExpressionBuilder builder(rig);
+      builder.AddEmotion(EmotionFromString(name), 1.0f);
+      poses.push_back(builder.Finish());
+      labels.push_back(name);
+    }
+  } else {
+    const std::vector<std::string> names =
+        o.arkit == "all" ? ArkitBlendshapeNames() : Split(o.arkit);
+    for (const std::string& name : names) {
+      ExpressionBuilder builder(rig);
+      builder.AddArkit(name, 1.0f);
+      poses.push_back(builder.Finish());
+      labels.push_back(name);
+    }
+  }
+  RenderOptions options;
+  options.width = options.height = o.size;
+  options.camera = CameraPresetFromString(o.camera);
+  options.Check();
+  Renderer renderer;
+  std::vector<Image> tiles;
+  Progress progress("sheet", static_cast<int>(poses.size()));
+  for (const RigParams& pose : poses) {
+    tiles.push_back(renderer.Render(rig.Pose(pose), options));
+    progress.Update(static_cast<int>(tiles.size()));
+  }
+  const Image sheet = ContactSheet(tiles, labels, std::max(1, o.columns));
+  WritePng(sheet, o.output);
+  std::printf("wrote %s (%zu renders, %dx%d)\n", o.output.c_str(), tiles.size(), sheet.width,
+              sheet.height);
+}
+
+}  // namespace
+
+void AddSheetCommand(CLI::App& app) {
+  auto o = std::make_shared<SheetOptions>();
+  CLI::App* command =
+      app.add_subcommand("sheet", "A labelled grid of renders: every AU, emotion or ARKit shape");
+  command->add_option("mesh", o->mesh, "Mesh (default: the built-in head)");
+  command->add_option("--rig", o->rig, "Rig file (default: the built-in head's rig)");
+  command->add_option("--au", o->aus, "Action units: 'all' or a list 1,2,L12");
+  command->add_option("--emotion", o->emotions, "Emotions: 'all' or a list");
+  command->add_option("--arkit", o->arkit, "ARKit shapes: 'all' or a list");
+  command->add_option("--camera", o->camera, "Camera preset (as for render)")
+      ->capture_default_str();
+  command->add_option("--size", o->size, "Size of each render, pixels")
+      ->check(CLI::Range(32, 1024))
+      ->capture_default_str();
+  command->add_option("--columns", o->columns, "Renders per row")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
+  command->add_option("-o,--output", o->output, "PNG to write")->required();
+  command->callback([o] { RunSheet(*o); });
+}
+
+}  // namespace facies::cli
