@@ -46,7 +46,9 @@ Look LookOf(const Material& m) {
           std::max(m.shininess, 4.0f)};
 }
 
-const char* kVertexShader = R"(#version 330 core
+// Also in two builds: with per-vertex lighting (Gouraud) and without, since llvmpipe runs the
+// vertex shader on one thread and would light every vertex even where it is not used.
+const char* kVertexShader = R"(
 layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 layout(location = 2) in vec4 color;
@@ -67,7 +69,11 @@ void main() {
   view_normal = mat3(view) * normal;
   base_color = pow(color.rgb, vec3(2.2));  // the palette is sRGB; light in linear
   coverage = color.a;
-  gouraud_color = shading == 1 ? Light(p.xyz, normalize(view_normal), base_color, specular, shininess) : vec3(0.0);
+#ifdef GOURAUD
+  gouraud_color = Light(p.xyz, normalize(view_normal), base_color, specular, shininess);
+#else
+  gouraud_color = vec3(0.0);
+#endif
   gl_Position = projection * p;
 }
 )";
@@ -300,7 +306,8 @@ Vec2f ProjectToPixel(const CameraPose& camera, const RenderOptions& options, con
 
 struct Renderer::Impl {
   internal::EglContext context;
-  GLuint program = 0, alpha_program = 0, background = 0, vao = 0, empty_vao = 0;
+  GLuint programs[2][2] = {};  // [gouraud][alpha test]
+  GLuint background = 0, vao = 0, empty_vao = 0;
   GLuint position_buffer = 0, normal_buffer = 0, color_buffer = 0, index_buffer = 0;
   // The uploaded topology: triangles grouped by material.
   size_t topology_key = 0;
@@ -456,12 +463,15 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   Impl& r = *impl_;
-  r.program =
-      Link({Compile(GL_VERTEX_SHADER, {kVertexShader, kLighting}),
-            Compile(GL_FRAGMENT_SHADER, {"#version 330 core\n", kFragmentShader, kLighting})});
-  r.alpha_program = Link({Compile(GL_VERTEX_SHADER, {kVertexShader, kLighting}),
-                          Compile(GL_FRAGMENT_SHADER, {"#version 330 core\n#define ALPHA_TEST\n",
-                                                       kFragmentShader, kLighting})});
+  for (int gouraud = 0; gouraud < 2; ++gouraud) {
+    const char* version = gouraud ? "#version 330 core\n#define GOURAUD\n" : "#version 330 core\n";
+    r.programs[gouraud][0] =
+        Link({Compile(GL_VERTEX_SHADER, {version, kVertexShader, kLighting}),
+              Compile(GL_FRAGMENT_SHADER, {version, kFragmentShader, kLighting})});
+    r.programs[gouraud][1] = Link({Compile(GL_VERTEX_SHADER, {version, kVertexShader, kLighting}),
+                                   Compile(GL_FRAGMENT_SHADER, {version, "#define ALPHA_TEST\n",
+                                                                kFragmentShader, kLighting})});
+  }
   r.background = Link({Compile(GL_VERTEX_SHADER, {kBackgroundVertex}),
                        Compile(GL_FRAGMENT_SHADER, {kBackgroundFragment})});
   glGenVertexArrays(1, &r.vao);
@@ -530,7 +540,7 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
   glPolygonOffset(1.0f, 1.0f);
   GLuint current = 0;
   for (const Impl::Range& range : r.ranges) {
-    const GLuint program = range.alpha_test ? r.alpha_program : r.program;
+    const GLuint program = r.programs[options.shading == Shading::kGouraud][range.alpha_test];
     if (program != current) setup(current = program);
     const bool blend = range.look.alpha < 1.0f;
     // Closed opaque surfaces hide their back faces: skip them (cards and cut surfaces are
@@ -552,12 +562,13 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
   if (options.wireframe) {
-    setup(r.program);
-    const GLint alpha = glGetUniformLocation(r.program, "alpha");
+    const GLuint lines = r.programs[0][0];
+    setup(lines);
+    const GLint alpha = glGetUniformLocation(lines, "alpha");
     glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-    glUniform1i(glGetUniformLocation(r.program, "use_override"), 1);
+    glUniform1i(glGetUniformLocation(lines, "use_override"), 1);
     const Vec3f line(0.05f, 0.05f, 0.08f);
-    glUniform3fv(glGetUniformLocation(r.program, "override_color"), 1, line.data());
+    glUniform3fv(glGetUniformLocation(lines, "override_color"), 1, line.data());
     glUniform1f(alpha, 1.0f);
     for (const Impl::Range& range : r.ranges) {
       if (range.look.alpha < 1.0f) continue;
