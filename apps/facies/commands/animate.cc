@@ -44,11 +44,7 @@ void RunAnimate(const AnimateOptions& options) {
                 "' (expected .glb, .gltf, .json, .csv, .pc2 or .obj for a sequence)");
   }
   CheckNotAnInput(options.output, {options.input, options.mesh, options.rig});
-  const std::string in_extension = std::filesystem::path(options.input).extension().string();
-  const bool from_gltf = in_extension == ".glb" || in_extension == ".gltf";
-  const Timeline timeline = in_extension == ".csv" ? ReadArkitCsv(options.input)
-                            : from_gltf            ? TimelineFromGltf(options.input)
-                                                   : ReadSceneOrTimeline(options.input);
+  const Timeline timeline = ReadAnimation(options.input);
   const double fps = options.fps > 0 ? options.fps : timeline.fps;
   if (extension == ".json") {
     WriteTimeline(timeline, options.output);
@@ -69,10 +65,8 @@ void RunAnimate(const AnimateOptions& options) {
   }
   const Rig rig = LoadRig(options.mesh, options.rig);
   const TimelineSampler sampler(timeline, rig);
-  const std::filesystem::path input_dir = std::filesystem::path(options.input).has_parent_path()
-                                              ? std::filesystem::path(options.input).parent_path()
-                                              : std::filesystem::path(".");
-  const KeyStates states(timeline, input_dir, rig.rest().NumVertices());
+
+  const KeyStates states(timeline, AnimationFolder(options.input), rig.rest().NumVertices());
   if (extension == ".obj") {
     // An OBJ sequence: OUT_0000.obj, OUT_0001.obj, ... (one MTL shared by all).
     const std::filesystem::path base = std::filesystem::path(options.output).replace_extension();

@@ -52,17 +52,11 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 // An animation (scene, timeline, Live Link CSV or animated glTF) rendered frame by frame into
 // an MP4, with the sound track when given.
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
-  const std::string in_extension = std::filesystem::path(o.input).extension().string();
-  const Timeline timeline = in_extension == ".csv" ? ReadArkitCsv(o.input)
-                            : in_extension == ".glb" || in_extension == ".gltf"
-                                ? TimelineFromGltf(o.input)
-                                : ReadSceneOrTimeline(o.input);
+  const Timeline timeline = ReadAnimation(o.input);
   const Rig rig = LoadRig(o.mesh, o.rig);
   const TimelineSampler sampler(timeline, rig);
-  const std::filesystem::path input_dir = std::filesystem::path(o.input).has_parent_path()
-                                              ? std::filesystem::path(o.input).parent_path()
-                                              : ".";
-  const KeyStates states(timeline, input_dir, rig.rest().NumVertices());
+
+  const KeyStates states(timeline, AnimationFolder(o.input), rig.rest().NumVertices());
   VideoOptions video;
   video.fps = o.fps > 0 ? o.fps : timeline.fps;
   video.audio = o.audio;
