@@ -137,6 +137,23 @@ void main() {
 }
 )";
 
+const char* kOverlayVertex = R"(#version 330 core
+layout(location = 0) in vec3 position;
+layout(location = 1) in vec3 color;
+uniform mat4 view;
+uniform mat4 projection;
+out vec3 line_color;
+void main() {
+  line_color = color;
+  gl_Position = projection * view * vec4(position, 1.0);
+}
+)";
+const char* kOverlayFragment = R"(#version 330 core
+in vec3 line_color;
+out vec4 fragment;
+void main() { fragment = vec4(line_color, 1.0); }
+)";
+
 const char* kBackgroundVertex = R"(#version 330 core
 out float height;
 void main() {
@@ -308,6 +325,7 @@ struct Renderer::Impl {
   internal::EglContext context;
   GLuint programs[2][2] = {};  // [gouraud][alpha test]
   GLuint background = 0, vao = 0, empty_vao = 0;
+  GLuint overlay_program = 0, overlay_vao = 0, overlay_buffer = 0;
   GLuint position_buffer = 0, normal_buffer = 0, color_buffer = 0, index_buffer = 0;
   // The uploaded topology: triangles grouped by material.
   size_t topology_key = 0;
@@ -474,6 +492,10 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   }
   r.background = Link({Compile(GL_VERTEX_SHADER, {kBackgroundVertex}),
                        Compile(GL_FRAGMENT_SHADER, {kBackgroundFragment})});
+  r.overlay_program = Link({Compile(GL_VERTEX_SHADER, {kOverlayVertex}),
+                            Compile(GL_FRAGMENT_SHADER, {kOverlayFragment})});
+  glGenVertexArrays(1, &r.overlay_vao);
+  glGenBuffers(1, &r.overlay_buffer);
   glGenVertexArrays(1, &r.vao);
   glGenVertexArrays(1, &r.empty_vao);
   glGenBuffers(1, &r.position_buffer);
@@ -576,6 +598,32 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
                      reinterpret_cast<void*>(static_cast<uintptr_t>(range.first) * sizeof(int)));
     }
     glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+  }
+  if (!options.overlay.empty()) {
+    std::vector<float> lines;
+    lines.reserve(options.overlay.size() * 12);
+    for (const OverlayLine& line : options.overlay) {
+      for (const Vec3f* p : {&line.from, &line.to}) {
+        lines.insert(lines.end(),
+                     {p->x(), p->y(), p->z(), line.color.x(), line.color.y(), line.color.z()});
+      }
+    }
+    glDisable(GL_DEPTH_TEST);
+    glUseProgram(r.overlay_program);
+    glUniformMatrix4fv(glGetUniformLocation(r.overlay_program, "view"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(glGetUniformLocation(r.overlay_program, "projection"), 1, GL_FALSE,
+                       projection.data());
+    glBindVertexArray(r.overlay_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, r.overlay_buffer);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(lines.size() * sizeof(float)),
+                 lines.data(), GL_STREAM_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float),
+                          reinterpret_cast<void*>(3 * sizeof(float)));
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
+    glDrawArrays(GL_LINES, 0, static_cast<GLsizei>(2 * options.overlay.size()));
+    glEnable(GL_DEPTH_TEST);
   }
   glBindFramebuffer(GL_READ_FRAMEBUFFER, r.msaa_fbo);
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, r.resolve_fbo);

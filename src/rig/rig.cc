@@ -187,6 +187,33 @@ void Rig::CheckParams(const RigParams& params) const {
   }
 }
 
+std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
+  std::vector<std::pair<Vec3f, Vec3f>> segments;
+  constexpr int kSteps = 24;
+  auto ring = [&](const Vec3f& centre, const Vec3f& u, const Vec3f& v, float a, float b) {
+    for (int i = 0; i < kSteps; ++i) {
+      const float t0 = 2.0f * static_cast<float>(M_PI) * i / kSteps,
+                  t1 = 2.0f * static_cast<float>(M_PI) * (i + 1) / kSteps;
+      segments.emplace_back(centre + a * std::cos(t0) * u + b * std::sin(t0) * v,
+                            centre + a * std::cos(t1) * u + b * std::sin(t1) * v);
+    }
+  };
+  if (spec_.muscles[m].type == MuscleType::kLinear) {
+    const LinearMuscleGeometry& g = linear_[m];
+    segments.emplace_back(g.bone, g.skin);
+    const Vec3f axis = (g.skin - g.bone).normalized();
+    const Vec3f u = axis.unitOrthogonal(), v = axis.cross(u);
+    const float radius = g.rs * std::sin(g.omega);
+    ring(g.bone + g.rs * std::cos(g.omega) * axis, u, v, radius, radius);
+  } else {
+    const SphincterGeometry& g = sphincter_[m];
+    ring(g.centre, g.axis_u, g.axis_v, g.a, g.b);
+    segments.emplace_back(g.centre - g.a * g.axis_u, g.centre + g.a * g.axis_u);
+    segments.emplace_back(g.centre - g.b * g.axis_v, g.centre + g.b * g.axis_v);
+  }
+  return segments;
+}
+
 size_t Rig::NumInfluences() const {
   size_t count = jaw_vertices_.size() + head_vertices_.size();
   for (const internal::EyeRig& eye : eyes_)

@@ -100,6 +100,37 @@ TEST(RendererTest, EveryPartShowsWhereItProjects) {
   EXPECT_GT(image.Pixel(2, 2)[2], image.Pixel(2, 253)[2]);
 }
 
+TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
+  const Rig& rig = test::DefaultRig();
+  RenderOptions options = Small();
+  for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
+    const auto outline = rig.MuscleOutline(static_cast<int>(m));
+    EXPECT_EQ(outline.size(), rig.spec().muscles[m].type == MuscleType::kLinear ? 25u : 26u);
+    for (const auto& [from, to] : outline)
+      options.overlay.push_back({from, to, Vec3f(0.0f, 1.0f, 0.0f)});
+  }
+  const Image image = SharedRenderer().Render(rig.rest(), options);
+  int green = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x)
+      green += image.Pixel(x, y)[1] > 200 && image.Pixel(x, y)[0] < 60;
+  }
+  EXPECT_GT(green, 500);
+  // The orbicularis oris' ring surrounds the mouth: the mouth's centre projects inside it.
+  const int oris = rig.FindParam("orbicularis_oris");
+  const auto ring = rig.MuscleOutline(oris);
+  const CameraPose camera = FrameCamera(rig.rest(), options);
+  const Vec2f mouth = ProjectToPixel(
+      camera, options, rig.rest().positions.row(IctLandmarkVertex(kUpperLipInnerCenter)));
+  float left = 1e9f, right = -1e9f;
+  for (const auto& [from, to] : ring) {
+    const Vec2f p = ProjectToPixel(camera, options, from);
+    left = std::min(left, p.x()), right = std::max(right, p.x());
+  }
+  EXPECT_LT(left, mouth.x());
+  EXPECT_GT(right, mouth.x());
+}
+
 TEST(RendererTest, OptionsAndNamesAreChecked) {
   RenderOptions options;
   options.width = 5000;

@@ -28,6 +28,7 @@ struct RenderCommandOptions {
   std::string size = "512x512";
   float yaw = 0.0f, pitch = 0.0f;
   bool wireframe = false;
+  bool muscles_overlay = false;
   std::string output;
 };
 
@@ -93,6 +94,17 @@ void RunRender(const RenderCommandOptions& o) {
   if (!o.audio.empty()) throw Error("--audio: only a video (.mp4) has sound");
   const std::string mesh_path = o.input.empty() ? o.mesh : o.input;
   Mesh mesh;
+  RenderOptions with_overlay = options;
+  if (o.muscles_overlay) {
+    const Rig rig = LoadRig(mesh_path, o.rig);
+    for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
+      const bool sphincter = rig.spec().muscles[m].type == MuscleType::kSphincter;
+      for (const auto& [from, to] : rig.MuscleOutline(static_cast<int>(m))) {
+        with_overlay.overlay.push_back(
+            {from, to, sphincter ? Vec3f(0.2f, 0.9f, 1.0f) : Vec3f(1.0f, 0.35f, 0.2f)});
+      }
+    }
+  }
   if (o.aus.empty() && o.emotions.empty() && o.arkit.empty() && o.muscles.empty()) {
     mesh = LoadMeshOrBuiltin(mesh_path);
   } else {
@@ -100,7 +112,7 @@ void RunRender(const RenderCommandOptions& o) {
     mesh = rig.Pose(BuildExpression(rig, o.aus, o.emotions, o.arkit, o.muscles, o.clamp));
   }
   Renderer renderer;
-  WritePng(renderer.Render(mesh, options), o.output);
+  WritePng(renderer.Render(mesh, with_overlay), o.output);
   std::printf("wrote %s (%dx%d, %s, %s camera; %s)\n", o.output.c_str(), options.width,
               options.height, ToString(options.shading), ToString(options.camera),
               renderer.Description().c_str());
@@ -136,6 +148,10 @@ void AddRenderCommand(CLI::App& app) {
   command->add_option("--yaw", o->yaw, "Orbit the camera, degrees toward the subject's left");
   command->add_option("--pitch", o->pitch, "Orbit the camera, degrees up");
   command->add_flag("--wireframe", o->wireframe, "Draw the mesh's edges over the shading");
+  command->add_flag(
+      "--muscle-overlay", o->muscles_overlay,
+      "Draw the rig's muscles over the face: linear ones (red) from bone to skin with "
+      "their zone's ring, sphincters (cyan) as their ellipses");
   command->add_option("-o,--output", o->output, "PNG image or MP4 video (H.264, yuv420p, AAC)")
       ->required();
   command->callback([o] { RunRender(*o); });

@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "facies/core/mesh.h"
 #include "facies/render/image.h"
@@ -32,6 +33,12 @@ const char* ToString(CameraPreset camera);  // "front", "three-quarter-left", ..
 // Also accepts "three-quarter" (left) and "profile" (left). Throws facies::Error.
 CameraPreset CameraPresetFromString(const std::string& name);
 
+// A line drawn over the shaded mesh, unoccluded (muscle vectors and zones when rigging).
+struct OverlayLine {
+  Vec3f from, to;
+  Vec3f color = Vec3f(1.0f, 0.3f, 0.2f);
+};
+
 struct RenderOptions {
   int width = 512;
   int height = 512;
@@ -43,6 +50,7 @@ struct RenderOptions {
   Vec3f background_top = Vec3f(0.32f, 0.34f, 0.40f);
   Vec3f background_bottom = Vec3f(0.10f, 0.11f, 0.14f);
   bool wireframe = false;
+  std::vector<OverlayLine> overlay;
   int samples = 4;  // multisampling
 
   // Throws facies::Error naming the bad field (sizes 16..3840 x 16..2160, samples 1..16).

@@ -79,6 +79,10 @@ class Rig {
     std::vector<float> mask;  // the region/part mask of each vertex (for sequential mode)
   };
   const Influence& influence(int muscle) const { return influences_[muscle]; }
+  // A drawing of a muscle for rigging views, as line segments in mesh units: a linear
+  // muscle's axis from bone to skin and the circle where its zone meets the fall-off start
+  // Rs; a sphincter's ellipse and its two semi-axes.
+  std::vector<std::pair<Vec3f, Vec3f>> MuscleOutline(int muscle) const;
   // Number of (vertex, muscle) pairs that move: the work of one deformation.
   size_t NumInfluences() const;
 
