@@ -6,25 +6,15 @@
 #include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "json_fields.h"
 
 namespace facies {
 namespace {
 
 using nlohmann::json;
 
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
-
-double Number(const json& j, const char* field, const std::string& where,
-              std::optional<double> fallback = {}) {
-  if (!j.contains(field)) {
-    if (fallback) return *fallback;
-    Fail(where, std::string(field) + ": missing");
-  }
-  if (!j[field].is_number()) Fail(where, std::string(field) + ": expected a number");
-  return j[field].get<double>();
-}
+using internal::Fail;
+using internal::Number;
 
 }  // namespace
 

@@ -8,8 +8,13 @@
 #include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
 #include "facies/rig/expressions.h"
+#include "json_fields.h"
 
 namespace facies {
+
+using internal::Fail;
+using internal::Number;
+
 namespace {
 
 using nlohmann::json;
@@ -102,17 +107,6 @@ json KeyToJson(const Key& key) {
   if (key.interpolation == KeyInterpolation::kBezier)
     out["bezier"] = {key.bezier[0], key.bezier[1], key.bezier[2], key.bezier[3]};
   return out;
-}
-
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
-
-double Number(const json& object, const char* field, const std::string& where) {
-  const auto it = object.find(field);
-  if (it == object.end()) Fail(where, std::string(field) + ": missing");
-  if (!it->is_number()) Fail(where, std::string(field) + ": expected a number");
-  return it->get<double>();
 }
 
 Key KeyFromJson(const json& j, const std::string& where) {

@@ -95,27 +95,18 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
       sphincter.a = muscle.semi_a * rig.face_scale_;
       sphincter.b = muscle.semi_b * rig.face_scale_;
     }
-    const float pull = muscle.max_pull * rig.face_scale_;
+    rig.linear_.push_back(linear);
+    rig.sphincter_.push_back(sphincter);
+    const size_t m = rig.linear_.size() - 1;
     for (int v = 0; v < n; ++v) {
       if (mask[v] == 0.0f) continue;
-      const Vec3f p = rig.rest_.positions.row(v);
-      Vec3f d = Vec3f::Zero();
-      if (muscle.type == MuscleType::kSphincter) {
-        d = WatersSphincterDisplacement(sphincter, p, 1.0f, muscle.squeeze,
-                                        muscle.protrusion * rig.face_scale_);
-      } else if (spec.linear_model == LinearModel::kWaters) {
-        d = WatersLinearDisplacement(linear, p, 1.0f, pull);
-      } else if (WatersLinearFactor(linear, p) > 0.0f) {  // Lee: g = 1 inside the zone
-        d = LeeDisplacement(linear.bone, linear.skin, p, muscle.lee_spring, pull, 1.0f, 1.0f);
-      }
+      const Vec3f d = rig.MuscleDisplacement(m, rig.rest_.positions.row(v), 1.0f);
       if (d.squaredNorm() == 0.0f) continue;
       influence.vertices.push_back(v);
       influence.displacement.push_back(mask[v] * d);
       influence.mask.push_back(mask[v]);
     }
     rig.influences_.push_back(std::move(influence));
-    rig.linear_.push_back(linear);
-    rig.sphincter_.push_back(sphincter);
   }
 
   rig.params_.push_back({std::string(kJawOpen), 0.0f, 1.0f});
@@ -222,6 +213,22 @@ size_t Rig::NumInfluences() const {
   return count;
 }
 
+Vec3f Rig::MuscleDisplacement(size_t m, const Vec3f& p, float k) const {
+  const MuscleSpec& muscle = spec_.muscles[m];
+  if (muscle.type == MuscleType::kSphincter) {
+    return WatersSphincterDisplacement(sphincter_[m], p, k, muscle.squeeze,
+                                       muscle.protrusion * face_scale_);
+  }
+  const float pull = muscle.max_pull * face_scale_;
+  if (spec_.linear_model == LinearModel::kWaters)
+    return WatersLinearDisplacement(linear_[m], p, k, pull);
+  // Lee: g = 1 inside the zone of influence.
+  return WatersLinearFactor(linear_[m], p) > 0.0f
+             ? LeeDisplacement(linear_[m].bone, linear_[m].skin, p, muscle.lee_spring, pull, 1.0f,
+                               k)
+             : Vec3f::Zero();
+}
+
 namespace {
 
 // The entries of a sorted vertex list that lie in [begin, end).
@@ -248,24 +255,10 @@ void Rig::ApplyMuscles(const RigParams& params, int begin, int end, Positions* p
     }
     // Waters' original: each muscle acts on the mesh the previous one left, in file order,
     // over the vertices its zone held at rest.
-    const MuscleSpec& muscle = spec_.muscles[m];
-    const float pull = muscle.max_pull * face_scale_;
     for (size_t i = first; i < last; ++i) {
       const int v = influence.vertices[i];
-      const Vec3f p = positions->row(v);
-      Vec3f d;
-      if (muscle.type == MuscleType::kSphincter) {
-        d = WatersSphincterDisplacement(sphincter_[m], p, k, muscle.squeeze,
-                                        muscle.protrusion * face_scale_);
-      } else if (spec_.linear_model == LinearModel::kWaters) {
-        d = WatersLinearDisplacement(linear_[m], p, k, pull);
-      } else {
-        d = WatersLinearFactor(linear_[m], p) > 0.0f
-                ? LeeDisplacement(linear_[m].bone, linear_[m].skin, p, muscle.lee_spring, pull,
-                                  1.0f, k)
-                : Vec3f::Zero();
-      }
-      positions->row(v) += influence.mask[i] * d.transpose();
+      positions->row(v) +=
+          influence.mask[i] * MuscleDisplacement(m, positions->row(v), k).transpose();
     }
   }
 }

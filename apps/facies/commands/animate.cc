@@ -37,7 +37,7 @@ bool AllArkit(const Timeline& timeline) {
 
 void RunAnimate(const AnimateOptions& options) {
   const std::string extension = std::filesystem::path(options.output).extension().string();
-  const bool gltf = extension == ".glb" || extension == ".gltf";
+  const bool gltf = IsGltfPath(options.output);
   if (!gltf && extension != ".json" && extension != ".csv" && extension != ".pc2" &&
       extension != ".obj") {
     throw Error(options.output + ": unknown animation format '" + extension +

@@ -89,6 +89,9 @@ class Rig {
  private:
   Rig();
   Vec3f Resolve(const RigPoint& point, const std::string& where) const;
+  // Muscle m's displacement of a point at contraction k, by its type and the rig's linear
+  // model (the one place the formulas are dispatched: precomputing and sequential mode).
+  Vec3f MuscleDisplacement(size_t m, const Vec3f& p, float k) const;
   // Each stage over the vertices in [begin, end) only.
   void DeformRange(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const;
