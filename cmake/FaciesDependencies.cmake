@@ -7,7 +7,11 @@ find_package(tinyobjloader REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
-# libepoxy and stb ship pkg-config files but no CMake configs.
+# libepoxy, stb, espeak-ng, libsndfile and libsamplerate ship pkg-config files but no CMake
+# configs.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)

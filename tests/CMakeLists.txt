@@ -42,3 +42,7 @@ facies_add_test(NAME render
   SOURCES render/renderer_test.cc render/video_writer_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+facies_add_test(NAME speech
+  SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
+  DEPS facies_rig_test_support facies::speech facies::model)

@@ -9,7 +9,10 @@ add_executable(facies
   commands/progress.cc
   commands/render.cc
   commands/rig.cc
+  commands/say.cc
   commands/sheet.cc
+  commands/video_job.cc
+  commands/voices.cc
   commands/rig_common.cc)
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(facies PRIVATE facies::facies CLI11::CLI11 facies_flags)

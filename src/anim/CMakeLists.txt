@@ -1,6 +1,7 @@
 facies_add_library(NAME anim
   SOURCES
     animation_export.cc
+    arkit_retarget.cc
     key_states.cc
     procedural.cc
     scene.cc

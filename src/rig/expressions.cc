@@ -170,6 +170,18 @@ void ExpressionBuilder::AddArkit(std::string_view name, float weight) {
   AddConfig(*config, weight, 0, "ARKit blendshape " + std::string(name));
 }
 
+const std::vector<std::string>& VisemeNames() {
+  static const std::vector<std::string> names = {"sil", "PP", "FF", "TH", "DD", "kk", "CH", "SS",
+                                                 "nn",  "RR", "aa", "E",  "ih", "oh", "ou"};
+  return names;
+}
+
+void ExpressionBuilder::AddViseme(std::string_view name, float weight) {
+  const ParamConfig* config = FindConfig(rig_.spec().visemes, name);
+  if (config == nullptr) throw Error(UnknownNameMessage("viseme", name, Keys(rig_.spec().visemes)));
+  AddConfig(*config, weight, 0, "viseme " + std::string(name));
+}
+
 void ExpressionBuilder::AddParam(std::string_view name, float value) {
   const int index = rig_.FindParam(name);
   if (index < 0) {
@@ -188,6 +200,8 @@ std::vector<std::pair<int, float>> ResolveExpression(const Rig& rig, std::string
     builder.AddEmotion(EmotionFromString(name.substr(8)), 1.0f);
   } else if (name.starts_with("arkit:")) {
     builder.AddArkit(name.substr(6), 1.0f);
+  } else if (name.starts_with("viseme:")) {
+    builder.AddViseme(name.substr(7), 1.0f);
   } else if (rig.FindParam(name) >= 0) {
     builder.AddParam(name, 1.0f);
   } else {
@@ -195,8 +209,9 @@ std::vector<std::pair<int, float>> ResolveExpression(const Rig& rig, std::string
     for (const RigParam& param : rig.params()) names.push_back(param.name);
     for (const std::string& shape : ArkitBlendshapeNames()) names.push_back("arkit:" + shape);
     for (Emotion emotion : kEmotions) names.push_back(std::string("emotion:") + ToString(emotion));
+    for (const std::string& viseme : VisemeNames()) names.push_back("viseme:" + viseme);
     throw Error(UnknownNameMessage("track", name, names) +
-                " (tracks name a rig parameter, au:N, emotion:NAME or arkit:NAME)");
+                " (tracks name a rig parameter, au:N, emotion:NAME, arkit:NAME or viseme:NAME)");
   }
   std::vector<std::pair<int, float>> out;
   for (size_t i = 0; i < builder.raw().values.size(); ++i) {

@@ -263,6 +263,7 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
   }
   spec.action_units = ParseConfigs(f, "action_units");
   spec.arkit = ParseConfigs(f, "arkit");
+  spec.visemes = ParseConfigs(f, "visemes");
   if (f.Has("groups")) {
     const json& groups = f.Get("groups");
     if (!groups.is_object()) throw Error(f.Where("groups") + ": expected {name: [parameter, ...]}");

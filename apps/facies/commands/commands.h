@@ -14,5 +14,7 @@ void AddRigCommand(CLI::App& app);
 void AddAnimateCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddSheetCommand(CLI::App& app);
+void AddSayCommand(CLI::App& app);
+void AddVoicesCommand(CLI::App& app);
 
 }  // namespace facies::cli

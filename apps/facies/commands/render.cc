@@ -5,6 +5,7 @@
 #include "commands/common.h"
 #include "commands/progress.h"
 #include "commands/rig_common.h"
+#include "commands/video_job.h"
 #include "facies/anim/animation_export.h"
 #include "facies/anim/scene.h"
 #include "facies/anim/timeline_io.h"
@@ -36,17 +37,10 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
   RenderOptions options;
   options.camera = CameraPresetFromString(o.camera);
   options.shading = ShadingFromString(o.shading);
-  if (std::sscanf(o.size.c_str(), "%dx%d", &options.width, &options.height) != 2) {
-    throw Error("--size: expected WIDTHxHEIGHT, got '" + o.size + "'");
-  }
   options.orbit_yaw = o.yaw;
   options.orbit_pitch = o.pitch;
   options.wireframe = o.wireframe;
-  try {
-    options.Check();
-  } catch (const Error& e) {
-    throw Error(std::string("--size: ") + e.what());
-  }
+  ParseSize(o.size, &options);
   return options;
 }
 
@@ -55,24 +49,13 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
   const Timeline timeline = ReadAnimation(o.input);
   const Rig rig = LoadRig(o.mesh, o.rig);
-  const TimelineSampler sampler(timeline, rig);
-
   const KeyStates states(timeline, AnimationFolder(o.input), rig.rest().NumVertices());
   VideoOptions video;
   video.fps = o.fps > 0 ? o.fps : timeline.fps;
   video.audio = o.audio;
   Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
-  VideoWriter writer(o.output, options.width, options.height, video);
-  const int frames = sampler.NumFrames(video.fps);
-  Progress progress("render", frames);
-  Mesh frame = rig.rest();
-  RigParams params;
-  for (int f = 0; f < frames; ++f) {
-    PoseAt(rig, sampler, &states, f / video.fps, &params, &frame.positions);
-    writer.Write(renderer.Render(frame, options));
-    progress.Update(f + 1);
-  }
-  writer.Finish();
+  const int frames =
+      RenderTimelineVideo(timeline, rig, &states, options, video, o.output, &renderer, true);
   std::printf("wrote %s (%d frames, %dx%d at %g fps%s; %s)\n", o.output.c_str(), frames,
               options.width, options.height, video.fps, o.audio.empty() ? "" : ", with sound",
               renderer.Description().c_str());

@@ -55,6 +55,10 @@ std::vector<ActionUnit> EmotionActionUnits(Emotion emotion, float intensity);
 // ARKit's 52 blendshape names, in ARKit's order (exact spelling).
 const std::vector<std::string>& ArkitBlendshapeNames();
 
+// The 15 visemes of the Meta/Oculus set, in its order: sil PP FF TH DD kk CH SS nn RR aa E ih
+// oh ou (docs/speech.md says which sounds each stands for).
+const std::vector<std::string>& VisemeNames();
+
 // The rig parameters an expression name moves, with their weights at value 1: a rig
 // parameter ("jaw_open"), "au:12" / "au:L12", "emotion:happiness" or "arkit:jawOpen". Throws
 // facies::Error with close matches for an unknown name.
@@ -68,6 +72,7 @@ class ExpressionBuilder {
   void AddActionUnit(const ActionUnit& unit);
   void AddEmotion(Emotion emotion, float intensity);
   void AddArkit(std::string_view name, float weight);
+  void AddViseme(std::string_view name, float weight);
   void AddParam(std::string_view name, float value);
   RigParams Finish() const;
   // The sums before clamping.

@@ -84,6 +84,9 @@ struct RigSpec {
   // rig parameters at full intensity (expressions.h uses them).
   std::vector<std::pair<std::string, ParamConfig>> action_units;
   std::vector<std::pair<std::string, ParamConfig>> arkit;
+  // Visemes by name ("PP", "aa": the 15 of VisemeNames() in expressions.h), each the mouth's
+  // configuration at the centre of such a sound, as rig parameters.
+  std::vector<std::pair<std::string, ParamConfig>> visemes;
   // Named groups of rig parameters ("mouth", "brows", ...), which timeline layers can be
   // limited to.
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;

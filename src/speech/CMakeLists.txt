@@ -1,0 +1,11 @@
+facies_add_library(NAME speech
+  SOURCES
+    alignment.cc
+    audio.cc
+    coarticulation.cc
+    mfcc.cc
+    mouth_cues.cc
+    synthesizer.cc
+    visemes.cc
+  PUBLIC_DEPS facies::core facies::rig facies::anim Eigen3::Eigen
+  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::ESPEAK PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
