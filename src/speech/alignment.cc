@@ -106,11 +106,20 @@ TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
   }
   const double hop = options.mfcc.hop;
   const double half_frame = 0.5 * options.mfcc.frame_length;
+  // The path is a staircase (runs of horizontal and vertical steps): each reference frame's
+  // middle match, smoothed over +-5 frames (50 ms), then made increasing.
+  std::vector<double> middle(n);
+  for (int k = 0; k < n; ++k) middle[k] = 0.5 * (low[k] + high[k]);
+  constexpr int kSmooth = 5;
   TimeWarp warp;
   double last = -1.0;
   for (int k = 0; k < n; ++k) {
-    const double target = 0.5 * (low[k] + high[k]) * hop + half_frame;
-    const double mapped = std::max(last, target);
+    double sum = 0.0;
+    int count = 0;
+    for (int q = std::max(0, k - kSmooth); q <= std::min(n - 1, k + kSmooth); ++q, ++count)
+      sum += middle[q];
+    const double target = sum / count * hop + half_frame;
+    const double mapped = std::max(last + 1e-4, target);
     warp.points.emplace_back(k * hop + half_frame, mapped);
     last = mapped;
   }
@@ -148,9 +157,12 @@ Utterance AlignUtterance(const Utterance& synthetic, const Audio& recording,
   for (size_t k = 0; k < out.phonemes.size(); ++k) {
     out.phonemes[k].end = k + 1 < out.phonemes.size() ? out.phonemes[k + 1].start : duration;
   }
-  // Phonemes squeezed to nothing by the warp are dropped (the face cannot show them).
-  std::erase_if(out.phonemes, [](const Phoneme& p) { return p.end <= p.start; });
+  // The warp is increasing, so each phoneme keeps a length; guard the clamped ends.
   if (!out.phonemes.empty()) out.phonemes.front().start = 0.0;
+  for (size_t k = 1; k < out.phonemes.size(); ++k) {
+    out.phonemes[k].start = std::max(out.phonemes[k].start, out.phonemes[k - 1].start);
+    out.phonemes[k - 1].end = out.phonemes[k].start;
+  }
   for (const Word& w : synthetic.words) out.words.push_back({w.text, std::clamp(warp(w.start), 0.0, duration)});
   return out;
 }

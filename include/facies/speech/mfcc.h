@@ -13,7 +13,10 @@ struct MfccOptions {
   double frame_length = 0.025; // s (Hamming window)
   double hop = 0.01;           // s between frames
   int num_filters = 26;        // triangular mel filters
-  int num_coefficients = 13;   // cepstral coefficients kept, c0 (energy) first
+  // Cepstral coefficients kept, c0 (energy) first. 8, not the recognisers' usual 13: the
+  // aligner compares different voices, and the higher coefficients carry the speaker more
+  // than the sound (docs/speech.md has the measurements).
+  int num_coefficients = 8;
   float low_hz = 80.0f, high_hz = 7600.0f;
   // Cepstral mean and variance normalisation over the utterance: removes the channel (a
   // microphone, a room) and the speaker's overall level.
