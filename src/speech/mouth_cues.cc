@@ -83,9 +83,12 @@ std::string MouthCuesTsv(const std::vector<MouthCue>& cues, double duration) {
     std::snprintf(line, sizeof line, "%.2f\t%c\n", cue.start, cue.shape);
     out += line;
   }
-  const char last = cues.empty() ? 'X' : cues.back().shape;
-  std::snprintf(line, sizeof line, "%.2f\t%c\n", Round2(duration), last);
-  out += line;
+  // The closing line at the end, unless the last cue already starts there.
+  if (cues.empty() || cues.back().start < Round2(duration)) {
+    const char last = cues.empty() ? 'X' : cues.back().shape;
+    std::snprintf(line, sizeof line, "%.2f\t%c\n", Round2(duration), last);
+    out += line;
+  }
   return out;
 }
 

@@ -22,6 +22,15 @@ void CheckNotAnInput(const fs::path& output, const std::vector<std::string>& inp
   }
 }
 
+void CheckOutputFolder(const std::filesystem::path& output) {
+  const std::filesystem::path folder = output.parent_path();
+  std::error_code error;
+  if (!folder.empty() && !std::filesystem::is_directory(folder, error)) {
+    throw Error("cannot write '" + output.string() + "': the folder '" + folder.string() +
+                "' does not exist");
+  }
+}
+
 void PrintNotes(const std::vector<std::string>& notes) {
   for (const std::string& note : notes) std::fprintf(stderr, "facies: note: %s\n", note.c_str());
 }

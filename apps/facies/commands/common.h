@@ -13,6 +13,8 @@ namespace facies::cli {
 Mesh LoadMeshOrBuiltin(const std::string& path);
 // Refuses to write over an input file (same file, whatever the spelling of the path).
 void CheckNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs);
+// Throws facies::Error when the output's folder does not exist (before any long work).
+void CheckOutputFolder(const std::filesystem::path& output);
 // Prints the notes a writer returned, one "facies: note: ..." line each, to stderr.
 void PrintNotes(const std::vector<std::string>& notes);
 // Whether the path names a glTF file (.glb or .gltf).

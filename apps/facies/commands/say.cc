@@ -2,6 +2,8 @@
 // dir/: text (or a recording and its transcript) -> phonemes -> visemes -> muscle motion ->
 // video with the voice, GLB (ARKit morph targets) + WAV, JSON timeline, ARKit CSV or Rhubarb
 // mouth cues.
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -160,8 +162,10 @@ std::string Write(const SayOptions& o, const Spoken& spoken, const Rig& rig, For
       std::filesystem::path wav = o.audio;
       std::filesystem::path temporary;
       if (wav.empty()) {
-        temporary = output;
-        temporary += ".voice.tmp.wav";
+        static std::atomic<int> counter{0};
+        temporary = std::filesystem::temp_directory_path() /
+                    ("facies-voice-" + std::to_string(getpid()) + "-" +
+                     std::to_string(counter++) + ".wav");
         WriteWav(u.audio, temporary);
         wav = temporary;
       }
@@ -325,6 +329,7 @@ void RunSay(const SayOptions& o) {
   if (text.empty()) throw Error("nothing to say: give the text (facies say \"Hello.\" -o hello.mp4)");
   const Format format = FormatOf(o, o.output);
   CheckNotAnInput(o.output, {o.audio, o.mesh, o.rig});
+  CheckOutputFolder(o.output);
   if (format == Format::kGlb) {
     std::filesystem::path wav = o.output;
     CheckNotAnInput(wav.replace_extension(".wav"), {o.audio});
