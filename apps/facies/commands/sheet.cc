@@ -1,4 +1,4 @@
-// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|...) -o sheet.png: a labelled
+// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|... | --viseme all|...) -o sheet.png: a labelled
 // grid of renders, one per shape, to check a rig at a glance.
 #include <cstdio>
 
@@ -16,7 +16,7 @@ namespace {
 
 struct SheetOptions {
   std::string mesh, rig;
-  std::string aus, emotions, arkit;
+  std::string aus, emotions, arkit, visemes;
   std::string camera = "front";
   int size = 256;
   int columns = 6;
@@ -41,8 +41,10 @@ void RunSheet(const SheetOptions& o) {
   if (std::filesystem::path(o.output).extension() != ".png")
     throw Error(o.output + ": a contact sheet is a .png");
   CheckNotAnInput(o.output, {o.mesh, o.rig});
-  const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty();
-  if (chosen != 1) throw Error("choose one of --au, --emotion or --arkit (a list, or 'all')");
+  const int chosen =
+      !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty();
+  if (chosen != 1)
+    throw Error("choose one of --au, --emotion, --arkit or --viseme (a list, or 'all')");
   const Rig rig = LoadRig(o.mesh, o.rig);
   std::vector<std::string> labels;
   std::vector<RigParams> poses;
@@ -67,6 +69,14 @@ void RunSheet(const SheetOptions& o) {
     for (const std::string& name : names) {
       ExpressionBuilder builder(rig);
       builder.AddEmotion(EmotionFromString(name), 1.0f);
+      poses.push_back(builder.Finish());
+      labels.push_back(name);
+    }
+  } else if (!o.visemes.empty()) {
+    const std::vector<std::string> names = o.visemes == "all" ? VisemeNames() : Split(o.visemes);
+    for (const std::string& name : names) {
+      ExpressionBuilder builder(rig);
+      builder.AddViseme(name, 1.0f);
       poses.push_back(builder.Finish());
       labels.push_back(name);
     }
@@ -108,6 +118,7 @@ void AddSheetCommand(CLI::App& app) {
   command->add_option("--au", o->aus, "Action units: 'all' or a list 1,2,L12");
   command->add_option("--emotion", o->emotions, "Emotions: 'all' or a list");
   command->add_option("--arkit", o->arkit, "ARKit shapes: 'all' or a list");
+  command->add_option("--viseme", o->visemes, "Visemes (sil, PP, FF, ... ou): 'all' or a list");
   command->add_option("--camera", o->camera, "Camera preset (as for render)")
       ->capture_default_str();
   command->add_option("--size", o->size, "Size of each render, pixels")
