@@ -14,9 +14,12 @@ facies_add_test(NAME core
 facies_add_test(NAME model
   SOURCES model/ict_head_test.cc model/morphable_head_test.cc
   DEPS facies_test_support facies::model)
+add_library(facies_cli_test_support STATIC support/cli.cc)
+target_link_libraries(facies_cli_test_support PUBLIC facies_test_support PRIVATE facies_flags)
+target_compile_definitions(facies_cli_test_support PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
 facies_add_test(NAME cli
   SOURCES apps/cli_test.cc
-  DEPS facies_test_support facies::model)
+  DEPS facies_cli_test_support facies::model)
 add_dependencies(cli_test facies)
 
 # cmake --install, then find_package(facies) from another project (examples/01_load_head).
@@ -47,3 +50,7 @@ facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
     speech/alignment_test.cc
   DEPS facies_rig_test_support facies::speech facies::model)
+facies_add_test(NAME say
+  SOURCES apps/say_test.cc
+  DEPS facies_cli_test_support facies::speech)
+add_dependencies(say_test facies)

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "facies/core/io/mesh_io.h"
+#include "support/cli.h"
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -14,27 +15,8 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-struct CliRun {
-  int code = -1;
-  std::string out;  // stdout
-  std::string err;  // stderr
-};
-
-CliRun Facies(const std::string& args, const test::TempDir& dir) {
-  const std::string err_path = (dir / ".stderr").string();
-  const std::string command =
-      "cd '" + dir.path().string() + "' && '" FACIES_CLI_PATH "' " + args + " 2>'" + err_path + "'";
-  CliRun run;
-  FILE* pipe = popen(command.c_str(), "r");
-  char buffer[4096];
-  size_t n;
-  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) run.out.append(buffer, n);
-  const int status = pclose(pipe);
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.err = test::ReadBytes(err_path);
-  std::filesystem::remove(err_path);
-  return run;
-}
+using test::CliRun;
+using test::Facies;
 
 TEST(CliTest, VersionAndHelp) {
   test::TempDir dir;

@@ -1,0 +1,200 @@
+// facies say and voices as a user runs them: every output, the errors, batches, recordings,
+// and the video's sound and mouth in sync.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "facies/speech/synthesizer.h"
+#include "facies/speech/visemes.h"
+#include "support/cli.h"
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::StartsWith;
+using test::Facies;
+
+TEST(SayTest, WritesEveryFormat) {
+  test::TempDir dir;
+  auto run = Facies("say 'Hello, I am a talking face.' -o cues.tsv", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string tsv = test::ReadBytes(dir / "cues.tsv");
+  EXPECT_THAT(tsv, StartsWith("0.00\tX\n"));
+  EXPECT_THAT(tsv, HasSubstr("\tA\n"));  // the m of "am"
+  run = Facies("say 'Hello.' --format rhubarb-json -o cues.json", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(test::ReadBytes(dir / "cues.json"), HasSubstr("\"mouthCues\""));
+  run = Facies("say 'Hello, how are you?' --emotion happiness=0.5 -o line.json", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string timeline = test::ReadBytes(dir / "line.json");
+  EXPECT_THAT(timeline, HasSubstr("emotion:happiness"));
+  EXPECT_THAT(timeline, HasSubstr("\"speech\""));
+  // The timeline plays back through the other verbs.
+  run = Facies("animate line.json -o line.pc2", dir);
+  EXPECT_EQ(run.code, 0) << run.err;
+  run = Facies("say 'Hello.' -o line.glb", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "line.glb"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "line.wav"));
+  EXPECT_THAT(run.out, HasSubstr("52 ARKit morph targets"));
+  run = Facies("say 'Hello.' -o line.csv", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(test::ReadBytes(dir / "line.csv"), StartsWith("Timecode,BlendShapeCount,EyeBlinkLeft"));
+  run = Facies("say 'Hello.' -o voice.wav", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  run = Facies("voices", dir);
+  EXPECT_EQ(run.code, 0);
+  EXPECT_THAT(run.out, HasSubstr("en-us"));
+}
+
+TEST(SayTest, BadInputIsAClearErrorAndWritesNothing) {
+  test::TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"say '' -o x.tsv", "nothing to say"},
+      {"say '?! ...' -o x.tsv", "only punctuation, symbols or emoji"},
+      {"say '😀🎉' -o x.tsv", "only punctuation, symbols or emoji"},
+      {"say hi --voice en-uss -o x.tsv", "did you mean 'en-us'"},
+      {"say --audio nothing.wav -o x.tsv", "needs its transcript"},
+      {"say --audio notes.txt --text hi -o x.tsv", "notes.txt: not an audio file"},
+      {"say hi -o x.avi", "unknown output format '.avi'"},
+      {"say hi -o missing/x.tsv", "the folder 'missing' does not exist"},
+      {"say hi --text hi -o x.tsv", "give the text once"},
+  };
+  test::WriteText(dir / "notes.txt", "not audio\n");
+  for (const auto& [args, message] : cases) {
+    const auto run = Facies(args, dir);
+    EXPECT_EQ(run.code, 1) << args;
+    EXPECT_THAT(run.err, HasSubstr(message)) << args;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.tsv"));
+  // A transcript far longer than the recording.
+  ASSERT_EQ(Facies("say 'Hi.' -o short.wav", dir).code, 0);
+  const auto run = Facies(
+      "say --audio short.wav --text 'This transcript goes on and on, far longer than the "
+      "short recording it claims to be the transcript of.' -o x.tsv",
+      dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("is it the recording's transcript?"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.tsv"));
+}
+
+TEST(SayTest, ARecordingWithItsTranscript) {
+  test::TempDir dir;
+  ASSERT_EQ(Facies("say 'Good morning, everyone.' --voice en-us+f3 --rate 150 -o rec.wav", dir).code,
+            0);
+  const auto run = Facies("say --audio rec.wav --text 'Good morning, everyone.' -o cues.tsv", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("aligned the transcript"));
+  EXPECT_THAT(test::ReadBytes(dir / "cues.tsv"), HasSubstr("\tA\n"));  // the m of "morning"
+}
+
+TEST(SayTest, BatchDoesEveryLineOnceAndSkipsWhatIsDone) {
+  test::TempDir dir;
+  test::WriteText(dir / "lines.tsv",
+                  "# id\ttext\nguard_01\tHalt! Who goes there?\nguard_02\tMove along.\n"
+                  "merchant_01\tFine wares for sale!\n");
+  auto run = Facies("say --batch lines.tsv --format tsv -o dialogue", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  for (const char* id : {"guard_01", "guard_02", "merchant_01"})
+    EXPECT_TRUE(std::filesystem::exists(dir / "dialogue" / (std::string(id) + ".tsv"))) << id;
+  EXPECT_THAT(run.out, HasSubstr("wrote 3 of 3 lines"));
+  run = Facies("say --batch lines.tsv --format tsv -o dialogue", dir);
+  EXPECT_THAT(run.out, HasSubstr("3 already there"));
+  test::WriteText(dir / "bad.tsv", "ok_1\tFine.\nno tab here\n");
+  run = Facies("say --batch bad.tsv --format tsv -o out2", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("bad.tsv:2: expected id<TAB>text"));
+}
+
+// Reads raw little-endian 16-bit mono samples.
+std::vector<float> ReadPcm(const std::filesystem::path& path) {
+  const std::string bytes = test::ReadBytes(path);
+  std::vector<float> out(bytes.size() / 2);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const auto lo = static_cast<uint8_t>(bytes[2 * i]), hi = static_cast<uint8_t>(bytes[2 * i + 1]);
+    out[i] = static_cast<int16_t>(lo | (hi << 8)) / 32768.0f;
+  }
+  return out;
+}
+
+TEST(SayTest, TheVideosSoundAndMouthAgree) {
+  test::TempDir dir;
+  const std::string text = "Mama, bob, papa.";
+  const int width = 160, height = 120;
+  constexpr double kFps = 30.0;
+  auto run = Facies("say '" + text + "' --still --camera mouth --size 160x120 -o v.mp4", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  ASSERT_EQ(test::Shell("ffmpeg -loglevel error -i v.mp4 -f s16le -ac 1 -ar 22050 a.raw && "
+                        "ffmpeg -loglevel error -i v.mp4 -f rawvideo -pix_fmt gray g.raw",
+                        dir),
+            0);
+  // What espeak-ng said, and when (the same synthesis the command ran).
+  const Utterance u = Synthesize(text);
+  const VisemeSequence visemes = ToVisemes(u.phonemes);
+
+  // The sound: where the decoded track matches the synthesis (cross-correlation, +-100 ms).
+  const std::vector<float> decoded = ReadPcm(dir / "a.raw");
+  ASSERT_GT(decoded.size(), u.audio.samples.size() * 9 / 10);
+  int best_lag = 0;
+  double best = -1e30;
+  for (int lag = -2205; lag <= 2205; lag += 11) {
+    double sum = 0.0;
+    for (size_t i = 0; i < u.audio.samples.size(); i += 3) {
+      const long j = static_cast<long>(i) + lag;
+      if (j >= 0 && j < static_cast<long>(decoded.size())) sum += u.audio.samples[i] * decoded[j];
+    }
+    if (sum > best) best = sum, best_lag = lag;
+  }
+  const double audio_offset = best_lag / 22050.0;
+  EXPECT_LT(std::abs(audio_offset), 0.010);
+
+  // The picture: how many pixels of each frame differ clearly from the closed mouth of the
+  // first frame (the dark of an open mouth, not the shading of pressed lips).
+  const std::string pixels = test::ReadBytes(dir / "g.raw");
+  const size_t frame_size = static_cast<size_t>(width) * height;
+  const size_t frames = pixels.size() / frame_size;
+  ASSERT_NEAR(frames / kFps, u.Duration(), 2.0 / kFps);
+  std::vector<double> openness(frames, 0.0);
+  for (size_t f = 0; f < frames; ++f) {
+    for (size_t p = 0; p < frame_size; ++p) {
+      openness[f] += std::abs(static_cast<uint8_t>(pixels[f * frame_size + p]) -
+                              static_cast<uint8_t>(pixels[p])) > 40;
+    }
+  }
+  const double widest = *std::max_element(openness.begin(), openness.end());
+  int checked = 0;
+  for (const VisemeSegment& s : visemes.segments) {
+    if (s.viseme != Viseme::kPP) continue;
+    // The closure: the run of closed frames (open by under a tenth of the widest) nearest to
+    // the bilabial's centre. A bilabial between vowels closes briefly, so the run's middle
+    // is the moment of closure; at the edge of a pause the lips stay closed, and the run must
+    // reach the bilabial.
+    const double expected = s.Centre() + audio_offset;
+    const double closed = 0.1 * widest;
+    long nearest = -1;
+    for (size_t f = 0; f < frames; ++f) {
+      if (openness[f] <= closed &&
+          (nearest < 0 || std::abs(f / kFps - expected) < std::abs(nearest / kFps - expected)))
+        nearest = static_cast<long>(f);
+    }
+    ASSERT_GE(nearest, 0) << "the lips never close near " << expected;
+    long first = nearest, last = nearest;
+    while (first > 0 && openness[first - 1] <= closed) --first;
+    while (last + 1 < static_cast<long>(frames) && openness[last + 1] <= closed) ++last;
+    const double from = first / kFps, to = last / kFps;
+    const bool brief = to - from < 0.2;
+    const double error = brief ? std::abs(0.5 * (from + to) - expected)
+                               : std::max({0.0, from - expected, expected - to});
+    EXPECT_LT(error, 0.045) << "bilabial at " << expected << " s, lips closed " << from << ".."
+                            << to << " s";
+    ++checked;
+  }
+  EXPECT_GE(checked, 6);
+}
+
+}  // namespace
+}  // namespace facies

@@ -1,0 +1,22 @@
+// Running the facies program as a user does, for the CLI tests.
+#pragma once
+
+#include <string>
+
+#include "support/test_meshes.h"
+
+namespace facies::test {
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs `facies ARGS` (a shell-quoted argument string) in `dir`.
+CliRun Facies(const std::string& args, const TempDir& dir);
+
+// Runs a shell command in `dir`; returns its exit code.
+int Shell(const std::string& command, const TempDir& dir);
+
+}  // namespace facies::test
