@@ -2,3 +2,6 @@ facies_add_benchmark(NAME io SOURCES core/io_bench.cc DEPS facies::model tinyobj
 facies_add_benchmark(NAME deform SOURCES rig/deform_bench.cc DEPS facies::rig)
 facies_add_benchmark(NAME timeline SOURCES anim/timeline_bench.cc DEPS facies::anim)
 facies_add_benchmark(NAME render SOURCES render/render_bench.cc DEPS facies::render facies::model)
+facies_add_benchmark(NAME speech SOURCES speech/speech_bench.cc DEPS facies::speech facies::model)
+target_compile_definitions(speech_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
+add_dependencies(speech_bench facies)

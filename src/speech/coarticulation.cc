@@ -181,8 +181,8 @@ Layer Coarticulate(const VisemeSequence& visemes, const Audio& audio, const Rig&
         tau = t - core_to;
         theta = options.carryover_rate;
       }
-      const double d = kDominance[static_cast<int>(segment.viseme)] *
-                       std::exp(-theta * std::pow(tau, options.exponent));
+      const double power = options.exponent == 1.0 ? tau : std::pow(tau, options.exponent);
+      const double d = kDominance[static_cast<int>(segment.viseme)] * std::exp(-theta * power);
       if (d < 1e-6) continue;
       const RigParams& target = targets[static_cast<int>(segment.viseme)];
       for (size_t k = 0; k < used.size(); ++k) {
@@ -215,15 +215,23 @@ Layer Coarticulate(const VisemeSequence& visemes, const Audio& audio, const Rig&
         const float goal = target.values[p];
         const double speed = p == jaw ? options.max_jaw_speed : options.max_lip_speed;
         // What the sound needs at least (lip pressure, the lower lip raised) ...
+        // Beyond the parameter's range over the speed an envelope cannot bind: only the
+        // samples within that reach of the centre are visited.
+        const RigParam& param = rig.params()[p];
+        const double reach = (param.max - param.min) / speed;
+        const size_t from =
+            std::lower_bound(times.begin(), times.end(), centre - reach) - times.begin();
+        const size_t to =
+            std::upper_bound(times.begin(), times.end(), centre + reach) - times.begin();
         if (goal > 0.0f && p != jaw) {
-          for (size_t i = 0; i < times.size(); ++i) {
+          for (size_t i = from; i < to; ++i) {
             const float floor = static_cast<float>(goal - speed * std::abs(times[i] - centre));
             curves[k][i] = std::max(curves[k][i], floor);
           }
         }
         // ... and at most (what parts the lips: all of it for a bilabial, the jaw for f/v).
         if ((bilabial && opens_lips[p]) || p == jaw) {
-          for (size_t i = 0; i < times.size(); ++i) {
+          for (size_t i = from; i < to; ++i) {
             const float ceiling = static_cast<float>(goal + speed * std::abs(times[i] - centre));
             curves[k][i] = std::min(curves[k][i], ceiling);
           }

@@ -58,7 +58,9 @@ int OnSynth(short* wav, int count, espeak_EVENT* events) {
     }
   }
   if (wav != nullptr && count > 0) {
-    for (int i = 0; i < count; ++i) capture->samples.push_back(wav[i] / 32768.0f);
+    const size_t at = capture->samples.size();
+    capture->samples.resize(at + count);
+    for (int i = 0; i < count; ++i) capture->samples[at + i] = wav[i] / 32768.0f;
   }
   return 0;
 }
