@@ -54,7 +54,6 @@ layout(location = 1) in vec3 normal;
 layout(location = 2) in vec4 color;
 uniform mat4 view;
 uniform mat4 projection;
-uniform int shading;  // 0 flat, 1 gouraud, 2 phong
 uniform float specular;
 uniform float shininess;
 out vec3 view_position;
@@ -69,7 +68,7 @@ void main() {
   view_normal = mat3(view) * normal;
   base_color = pow(color.rgb, vec3(2.2));  // the palette is sRGB; light in linear
   coverage = color.a;
-#ifdef GOURAUD
+#if SHADING == 1
   gouraud_color = Light(p.xyz, normalize(view_normal), base_color, specular, shininess);
 #else
   gouraud_color = vec3(0.0);
@@ -81,20 +80,20 @@ void main() {
 // A soft three-point rig in view space: a key light high on the left, a dim fill on the
 // right and a rim light from behind, with a little ambient.
 const char* kLighting = R"(
+// One light's diffuse and Blinn-Phong specular terms (written out, no arrays or loops:
+// llvmpipe keeps straight-line code in registers).
+vec3 Lamp(vec3 n, vec3 v, vec3 l, float power, vec3 albedo, float ks, float shine) {
+  float diffuse = max(dot(n, l), 0.0);
+  float spec = pow(max(dot(n, normalize(l + v)), 0.0), shine) * step(1e-6, diffuse);
+  return power * (diffuse * albedo + ks * spec);
+}
 vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine) {
   vec3 v = normalize(-p);
-  if (dot(n, v) < 0.0) n = -n;
-  vec3 dirs[3] = vec3[3](normalize(vec3(-0.45, 0.55, 0.70)), normalize(vec3(0.70, 0.10, 0.55)),
-                         normalize(vec3(0.0, 0.55, -0.85)));
-  float power[3] = float[3](0.85, 0.30, 0.40);
-  vec3 result = 0.20 * albedo;
-  for (int i = 0; i < 3; ++i) {
-    float diffuse = max(dot(n, dirs[i]), 0.0);
-    vec3 h = normalize(dirs[i] + v);
-    float spec = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), shine) : 0.0;
-    result += power[i] * (diffuse * albedo + ks * spec);
-  }
-  return result;
+  n *= sign(dot(n, v) + 1e-9);  // light the side the camera sees
+  return 0.20 * albedo +
+         Lamp(n, v, vec3(-0.4511, 0.5514, 0.7018), 0.85, albedo, ks, shine) +  // key
+         Lamp(n, v, vec3(0.7814, 0.1116, 0.6140), 0.30, albedo, ks, shine) +   // fill
+         Lamp(n, v, vec3(0.0, 0.5433, -0.8396), 0.40, albedo, ks, shine);     // rim
 }
 )";
 
@@ -107,29 +106,28 @@ in vec3 view_normal;
 in vec3 base_color;
 in vec3 gouraud_color;
 in float coverage;
-uniform int shading;
 uniform float specular;
 uniform float shininess;
 uniform float alpha;
 uniform vec3 override_color;
-uniform int use_override;
 out vec4 fragment;
 vec3 Light(vec3 p, vec3 n, vec3 albedo, float ks, float shine);
 void main() {
 #ifdef ALPHA_TEST
   if (coverage < 0.5) discard;  // the cornea: clear, so the iris behind it shows
 #endif
-  vec3 color;
-  if (use_override == 1) {
-    color = override_color;
-  } else if (shading == 0) {
-    vec3 n = normalize(cross(dFdx(view_position), dFdy(view_position)));
-    color = Light(view_position, n, base_color, specular, shininess);
-  } else if (shading == 1) {
-    color = gouraud_color;
-  } else {
-    color = Light(view_position, normalize(view_normal), base_color, specular, shininess);
-  }
+  // One build per shading mode: llvmpipe runs both sides of a branch (masked), even on a
+  // uniform, so a runtime switch would pay for every mode on every pixel.
+#if defined(OVERRIDE)
+  vec3 color = override_color;
+#elif SHADING == 0
+  vec3 n = normalize(cross(dFdx(view_position), dFdy(view_position)));
+  vec3 color = Light(view_position, n, base_color, specular, shininess);
+#elif SHADING == 1
+  vec3 color = gouraud_color;
+#else
+  vec3 color = Light(view_position, normalize(view_normal), base_color, specular, shininess);
+#endif
   // A gentle tone curve (Reinhard, white at 2.5) and the sRGB gamma.
   color = color * (1.0 + color / 6.25) / (1.0 + color);
   color = pow(clamp(color, 0.0, 1.0), vec3(1.0 / 2.2));
@@ -323,7 +321,8 @@ Vec2f ProjectToPixel(const CameraPose& camera, const RenderOptions& options, con
 
 struct Renderer::Impl {
   internal::EglContext context;
-  GLuint programs[2][2] = {};  // [gouraud][alpha test]
+  GLuint programs[3][2] = {};  // [shading][alpha test]
+  GLuint wire_program = 0;     // one colour (the wireframe)
   GLuint background = 0, vao = 0, empty_vao = 0;
   GLuint overlay_program = 0, overlay_vao = 0, overlay_buffer = 0;
   GLuint position_buffer = 0, normal_buffer = 0, color_buffer = 0, index_buffer = 0;
@@ -481,15 +480,22 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
 
 Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
   Impl& r = *impl_;
-  for (int gouraud = 0; gouraud < 2; ++gouraud) {
-    const char* version = gouraud ? "#version 330 core\n#define GOURAUD\n" : "#version 330 core\n";
-    r.programs[gouraud][0] =
+  const char* kVersions[3] = {"#version 330 core\n#define SHADING 0\n",
+                              "#version 330 core\n#define SHADING 1\n",
+                              "#version 330 core\n#define SHADING 2\n"};
+  for (int shading = 0; shading < 3; ++shading) {
+    const char* version = kVersions[shading];
+    r.programs[shading][0] =
         Link({Compile(GL_VERTEX_SHADER, {version, kVertexShader, kLighting}),
               Compile(GL_FRAGMENT_SHADER, {version, kFragmentShader, kLighting})});
-    r.programs[gouraud][1] = Link({Compile(GL_VERTEX_SHADER, {version, kVertexShader, kLighting}),
+    r.programs[shading][1] = Link({Compile(GL_VERTEX_SHADER, {version, kVertexShader, kLighting}),
                                    Compile(GL_FRAGMENT_SHADER, {version, "#define ALPHA_TEST\n",
                                                                 kFragmentShader, kLighting})});
   }
+  r.wire_program =
+      Link({Compile(GL_VERTEX_SHADER, {kVersions[0], kVertexShader, kLighting}),
+            Compile(GL_FRAGMENT_SHADER,
+                    {kVersions[0], "#define OVERRIDE\n", kFragmentShader, kLighting})});
   r.background = Link({Compile(GL_VERTEX_SHADER, {kBackgroundVertex}),
                        Compile(GL_FRAGMENT_SHADER, {kBackgroundFragment})});
   r.overlay_program = Link({Compile(GL_VERTEX_SHADER, {kOverlayVertex}),
@@ -535,12 +541,21 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
   glBindFramebuffer(GL_FRAMEBUFFER, r.msaa_fbo);
   glViewport(0, 0, options.width, options.height);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glDisable(GL_DEPTH_TEST);
-  glUseProgram(r.background);
-  glUniform3fv(glGetUniformLocation(r.background, "top"), 1, options.background_top.data());
-  glUniform3fv(glGetUniformLocation(r.background, "bottom"), 1, options.background_bottom.data());
-  glBindVertexArray(r.empty_vao);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  // The background is drawn after the opaque surfaces, behind them (depth 0.999, no depth
+  // writes), so that it shades only the pixels they leave; then come the see-through parts.
+  auto background = [&] {
+    glDepthFunc(GL_LESS);
+    glDepthMask(GL_FALSE);
+    glUseProgram(r.background);
+    glUniform3fv(glGetUniformLocation(r.background, "top"), 1, options.background_top.data());
+    glUniform3fv(glGetUniformLocation(r.background, "bottom"), 1,
+                 options.background_bottom.data());
+    glBindVertexArray(r.empty_vao);
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glDepthMask(GL_TRUE);
+    glBindVertexArray(r.vao);
+  };
+  bool background_drawn = false;
 
   const CameraPose camera = FrameCamera(mesh, options);
   const float distance = Distance(camera);
@@ -552,8 +567,6 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "view"), 1, GL_FALSE, view.data());
     glUniformMatrix4fv(glGetUniformLocation(program, "projection"), 1, GL_FALSE, projection.data());
-    glUniform1i(glGetUniformLocation(program, "shading"), static_cast<int>(options.shading));
-    glUniform1i(glGetUniformLocation(program, "use_override"), 0);
   };
   glBindVertexArray(r.vao);
   glEnable(GL_DEPTH_TEST);
@@ -562,9 +575,14 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
   glPolygonOffset(1.0f, 1.0f);
   GLuint current = 0;
   for (const Impl::Range& range : r.ranges) {
-    const GLuint program = r.programs[options.shading == Shading::kGouraud][range.alpha_test];
-    if (program != current) setup(current = program);
     const bool blend = range.look.alpha < 1.0f;
+    if (blend && !background_drawn) {  // ranges come opaque first
+      background();
+      background_drawn = true;
+      current = 0;
+    }
+    const GLuint program = r.programs[static_cast<int>(options.shading)][range.alpha_test];
+    if (program != current) setup(current = program);
     // Closed opaque surfaces hide their back faces: skip them (cards and cut surfaces are
     // seen from both sides).
     if (!blend && !range.alpha_test) glEnable(GL_CULL_FACE);
@@ -583,12 +601,12 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
     glDepthMask(GL_TRUE);
   }
   glDisable(GL_POLYGON_OFFSET_FILL);
+  if (!background_drawn) background();
   if (options.wireframe) {
-    const GLuint lines = r.programs[0][0];
+    const GLuint lines = r.wire_program;
     setup(lines);
     const GLint alpha = glGetUniformLocation(lines, "alpha");
     glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-    glUniform1i(glGetUniformLocation(lines, "use_override"), 1);
     const Vec3f line(0.05f, 0.05f, 0.08f);
     glUniform3fv(glGetUniformLocation(lines, "override_color"), 1, line.data());
     glUniform1f(alpha, 1.0f);
