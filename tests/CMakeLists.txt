@@ -48,7 +48,7 @@ target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_C
 
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
-    speech/alignment_test.cc
+    speech/alignment_test.cc speech/spoken_scene_test.cc
   DEPS facies_rig_test_support facies::speech facies::model)
 facies_add_test(NAME say
   SOURCES apps/say_test.cc

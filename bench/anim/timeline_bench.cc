@@ -25,8 +25,8 @@ struct Fixture {
       names.push_back(shape);
     names.push_back("emotion:happiness");
     std::mt19937_64 engine(1);
-    Layer base{"base", LayerMode::kAdditive, 1.0f, {}, {}},
-        top{"top", LayerMode::kOverride, 0.5f, {"mouth"}, {}};
+    Layer base{"base", LayerMode::kAdditive, 1.0f, {}, {}, {}},
+        top{"top", LayerMode::kOverride, 0.5f, {"mouth"}, {}, {}};
     for (size_t i = 0; i < 80; ++i) {
       Track track{names[i % names.size()], {}};
       for (int k = 0; k <= 240; ++k) {

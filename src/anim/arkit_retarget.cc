@@ -77,7 +77,7 @@ Timeline RetargetToArkit(const Timeline& timeline, const Rig& rig, double fps) {
   Timeline out;
   out.duration = timeline.duration;
   out.fps = fps;
-  Layer layer{"arkit", LayerMode::kAdditive, 1.0f, {}, {}};
+  Layer layer{"arkit", LayerMode::kAdditive, 1.0f, {}, {}, {}};
   for (Track& track : tracks) {
     const bool moves = std::any_of(track.keys.begin(), track.keys.end(),
                                    [](const Key& k) { return k.value > 1e-4f; });

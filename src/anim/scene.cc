@@ -38,7 +38,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
   if (root.contains("keys")) {
     const json& keys = root["keys"];
     if (!keys.is_object()) Fail(source, "keys: expected {track: [[time, value], ...]}");
-    Layer layer{"keys", LayerMode::kAdditive, 1.0f, {}, {}};
+    Layer layer{"keys", LayerMode::kAdditive, 1.0f, {}, {}, {}};
     for (const auto& [name, list] : keys.items()) {
       const std::string where = source + ": keys." + name;
       if (!list.is_array()) Fail(where, "expected [[time, value], ...]");
@@ -71,7 +71,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
   if (root.contains("emotions")) {
     const json& emotions = root["emotions"];
     if (!emotions.is_array()) Fail(source, "emotions: expected an array");
-    Layer layer{"emotions", LayerMode::kAdditive, 1.0f, {}, {}};
+    Layer layer{"emotions", LayerMode::kAdditive, 1.0f, {}, {}, {}};
     for (size_t i = 0; i < emotions.size(); ++i) {
       const json& e = emotions[i];
       const std::string where = source + ": emotions[" + std::to_string(i) + "]";
@@ -104,7 +104,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
   }
 
   // "blinks": true | {"seed": 7, "mean_interval": 3.5}; "saccades": true | {"seed": 3}.
-  Layer life{"life", LayerMode::kAdditive, 1.0f, {}, {}};
+  Layer life{"life", LayerMode::kAdditive, 1.0f, {}, {}, {}};
   if (root.contains("blinks") && !(root["blinks"].is_boolean() && !root["blinks"].get<bool>())) {
     const json& b = root["blinks"];
     BlinkOptions options;

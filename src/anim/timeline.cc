@@ -42,6 +42,7 @@ void Timeline::Validate(const std::string& where) const {
     const std::string at = where + ": layer " + std::to_string(l) +
                            (layer.name.empty() ? "" : " ('" + layer.name + "')");
     if (!std::isfinite(layer.weight)) throw Error(at + ": weight is not finite");
+    if (!layer.weight_keys.keys.empty()) layer.weight_keys.Validate(at + ": weight_keys");
     std::set<std::string> names;
     for (const Track& track : layer.tracks) {
       if (!names.insert(track.name).second)

@@ -177,6 +177,11 @@ std::string TimelineToJson(const Timeline& timeline) {
                 {"weight", layer.weight},
                 {"tracks", std::move(tracks)}};
     if (!layer.groups.empty()) out["groups"] = layer.groups;
+    if (!layer.weight_keys.keys.empty()) {
+      json keys = json::array();
+      for (const Key& key : layer.weight_keys.keys) keys.push_back(KeyToJson(key));
+      out["weight_keys"] = std::move(keys);
+    }
     layers.push_back(std::move(out));
   }
   root["layers"] = std::move(layers);
@@ -226,6 +231,14 @@ Timeline TimelineFromJson(std::string_view text, std::string_view source_view) {
       }
     }
     if (j.contains("weight")) layer.weight = static_cast<float>(Number(j, "weight", where));
+    if (j.contains("weight_keys")) {
+      const json& keys = j["weight_keys"];
+      if (!keys.is_array()) Fail(where, "weight_keys: expected an array of keys");
+      for (size_t k = 0; k < keys.size(); ++k) {
+        layer.weight_keys.keys.push_back(
+            KeyFromJson(keys[k], where + ".weight_keys[" + std::to_string(k) + "]"));
+      }
+    }
     if (j.contains("groups")) {
       if (!j["groups"].is_array()) Fail(where, "groups: expected an array of group names");
       for (const json& g : j["groups"]) {

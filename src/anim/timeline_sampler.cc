@@ -98,7 +98,9 @@ void TimelineSampler::Sample(double t, RigParams* params) const {
       const float value = track.track->Evaluate(t, &track.segment);
       for (const auto& [index, weight] : track.params) scratch_[index] += value * weight;
     }
-    const float w = layer.layer->weight;
+    const Track& weight_keys = layer.layer->weight_keys;
+    const float w = layer.layer->weight *
+                    (weight_keys.keys.empty() ? 1.0f : weight_keys.Evaluate(t, &layer.weight_segment));
     for (int p : layer.touched) {
       float& out = params->values[p];
       switch (layer.layer->mode) {

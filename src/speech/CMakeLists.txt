@@ -5,6 +5,7 @@ facies_add_library(NAME speech
     coarticulation.cc
     mfcc.cc
     mouth_cues.cc
+    spoken_scene.cc
     synthesizer.cc
     visemes.cc
   PUBLIC_DEPS facies::core facies::rig facies::anim Eigen3::Eigen

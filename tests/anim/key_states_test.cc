@@ -75,7 +75,7 @@ TEST(GltfImportTest, AWeightAnimationComesBackAsTracks) {
   b.time = 1.0;
   b.value = -0.8f;
   timeline.layers = {
-      {"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_side", {a, b}}, {"arkit:mouthSmileLeft", {b}}}}};
+      {"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_side", {a, b}}, {"arkit:mouthSmileLeft", {b}}}, {}}};
   timeline.layers[0].tracks[1].keys[0].value = 0.6f;
   const TimelineSampler sampler(timeline, DefaultRig());
   test::TempDir dir;

@@ -31,8 +31,8 @@ Timeline Sample() {
   c.time = 2.5;
   c.value = 1e-7f;
   timeline.layers = {
-      {"base", LayerMode::kOverride, 0.75f, {"mouth"}, {{"jaw_open", {a, b, c}}, {"au:L12", {c}}}},
-      {"", LayerMode::kMultiply, 1.0f, {}, {{"arkit:jawOpen", {a}}}}};
+      {"base", LayerMode::kOverride, 0.75f, {"mouth"}, {{"jaw_open", {a, b, c}}, {"au:L12", {c}}}, {}},
+      {"", LayerMode::kMultiply, 1.0f, {}, {{"arkit:jawOpen", {a}}}, {}}};
   return timeline;
 }
 
@@ -67,7 +67,7 @@ TEST(TimelineJsonTest, BadFilesNameTheField) {
 Timeline ArkitTimeline() {
   Timeline timeline;
   timeline.duration = 1.0;
-  Layer layer{"arkit", LayerMode::kAdditive, 1.0f, {}, {}};
+  Layer layer{"arkit", LayerMode::kAdditive, 1.0f, {}, {}, {}};
   for (size_t s = 0; s < 52; ++s) {
     Track track{"arkit:" + ArkitBlendshapeNames()[s], {}};
     for (int f = 0; f <= 60; ++f) {

@@ -24,10 +24,10 @@ TEST(TimelineSamplerTest, LayersCombineInOrder) {
   Timeline timeline;
   timeline.duration = 1.0;
   timeline.layers = {
-      {"base", LayerMode::kAdditive, 1.0f, {}, {{"jaw_open", {K(0, 0.2f), K(1, 0.6f)}}}},
-      {"more", LayerMode::kAdditive, 0.5f, {}, {{"jaw_open", {K(0, 0.2f)}}}},
-      {"scale", LayerMode::kMultiply, 1.0f, {}, {{"jaw_open", {K(0, 0.5f)}}}},
-      {"hold", LayerMode::kOverride, 0.25f, {}, {{"jaw_open", {K(0, 1.0f)}}}},
+      {"base", LayerMode::kAdditive, 1.0f, {}, {{"jaw_open", {K(0, 0.2f), K(1, 0.6f)}}}, {}},
+      {"more", LayerMode::kAdditive, 0.5f, {}, {{"jaw_open", {K(0, 0.2f)}}}, {}},
+      {"scale", LayerMode::kMultiply, 1.0f, {}, {{"jaw_open", {K(0, 0.5f)}}}, {}},
+      {"hold", LayerMode::kOverride, 0.25f, {}, {{"jaw_open", {K(0, 1.0f)}}}, {}},
   };
   const TimelineSampler sampler(timeline, DefaultRig());
   RigParams params;
@@ -45,12 +45,13 @@ TEST(TimelineSamplerTest, ExpressionsAndGroups) {
   Timeline timeline;
   timeline.duration = 1.0;
   timeline.layers = {
-      {"face", LayerMode::kAdditive, 1.0f, {}, {{"emotion:happiness", {K(0, 0.5f)}}}},
+      {"face", LayerMode::kAdditive, 1.0f, {}, {{"emotion:happiness", {K(0, 0.5f)}}}, {}},
       {"mouth only",
        LayerMode::kAdditive,
        1.0f,
        {"mouth"},
-       {{"au:1", {K(0, 1.0f)}}, {"arkit:jawOpen", {K(0, 0.3f)}}}}};
+       {{"au:1", {K(0, 1.0f)}}, {"arkit:jawOpen", {K(0, 0.3f)}}},
+       {}}};
   RigParams params;
   TimelineSampler(timeline, DefaultRig()).Sample(0.0, &params);
   ExpressionBuilder happy(DefaultRig());
@@ -64,7 +65,7 @@ TEST(TimelineSamplerTest, ExpressionsAndGroups) {
 TEST(TimelineSamplerTest, UnknownNamesListCloseMatches) {
   Timeline timeline;
   timeline.duration = 1.0;
-  timeline.layers = {{"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_opn", {K(0, 1)}}}}};
+  timeline.layers = {{"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_opn", {K(0, 1)}}}, {}}};
   EXPECT_THAT(
       test::ErrorOf([&] { TimelineSampler(timeline, DefaultRig()); }),
       HasSubstr(
@@ -81,7 +82,7 @@ TEST(TimelineSamplerTest, UnknownNamesListCloseMatches) {
 TEST(TimelineSamplerTest, FramesCoverTheDurationAndClamp) {
   Timeline timeline;
   timeline.duration = 2.0;
-  timeline.layers = {{"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_open", {K(0, 0), K(2, 3)}}}}};
+  timeline.layers = {{"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_open", {K(0, 0), K(2, 3)}}}, {}}};
   const TimelineSampler sampler(timeline, DefaultRig());
   const auto frames = sampler.SampleFrames(30);
   ASSERT_EQ(frames.size(), 61u);

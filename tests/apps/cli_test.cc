@@ -166,9 +166,11 @@ TEST(CliTest, AnimateWritesEveryFormat) {
   EXPECT_TRUE(std::filesystem::exists(dir / "seq_0004.obj"));
   EXPECT_EQ(Facies("animate a.json -o b.glb", dir).code, 0);
   EXPECT_EQ(Facies("animate a.glb -o c.json", dir).code, 0);
+  // Muscle and emotion tracks are retargeted onto ARKit's shapes for a Live Link CSV.
   const CliRun csv = Facies("animate scene.json -o a.csv", dir);
-  EXPECT_EQ(csv.code, 1);
-  EXPECT_THAT(csv.err, HasSubstr("an ARKit CSV holds ARKit weights"));
+  EXPECT_EQ(csv.code, 0) << csv.err;
+  EXPECT_THAT(csv.out, HasSubstr("retargeted onto ARKit's shapes"));
+  EXPECT_THAT(test::ReadBytes(dir / "a.csv"), HasSubstr("BrowInnerUp"));
   test::WriteText(dir / "bad.json",
                   R"({"facies_scene": 1, "duration": 1, "keys": {"jaw_opn": [[0, 1]]}})");
   const CliRun bad = Facies("animate bad.json -o bad.glb", dir);

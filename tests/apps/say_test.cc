@@ -110,6 +110,36 @@ TEST(SayTest, BatchDoesEveryLineOnceAndSkipsWhatIsDone) {
   EXPECT_THAT(run.err, HasSubstr("bad.tsv:2: expected id<TAB>text"));
 }
 
+TEST(SayTest, ScenesSpeakTheirLines) {
+  test::TempDir dir;
+  test::WriteText(dir / "scene.json", R"({"facies_scene": 1, "duration": 2, "fps": 30,
+    "emotions": [{"emotion": "happiness", "start": 0, "end": 6, "intensity": 0.6}],
+    "keys": {"jaw_open": [[0.0, 0.0], [0.2, 0.5], [0.4, 0.0]]},
+    "say": [{"text": "Hello there.", "start": 0.5},
+            {"text": "Nice to meet you.", "start": 2.5, "voice": "en-us+f3", "rate": 160}]})");
+  auto run = Facies("animate scene.json -o scene.json.out.json", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_TRUE(std::filesystem::exists(dir / "scene.json.out.wav"));
+  const std::string timeline = test::ReadBytes(dir / "scene.json.out.json");
+  EXPECT_THAT(timeline, HasSubstr("\"speech\""));
+  EXPECT_THAT(timeline, HasSubstr("\"weight_keys\""));
+  run = Facies("render scene.json --size 96x96 -o scene.mp4", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("with sound"));
+  // Lines that overlap are refused, naming them.
+  test::WriteText(dir / "overlap.json", R"({"facies_scene": 1, "duration": 2,
+    "say": [{"text": "One two three four five.", "start": 0}, {"text": "Six.", "start": 0.5}]})");
+  run = Facies("animate overlap.json -o o.json", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("say[1]: starts at 0.50 s, before say[0] ends"));
+  test::WriteText(dir / "typo.json", R"({"facies_scene": 1, "duration": 2,
+    "say": [{"text": "Hi.", "start": 0, "voice": "en-uss"}]})");
+  run = Facies("animate typo.json -o t.json", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("say[0]: unknown voice 'en-uss'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.json"));
+}
+
 // Reads raw little-endian 16-bit mono samples.
 std::vector<float> ReadPcm(const std::filesystem::path& path) {
   const std::string bytes = test::ReadBytes(path);

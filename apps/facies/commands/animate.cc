@@ -7,11 +7,13 @@
 #include "commands/common.h"
 #include "commands/rig_common.h"
 #include "facies/anim/animation_export.h"
+#include "facies/anim/arkit_retarget.h"
 #include "facies/anim/scene.h"
 #include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/obj.h"
+#include "facies/speech/spoken_scene.h"
 
 namespace facies::cli {
 namespace {
@@ -44,7 +46,16 @@ void RunAnimate(const AnimateOptions& options) {
                 "' (expected .glb, .gltf, .json, .csv, .pc2 or .obj for a sequence)");
   }
   CheckNotAnInput(options.output, {options.input, options.mesh, options.rig});
-  const Timeline timeline = ReadAnimation(options.input);
+  const Rig rig = LoadRig(options.mesh, options.rig);
+  Audio lines;  // what a scene's "say" lines speak: written beside the output as a WAV
+  const Timeline timeline = ReadSpokenAnimation(options.input, rig, &lines);
+  if (!lines.samples.empty()) {
+    std::filesystem::path wav = options.output;
+    wav.replace_extension(".wav");
+    CheckNotAnInput(wav, {options.input});
+    WriteWav(lines, wav);
+    std::printf("wrote %s (the scene's lines, %.2f s)\n", wav.c_str(), lines.Duration());
+  }
   const double fps = options.fps > 0 ? options.fps : timeline.fps;
   if (extension == ".json") {
     WriteTimeline(timeline, options.output);
@@ -53,17 +64,14 @@ void RunAnimate(const AnimateOptions& options) {
     return;
   }
   if (extension == ".csv") {
-    if (!AllArkit(timeline)) {
-      throw Error(options.input +
-                  ": an ARKit CSV holds ARKit weights, and this animation has other tracks "
-                  "(muscles, action units or emotions); export it to .glb, .json or .pc2");
-    }
-    const auto frames = SampleArkitWeights(timeline, fps);
+    // ARKit weights: as they are, or the rig's motion retargeted onto ARKit's shapes.
+    const Timeline arkit = AllArkit(timeline) ? timeline : RetargetToArkit(timeline, rig, fps);
+    const auto frames = SampleArkitWeights(arkit, fps);
     WriteFileAtomically(options.output, ArkitCsvToString(frames, fps));
-    std::printf("wrote %s (%zu frames at %g fps)\n", options.output.c_str(), frames.size(), fps);
+    std::printf("wrote %s (%zu frames at %g fps%s)\n", options.output.c_str(), frames.size(), fps,
+                AllArkit(timeline) ? "" : ", retargeted onto ARKit's shapes");
     return;
   }
-  const Rig rig = LoadRig(options.mesh, options.rig);
   const TimelineSampler sampler(timeline, rig);
 
   const KeyStates states(timeline, AnimationFolder(options.input), rig.rest().NumVertices());

@@ -12,6 +12,7 @@
 #include "facies/core/error.h"
 #include "facies/render/renderer.h"
 #include "facies/render/video_writer.h"
+#include "facies/speech/spoken_scene.h"
 
 namespace facies::cli {
 namespace {
@@ -47,17 +48,23 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 // An animation (scene, timeline, Live Link CSV or animated glTF) rendered frame by frame into
 // an MP4, with the sound track when given.
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
-  const Timeline timeline = ReadAnimation(o.input);
   const Rig rig = LoadRig(o.mesh, o.rig);
+  Audio lines;  // what a scene's "say" lines speak
+  const Timeline timeline = ReadSpokenAnimation(o.input, rig, &lines);
   const KeyStates states(timeline, AnimationFolder(o.input), rig.rest().NumVertices());
   VideoOptions video;
   video.fps = o.fps > 0 ? o.fps : timeline.fps;
   video.audio = o.audio;
+  std::unique_ptr<TemporaryWav> voice;
+  if (o.audio.empty() && !lines.samples.empty()) {
+    voice = std::make_unique<TemporaryWav>(lines);
+    video.audio = voice->path();
+  }
   Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
   const int frames =
       RenderTimelineVideo(timeline, rig, &states, options, video, o.output, &renderer, true);
   std::printf("wrote %s (%d frames, %dx%d at %g fps%s; %s)\n", o.output.c_str(), frames,
-              options.width, options.height, video.fps, o.audio.empty() ? "" : ", with sound",
+              options.width, options.height, video.fps, video.audio.empty() ? "" : ", with sound",
               renderer.Description().c_str());
 }
 

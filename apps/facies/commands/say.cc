@@ -2,8 +2,6 @@
 // dir/: text (or a recording and its transcript) -> phonemes -> visemes -> muscle motion ->
 // video with the voice, GLB (ARKit morph targets) + WAV, JSON timeline, ARKit CSV or Rhubarb
 // mouth cues.
-#include <unistd.h>
-
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -124,7 +122,7 @@ Spoken Speak(const SayOptions& o, const std::string& text, const Rig& rig) {
   timeline.fps = o.fps;
   // Below the speech: the expression the line is said with, and the life of a face.
   if (!o.emotions.empty()) {
-    Layer layer{"expression", LayerMode::kAdditive, 1.0f, {}, {}};
+    Layer layer{"expression", LayerMode::kAdditive, 1.0f, {}, {}, {}};
     for (const auto& [name, value] : ParseAssignments(o.emotions, "--emotion")) {
       EmotionFromString(name);  // a clear error for a wrong name
       layer.tracks.push_back({"emotion:" + name, {MakeKey(0.0, value)}});
@@ -132,7 +130,7 @@ Spoken Speak(const SayOptions& o, const std::string& text, const Rig& rig) {
     timeline.layers.push_back(std::move(layer));
   }
   if (!o.still) {
-    Layer life{"life", LayerMode::kAdditive, 1.0f, {}, {}};
+    Layer life{"life", LayerMode::kAdditive, 1.0f, {}, {}, {}};
     life.tracks.push_back(MakeBlinkTrack(timeline.duration, {}));
     for (Track& track : MakeSaccadeTracks(timeline.duration, {})) life.tracks.push_back(track);
     for (Track& track : MakeIdleHeadTracks(timeline.duration, {})) life.tracks.push_back(track);
@@ -158,30 +156,15 @@ std::string Write(const SayOptions& o, const Spoken& spoken, const Rig& rig, For
   switch (format) {
     case Format::kMp4: {
       // The sound track: the user's recording as it is, or the synthetic voice in a
-      // temporary WAV beside the output (removed afterwards).
-      std::filesystem::path wav = o.audio;
-      std::filesystem::path temporary;
-      if (wav.empty()) {
-        static std::atomic<int> counter{0};
-        temporary = std::filesystem::temp_directory_path() /
-                    ("facies-voice-" + std::to_string(getpid()) + "-" +
-                     std::to_string(counter++) + ".wav");
-        WriteWav(u.audio, temporary);
-        wav = temporary;
-      }
+      // temporary WAV (removed afterwards).
+      std::unique_ptr<TemporaryWav> voice;
+      if (o.audio.empty()) voice = std::make_unique<TemporaryWav>(u.audio);
       VideoOptions video;
       video.fps = o.fps;
-      video.audio = wav;
+      video.audio = voice ? voice->path() : std::filesystem::path(o.audio);
       const RenderOptions options = RenderOptionsOf(o);
-      int frames = 0;
-      try {
-        frames = RenderTimelineVideo(spoken.timeline, rig, nullptr, options, video, output,
-                                     renderer, progress);
-      } catch (...) {
-        if (!temporary.empty()) std::filesystem::remove(temporary);
-        throw;
-      }
-      if (!temporary.empty()) std::filesystem::remove(temporary);
+      const int frames = RenderTimelineVideo(spoken.timeline, rig, nullptr, options, video, output,
+                                             renderer, progress);
       std::snprintf(text, sizeof text, "%d frames, %dx%d at %g fps, %.2f s of speech", frames,
                     options.width, options.height, o.fps, u.Duration());
       return text;

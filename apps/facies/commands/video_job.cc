@@ -1,5 +1,8 @@
 #include "commands/video_job.h"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cstdio>
 
 #include "commands/progress.h"
@@ -26,6 +29,18 @@ int RenderTimelineVideo(const Timeline& timeline, const Rig& rig, const KeyState
   }
   writer.Finish();
   return frames;
+}
+
+TemporaryWav::TemporaryWav(const Audio& audio) {
+  static std::atomic<int> counter{0};
+  path_ = std::filesystem::temp_directory_path() /
+          ("facies-voice-" + std::to_string(getpid()) + "-" + std::to_string(counter++) + ".wav");
+  WriteWav(audio, path_);
+}
+
+TemporaryWav::~TemporaryWav() {
+  std::error_code ignored;
+  std::filesystem::remove(path_, ignored);
 }
 
 void ParseSize(const std::string& size, RenderOptions* options) {

@@ -29,6 +29,9 @@ struct Layer {
   // Track names: a rig parameter ("jaw_open"), "au:12" (also "au:L12"), "emotion:happiness"
   // or "arkit:jawOpen"; the value scales that expression.
   std::vector<Track> tracks;
+  // Keys that scale the weight over time (a layer fading in and out, speech that owns the
+  // mouth only while it speaks); no keys: the weight is constant.
+  Track weight_keys;
 
   bool operator==(const Layer&) const = default;
 };

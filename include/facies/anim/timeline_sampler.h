@@ -53,6 +53,7 @@ class TimelineSampler {
     std::vector<ResolvedTrack> tracks;
     std::vector<uint8_t> allowed;  // per rig parameter: in the layer's groups
     std::vector<int> touched;      // parameters its tracks move (and that are allowed)
+    mutable size_t weight_segment = 0;  // the weight keys' last segment
   };
   Timeline timeline_;
   ParamSpace space_;
