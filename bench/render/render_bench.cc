@@ -13,11 +13,13 @@ namespace {
 using namespace facies;
 const std::filesystem::path kData = FACIES_TEST_DATA_DIR;
 
-RenderOptions Hd(int samples) {
+// 1280x720, 4x multisampling; the benchmarks' argument is the shading (0 flat, 1 Gouraud,
+// 2 Phong).
+RenderOptions Hd(int64_t shading) {
   RenderOptions options;
   options.width = 1280;
   options.height = 720;
-  options.samples = samples;
+  options.shading = static_cast<Shading>(shading);
   return options;
 }
 
@@ -34,17 +36,17 @@ Shared& Get() {
 
 void BM_Render720p(benchmark::State& state) {
   Shared& s = Get();
-  const RenderOptions options = Hd(static_cast<int>(state.range(0)));
+  const RenderOptions options = Hd(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(s.renderer.Render(s.head, options));
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Render720p)->Arg(4)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render720p)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The same at 320x180: what does not scale with pixels (vertex work, uploads, read-back).
 void BM_RenderSmall(benchmark::State& state) {
   Shared& s = Get();
-  RenderOptions options = Hd(1);
+  RenderOptions options = Hd(2);
   options.width = 320;
   options.height = 180;
   for (auto _ : state) benchmark::DoNotOptimize(s.renderer.Render(s.head, options));
@@ -53,7 +55,7 @@ BENCHMARK(BM_RenderSmall)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_Encode720p(benchmark::State& state) {
   Shared& s = Get();
-  const Image frame = s.renderer.Render(s.head, Hd(4));
+  const Image frame = s.renderer.Render(s.head, Hd(2));
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "facies_bench_encode.mp4";
   VideoWriter writer(path, frame.width, frame.height, VideoOptions{});
@@ -67,7 +69,7 @@ BENCHMARK(BM_Encode720p)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(
 
 void BM_RenderAndEncode720p(benchmark::State& state) {
   Shared& s = Get();
-  const RenderOptions options = Hd(static_cast<int>(state.range(0)));
+  const RenderOptions options = Hd(state.range(0));
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "facies_bench_both.mp4";
   VideoWriter writer(path, options.width, options.height, VideoOptions{});
@@ -78,7 +80,7 @@ void BM_RenderAndEncode720p(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderAndEncode720p)
-    ->Arg(4)
+    ->Arg(2)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
