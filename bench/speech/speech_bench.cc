@@ -22,10 +22,10 @@ const std::filesystem::path kData = FACIES_TEST_DATA_DIR;
 
 // 1,000 words of plain English prose, seeded.
 std::string ThousandWords() {
-  static const char* kWords[] = {"the",   "quick",  "brown",  "fox",      "jumps", "over",
-                                 "a",     "lazy",   "dog",    "while",    "people", "speak",
-                                 "about", "many",   "things", "morning",  "and",   "evening",
-                                 "because", "language", "is", "beautiful", "we",   "travel"};
+  static const char* kWords[] = {"the",     "quick",    "brown",  "fox",       "jumps",  "over",
+                                 "a",       "lazy",     "dog",    "while",     "people", "speak",
+                                 "about",   "many",     "things", "morning",   "and",    "evening",
+                                 "because", "language", "is",     "beautiful", "we",     "travel"};
   std::mt19937 rng(7);
   std::string text;
   for (int i = 0; i < 1000; ++i) {
@@ -73,8 +73,7 @@ void BM_Say10Seconds720p(benchmark::State& state) {
       "This is a sentence of about ten seconds, spoken by the built-in head, rendered at seven "
       "hundred and twenty lines and encoded with its voice, to measure the whole command.";
   const double audio = Synthesize(sentence).Duration();
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / "facies_bench_say.mp4";
+  const std::filesystem::path out = std::filesystem::temp_directory_path() / "facies_bench_say.mp4";
   const std::string command = std::string("'") + FACIES_CLI_PATH + "' say '" + sentence +
                               "' --size 1280x720 -o '" + out.string() + "' >/dev/null 2>&1";
   double seconds = 0.0;

@@ -99,8 +99,9 @@ void TimelineSampler::Sample(double t, RigParams* params) const {
       for (const auto& [index, weight] : track.params) scratch_[index] += value * weight;
     }
     const Track& weight_keys = layer.layer->weight_keys;
-    const float w = layer.layer->weight *
-                    (weight_keys.keys.empty() ? 1.0f : weight_keys.Evaluate(t, &layer.weight_segment));
+    const float w =
+        layer.layer->weight *
+        (weight_keys.keys.empty() ? 1.0f : weight_keys.Evaluate(t, &layer.weight_segment));
     for (int p : layer.touched) {
       float& out = params->values[p];
       switch (layer.layer->mode) {

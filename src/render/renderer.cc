@@ -492,10 +492,9 @@ Renderer::Renderer() : impl_(std::make_unique<Impl>()) {
                                    Compile(GL_FRAGMENT_SHADER, {version, "#define ALPHA_TEST\n",
                                                                 kFragmentShader, kLighting})});
   }
-  r.wire_program =
-      Link({Compile(GL_VERTEX_SHADER, {kVersions[0], kVertexShader, kLighting}),
-            Compile(GL_FRAGMENT_SHADER,
-                    {kVersions[0], "#define OVERRIDE\n", kFragmentShader, kLighting})});
+  r.wire_program = Link({Compile(GL_VERTEX_SHADER, {kVersions[0], kVertexShader, kLighting}),
+                         Compile(GL_FRAGMENT_SHADER, {kVersions[0], "#define OVERRIDE\n",
+                                                      kFragmentShader, kLighting})});
   r.background = Link({Compile(GL_VERTEX_SHADER, {kBackgroundVertex}),
                        Compile(GL_FRAGMENT_SHADER, {kBackgroundFragment})});
   r.overlay_program = Link({Compile(GL_VERTEX_SHADER, {kOverlayVertex}),
@@ -548,8 +547,7 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
     glDepthMask(GL_FALSE);
     glUseProgram(r.background);
     glUniform3fv(glGetUniformLocation(r.background, "top"), 1, options.background_top.data());
-    glUniform3fv(glGetUniformLocation(r.background, "bottom"), 1,
-                 options.background_bottom.data());
+    glUniform3fv(glGetUniformLocation(r.background, "bottom"), 1, options.background_bottom.data());
     glBindVertexArray(r.empty_vao);
     glDrawArrays(GL_TRIANGLES, 0, 3);
     glDepthMask(GL_TRUE);

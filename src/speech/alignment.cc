@@ -28,8 +28,8 @@ double TimeWarp::operator()(double t) const {
   return t1 > t0 ? r0 + (t - t0) / (t1 - t0) * (r1 - r0) : r0;
 }
 
-TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
-                    const AlignmentOptions& options, AlignmentSummary* summary) {
+TimeWarp AlignAudio(const Audio& reference, const Audio& recording, const AlignmentOptions& options,
+                    AlignmentSummary* summary) {
   options.Check();
   const auto started = std::chrono::steady_clock::now();
   const double ref_seconds = reference.Duration(), rec_seconds = recording.Duration();
@@ -50,13 +50,15 @@ TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
 
   // DTW in a band around the diagonal j = i * m / n, with the symmetric step pattern
   // (diagonal steps cost twice the local distance, so that paths of any shape compare).
-  const int radius =
-      static_cast<int>(options.band * std::max(n, m)) + std::abs(n - m) / 2 + 2;
-  auto centre = [&](int i) { return static_cast<int>(std::lround(static_cast<double>(i) * (m - 1) / std::max(1, n - 1))); };
+  const int radius = static_cast<int>(options.band * std::max(n, m)) + std::abs(n - m) / 2 + 2;
+  auto centre = [&](int i) {
+    return static_cast<int>(std::lround(static_cast<double>(i) * (m - 1) / std::max(1, n - 1)));
+  };
   const int width = 2 * radius + 1;
   constexpr float kInf = std::numeric_limits<float>::infinity();
   std::vector<float> cost(static_cast<size_t>(n) * width, kInf);
-  std::vector<uint8_t> step(static_cast<size_t>(n) * width, 0);  // 0 diagonal, 1 from i-1, 2 from j-1
+  std::vector<uint8_t> step(static_cast<size_t>(n) * width,
+                            0);  // 0 diagonal, 1 from i-1, 2 from j-1
   auto at = [&](int i, int j) -> long {
     const int offset = j - centre(i) + radius;
     return offset >= 0 && offset < width ? static_cast<long>(i) * width + offset : -1;
@@ -71,7 +73,8 @@ TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
       float best = i == 0 && j == 0 ? 0.0f : kInf;
       uint8_t how = 0;
       if (i > 0 && j > 0) {
-        if (const long k = at(i - 1, j - 1); k >= 0 && cost[k] + 2 * d < best) best = cost[k] + 2 * d, how = 0;
+        if (const long k = at(i - 1, j - 1); k >= 0 && cost[k] + 2 * d < best)
+          best = cost[k] + 2 * d, how = 0;
       }
       if (i > 0) {
         if (const long k = at(i - 1, j); k >= 0 && cost[k] + d < best) best = cost[k] + d, how = 1;
@@ -85,7 +88,8 @@ TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
     }
   }
   const long end = at(n - 1, m - 1);
-  if (end < 0 || !std::isfinite(cost[end])) throw Error("the recording and the transcript could not be aligned");
+  if (end < 0 || !std::isfinite(cost[end]))
+    throw Error("the recording and the transcript could not be aligned");
 
   // Back-track; each reference frame maps to the middle of the recording frames it matched.
   std::vector<int> low(n, m), high(n, -1);
@@ -131,7 +135,8 @@ TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
     summary->recording_duration = rec_seconds;
     summary->mean_cost = cost[end] / (n + m);
     summary->path_length = length;
-    summary->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    summary->seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (ratio > 1.6 || ratio < 1 / 1.6) {
       std::snprintf(text, sizeof text,
                     "the transcript's speech (%.1f s) and the recording (%.1f s) differ much in "
@@ -163,7 +168,8 @@ Utterance AlignUtterance(const Utterance& synthetic, const Audio& recording,
     out.phonemes[k].start = std::max(out.phonemes[k].start, out.phonemes[k - 1].start);
     out.phonemes[k - 1].end = out.phonemes[k].start;
   }
-  for (const Word& w : synthetic.words) out.words.push_back({w.text, std::clamp(warp(w.start), 0.0, duration)});
+  for (const Word& w : synthetic.words)
+    out.words.push_back({w.text, std::clamp(warp(w.start), 0.0, duration)});
   return out;
 }
 

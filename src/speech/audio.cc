@@ -26,8 +26,9 @@ struct MemoryFile {
 sf_count_t MemoryLength(void* user) { return static_cast<MemoryFile*>(user)->bytes.size(); }
 sf_count_t MemorySeek(sf_count_t offset, int whence, void* user) {
   auto* file = static_cast<MemoryFile*>(user);
-  const sf_count_t base =
-      whence == SEEK_SET ? 0 : whence == SEEK_CUR ? file->position : file->bytes.size();
+  const sf_count_t base = whence == SEEK_SET   ? 0
+                          : whence == SEEK_CUR ? file->position
+                                               : file->bytes.size();
   file->position = std::max<sf_count_t>(0, base + offset);
   return file->position;
 }

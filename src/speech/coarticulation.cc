@@ -160,8 +160,9 @@ Layer Coarticulate(const VisemeSequence& visemes, const Audio& audio, const Rig&
   }
 
   // Dominance-weighted targets (Cohen and Massaro 1993).
-  const double reach = std::max(std::pow(-std::log(1e-4) / options.anticipation_rate, 1.0 / options.exponent),
-                                std::pow(-std::log(1e-4) / options.carryover_rate, 1.0 / options.exponent));
+  const double reach =
+      std::max(std::pow(-std::log(1e-4) / options.anticipation_rate, 1.0 / options.exponent),
+               std::pow(-std::log(1e-4) / options.carryover_rate, 1.0 / options.exponent));
   std::vector<std::vector<float>> curves(used.size(), std::vector<float>(times.size(), 0.0f));
   std::vector<double> num(used.size()), den(used.size());
   size_t first = 0;
@@ -170,7 +171,8 @@ Layer Coarticulate(const VisemeSequence& visemes, const Audio& audio, const Rig&
     while (first < segments.size() && segments[first].end + options.hold < t - reach) ++first;
     std::fill(num.begin(), num.end(), 0.0);
     std::fill(den.begin(), den.end(), 0.0);
-    for (size_t s = first; s < segments.size() && segments[s].start - options.hold <= t + reach; ++s) {
+    for (size_t s = first; s < segments.size() && segments[s].start - options.hold <= t + reach;
+         ++s) {
       const VisemeSegment& segment = segments[s];
       const double half = std::max(0.0, 0.5 * (segment.end - segment.start) - options.hold);
       const double core_from = segment.Centre() - half, core_to = segment.Centre() + half;

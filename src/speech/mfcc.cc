@@ -1,9 +1,9 @@
 #include "facies/speech/mfcc.h"
 
-#include <unsupported/Eigen/FFT>
 #include <cmath>
 #include <complex>
 #include <string>
+#include <unsupported/Eigen/FFT>
 #include <vector>
 
 #include "facies/core/error.h"

@@ -18,21 +18,30 @@ bool StartsWithAny(const std::string& ipa, std::initializer_list<const char*> pr
 // "father" and "cat").
 char ShapeOf(Viseme viseme, const std::string& ipa) {
   switch (viseme) {
-    case Viseme::kSil: return 'X';
-    case Viseme::kPP: return 'A';
-    case Viseme::kFF: return 'G';
-    case Viseme::kNn: return StartsWithAny(ipa, {"l", "ɫ", "ʎ", "ɭ"}) ? 'H' : 'B';
+    case Viseme::kSil:
+      return 'X';
+    case Viseme::kPP:
+      return 'A';
+    case Viseme::kFF:
+      return 'G';
+    case Viseme::kNn:
+      return StartsWithAny(ipa, {"l", "ɫ", "ʎ", "ɭ"}) ? 'H' : 'B';
     case Viseme::kTH:
     case Viseme::kDD:
     case Viseme::kKk:
     case Viseme::kCH:
     case Viseme::kSS:
-    case Viseme::kIh: return 'B';
-    case Viseme::kAa: return StartsWithAny(ipa, {"a", "ɑ"}) ? 'D' : 'C';
-    case Viseme::kE: return 'C';
+    case Viseme::kIh:
+      return 'B';
+    case Viseme::kAa:
+      return StartsWithAny(ipa, {"a", "ɑ"}) ? 'D' : 'C';
+    case Viseme::kE:
+      return 'C';
     case Viseme::kRR:
-    case Viseme::kOh: return 'E';
-    case Viseme::kOu: return 'F';
+    case Viseme::kOh:
+      return 'E';
+    case Viseme::kOu:
+      return 'F';
   }
   return 'B';
 }

@@ -44,8 +44,8 @@ std::vector<SceneLine> ParseSceneLines(std::string_view text, std::string_view s
       if (!j["voice"].is_string()) Fail(where, "voice: expected a name (facies voices)");
       line.synthesis.voice = j["voice"].get<std::string>();
     }
-    for (const auto& [field, value] : {std::pair{"rate", &line.synthesis.rate},
-                                       std::pair{"pitch", &line.synthesis.pitch}}) {
+    for (const auto& [field, value] :
+         {std::pair{"rate", &line.synthesis.rate}, std::pair{"pitch", &line.synthesis.pitch}}) {
       if (!j.contains(field)) continue;
       if (!j[field].is_number_integer()) Fail(where, std::string(field) + ": expected an integer");
       *value = j[field].get<int>();
@@ -108,8 +108,10 @@ Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* 
     const double in = std::max(0.0, line.start - kRamp);
     if (weight.empty() || in > weight.back().time + kRamp) {
       if (weight.empty() || in > weight.back().time) weight.push_back(MakeKey(in, 0.0f));
-      if (line.start > weight.back().time) weight.push_back(MakeKey(line.start, 1.0f));
-      else weight.back().value = 1.0f;
+      if (line.start > weight.back().time)
+        weight.push_back(MakeKey(line.start, 1.0f));
+      else
+        weight.back().value = 1.0f;
     } else {
       weight.pop_back();  // the previous line's fade-out
     }
@@ -120,12 +122,14 @@ Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* 
     const size_t offset = static_cast<size_t>(std::lround(line.start * sound.sample_rate));
     if (sound.samples.size() < offset + u.audio.samples.size())
       sound.samples.resize(offset + u.audio.samples.size(), 0.0f);
-    for (size_t i = 0; i < u.audio.samples.size(); ++i) sound.samples[offset + i] += u.audio.samples[i];
+    for (size_t i = 0; i < u.audio.samples.size(); ++i)
+      sound.samples[offset + i] += u.audio.samples[i];
     previous_end = end;
     previous = k;
   }
   timeline->duration = std::max(timeline->duration, previous_end);
-  sound.samples.resize(static_cast<size_t>(std::ceil(timeline->duration * sound.sample_rate)), 0.0f);
+  sound.samples.resize(static_cast<size_t>(std::ceil(timeline->duration * sound.sample_rate)),
+                       0.0f);
   timeline->layers.push_back(std::move(speech));
   timeline->Validate("speech");
   return sound;

@@ -51,8 +51,8 @@ int OnSynth(short* wav, int count, espeak_EVENT* events) {
   if (capture == nullptr) return 0;
   for (espeak_EVENT* e = events; e->type != espeakEVENT_LIST_TERMINATED; ++e) {
     if (e->type == espeakEVENT_PHONEME) {
-      capture->events.push_back({e->type, e->audio_position, 0, 0,
-                                 std::string(e->id.string, strnlen(e->id.string, 8))});
+      capture->events.push_back(
+          {e->type, e->audio_position, 0, 0, std::string(e->id.string, strnlen(e->id.string, 8))});
     } else if (e->type == espeakEVENT_WORD) {
       capture->events.push_back({e->type, e->audio_position, e->text_position, e->length, {}});
     }
@@ -69,8 +69,10 @@ int OnSynth(short* wav, int count, espeak_EVENT* events) {
 char32_t NextCodePoint(std::string_view text, size_t* i) {
   const auto byte = static_cast<unsigned char>(text[*i]);
   int extra = byte >= 0xF0 ? 3 : byte >= 0xE0 ? 2 : byte >= 0xC0 ? 1 : 0;
-  char32_t code = extra == 3 ? byte & 0x07 : extra == 2 ? byte & 0x0F : extra == 1 ? byte & 0x1F
-                                                                                   : byte;
+  char32_t code = extra == 3   ? byte & 0x07
+                  : extra == 2 ? byte & 0x0F
+                  : extra == 1 ? byte & 0x1F
+                               : byte;
   ++*i;
   for (; extra > 0 && *i < text.size(); --extra, ++*i) {
     code = (code << 6) | (static_cast<unsigned char>(text[*i]) & 0x3F);
@@ -113,8 +115,9 @@ void SelectVoice(const std::string& voice) {  // call with the lock held
   }
   if (espeak_SetVoiceByName(voice.c_str()) == EE_OK) return;
   if (plus != std::string::npos && espeak_SetVoiceByName(voice.substr(0, plus).c_str()) == EE_OK) {
-    throw Error(UnknownNameMessage("voice variant", voice.substr(plus + 1), ListVoiceVariantsLocked()) +
-                " (see 'facies voices --variants')");
+    throw Error(
+        UnknownNameMessage("voice variant", voice.substr(plus + 1), ListVoiceVariantsLocked()) +
+        " (see 'facies voices --variants')");
   }
   throw Error(UnknownNameMessage("voice", voice.substr(0, plus), VoiceCandidates()) +
               " (see 'facies voices')");
@@ -126,7 +129,8 @@ void SynthesisOptions::Check() const {
   if (voice.empty()) throw Error("voice: empty (for example en-us)");
   if (rate < espeakRATE_MINIMUM || rate > espeakRATE_MAXIMUM)
     throw Error("rate: " + std::to_string(rate) + " words per minute is outside 80..450");
-  if (pitch < 0 || pitch > 100) throw Error("pitch: " + std::to_string(pitch) + " is outside 0..100");
+  if (pitch < 0 || pitch > 100)
+    throw Error("pitch: " + std::to_string(pitch) + " is outside 0..100");
 }
 
 bool HasSpeakableText(std::string_view text) {
@@ -161,11 +165,12 @@ Utterance Synthesize(std::string_view text, const SynthesisOptions& options) {
     g_capture = &capture;
     const std::string copy(text);
     const unsigned flags = espeakCHARS_UTF8 | (options.ssml ? espeakSSML : 0);
-    const espeak_ERROR status = espeak_Synth(copy.c_str(), copy.size() + 1, 0, POS_CHARACTER, 0,
-                                             flags, nullptr, nullptr);
+    const espeak_ERROR status =
+        espeak_Synth(copy.c_str(), copy.size() + 1, 0, POS_CHARACTER, 0, flags, nullptr, nullptr);
     espeak_Synchronize();
     g_capture = nullptr;
-    if (status != EE_OK) throw Error("espeak-ng: synthesis failed (error " + std::to_string(status) + ")");
+    if (status != EE_OK)
+      throw Error("espeak-ng: synthesis failed (error " + std::to_string(status) + ")");
   }
 
   Utterance out;
@@ -197,9 +202,11 @@ Utterance Synthesize(std::string_view text, const SynthesisOptions& options) {
     const double t = e.ms / 1000.0;
     if (e.type == espeakEVENT_WORD) {
       std::string word;
-      if (e.text_position >= 1 && e.length > 0 && static_cast<size_t>(e.text_position) < offsets.size()) {
+      if (e.text_position >= 1 && e.length > 0 &&
+          static_cast<size_t>(e.text_position) < offsets.size()) {
         const size_t from = offsets[e.text_position - 1];
-        const size_t to = offsets[std::min(offsets.size() - 1, static_cast<size_t>(e.text_position - 1 + e.length))];
+        const size_t to = offsets[std::min(offsets.size() - 1,
+                                           static_cast<size_t>(e.text_position - 1 + e.length))];
         word = std::string(text.substr(from, to - from));
       }
       out.words.push_back({word, t});
@@ -207,7 +214,8 @@ Utterance Synthesize(std::string_view text, const SynthesisOptions& options) {
       add(e.phoneme, t, static_cast<int>(out.words.size()) - 1);
     }
   }
-  for (size_t i = 0; i + 1 < out.phonemes.size(); ++i) out.phonemes[i].end = out.phonemes[i + 1].start;
+  for (size_t i = 0; i + 1 < out.phonemes.size(); ++i)
+    out.phonemes[i].end = out.phonemes[i + 1].start;
   if (!out.phonemes.empty() && out.phonemes.front().end <= 0.0 && out.phonemes.size() > 1)
     out.phonemes.erase(out.phonemes.begin());
   const bool spoke = std::any_of(out.phonemes.begin(), out.phonemes.end(),
@@ -234,8 +242,8 @@ std::vector<VoiceInfo> ListVoicesLocked() {
   EngineSampleRate();
   std::vector<VoiceInfo> out;
   for (const espeak_VOICE** v = espeak_ListVoices(nullptr); *v != nullptr; ++v) {
-    VoiceInfo info{(*v)->name ? (*v)->name : "", (*v)->identifier ? (*v)->identifier : "", {},
-                   (*v)->gender};
+    VoiceInfo info{
+        (*v)->name ? (*v)->name : "", (*v)->identifier ? (*v)->identifier : "", {}, (*v)->gender};
     // languages: (priority byte, name, NUL) pairs ending with an empty name.
     for (const char* l = (*v)->languages; l != nullptr && l[0] != 0 && l[1] != 0;
          l += std::strlen(l + 1) + 2) {

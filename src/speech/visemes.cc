@@ -22,53 +22,118 @@ struct Entry {
 // backness and rounding.
 constexpr std::array kTable = {
     // affricates first: they begin with a stop
-    Entry{"tʃ", Viseme::kCH}, Entry{"dʒ", Viseme::kCH}, Entry{"tɕ", Viseme::kCH},
-    Entry{"dʑ", Viseme::kCH}, Entry{"ts", Viseme::kSS}, Entry{"dz", Viseme::kSS},
+    Entry{"tʃ", Viseme::kCH},
+    Entry{"dʒ", Viseme::kCH},
+    Entry{"tɕ", Viseme::kCH},
+    Entry{"dʑ", Viseme::kCH},
+    Entry{"ts", Viseme::kSS},
+    Entry{"dz", Viseme::kSS},
     Entry{"pf", Viseme::kFF},
     // consonants
-    Entry{"p", Viseme::kPP}, Entry{"b", Viseme::kPP}, Entry{"m", Viseme::kPP},
-    Entry{"ɓ", Viseme::kPP}, Entry{"ʙ", Viseme::kPP},
-    Entry{"f", Viseme::kFF}, Entry{"v", Viseme::kFF}, Entry{"ɱ", Viseme::kFF},
-    Entry{"ʋ", Viseme::kFF}, Entry{"ɸ", Viseme::kFF}, Entry{"β", Viseme::kFF},
-    Entry{"θ", Viseme::kTH}, Entry{"ð", Viseme::kTH},
-    Entry{"t", Viseme::kDD}, Entry{"d", Viseme::kDD}, Entry{"ɾ", Viseme::kDD},
-    Entry{"ʈ", Viseme::kDD}, Entry{"ɖ", Viseme::kDD}, Entry{"ɗ", Viseme::kDD},
-    Entry{"k", Viseme::kKk}, Entry{"g", Viseme::kKk}, Entry{"ɡ", Viseme::kKk},
-    Entry{"ŋ", Viseme::kKk}, Entry{"x", Viseme::kKk}, Entry{"ɣ", Viseme::kKk},
-    Entry{"q", Viseme::kKk}, Entry{"ɢ", Viseme::kKk}, Entry{"χ", Viseme::kKk},
-    Entry{"ħ", Viseme::kKk}, Entry{"ʕ", Viseme::kKk}, Entry{"h", Viseme::kKk},
-    Entry{"ɦ", Viseme::kKk}, Entry{"ʔ", Viseme::kKk}, Entry{"ɰ", Viseme::kKk},
-    Entry{"ʃ", Viseme::kCH}, Entry{"ʒ", Viseme::kCH}, Entry{"ɕ", Viseme::kCH},
-    Entry{"ʑ", Viseme::kCH}, Entry{"c", Viseme::kCH}, Entry{"ɟ", Viseme::kCH},
-    Entry{"ç", Viseme::kCH}, Entry{"ʝ", Viseme::kCH}, Entry{"ʂ", Viseme::kCH},
+    Entry{"p", Viseme::kPP},
+    Entry{"b", Viseme::kPP},
+    Entry{"m", Viseme::kPP},
+    Entry{"ɓ", Viseme::kPP},
+    Entry{"ʙ", Viseme::kPP},
+    Entry{"f", Viseme::kFF},
+    Entry{"v", Viseme::kFF},
+    Entry{"ɱ", Viseme::kFF},
+    Entry{"ʋ", Viseme::kFF},
+    Entry{"ɸ", Viseme::kFF},
+    Entry{"β", Viseme::kFF},
+    Entry{"θ", Viseme::kTH},
+    Entry{"ð", Viseme::kTH},
+    Entry{"t", Viseme::kDD},
+    Entry{"d", Viseme::kDD},
+    Entry{"ɾ", Viseme::kDD},
+    Entry{"ʈ", Viseme::kDD},
+    Entry{"ɖ", Viseme::kDD},
+    Entry{"ɗ", Viseme::kDD},
+    Entry{"k", Viseme::kKk},
+    Entry{"g", Viseme::kKk},
+    Entry{"ɡ", Viseme::kKk},
+    Entry{"ŋ", Viseme::kKk},
+    Entry{"x", Viseme::kKk},
+    Entry{"ɣ", Viseme::kKk},
+    Entry{"q", Viseme::kKk},
+    Entry{"ɢ", Viseme::kKk},
+    Entry{"χ", Viseme::kKk},
+    Entry{"ħ", Viseme::kKk},
+    Entry{"ʕ", Viseme::kKk},
+    Entry{"h", Viseme::kKk},
+    Entry{"ɦ", Viseme::kKk},
+    Entry{"ʔ", Viseme::kKk},
+    Entry{"ɰ", Viseme::kKk},
+    Entry{"ʃ", Viseme::kCH},
+    Entry{"ʒ", Viseme::kCH},
+    Entry{"ɕ", Viseme::kCH},
+    Entry{"ʑ", Viseme::kCH},
+    Entry{"c", Viseme::kCH},
+    Entry{"ɟ", Viseme::kCH},
+    Entry{"ç", Viseme::kCH},
+    Entry{"ʝ", Viseme::kCH},
+    Entry{"ʂ", Viseme::kCH},
     Entry{"ʐ", Viseme::kCH},
-    Entry{"s", Viseme::kSS}, Entry{"z", Viseme::kSS},
-    Entry{"n", Viseme::kNn}, Entry{"ɲ", Viseme::kNn}, Entry{"ɳ", Viseme::kNn},
-    Entry{"ɴ", Viseme::kNn}, Entry{"l", Viseme::kNn}, Entry{"ɫ", Viseme::kNn},
-    Entry{"ʎ", Viseme::kNn}, Entry{"ɬ", Viseme::kNn}, Entry{"ɮ", Viseme::kNn},
-    Entry{"ɭ", Viseme::kNn}, Entry{"ʟ", Viseme::kNn},
-    Entry{"r", Viseme::kRR}, Entry{"ɹ", Viseme::kRR}, Entry{"ɻ", Viseme::kRR},
-    Entry{"ʁ", Viseme::kRR}, Entry{"ʀ", Viseme::kRR}, Entry{"ɽ", Viseme::kRR},
-    Entry{"ɚ", Viseme::kRR}, Entry{"ɝ", Viseme::kRR},
+    Entry{"s", Viseme::kSS},
+    Entry{"z", Viseme::kSS},
+    Entry{"n", Viseme::kNn},
+    Entry{"ɲ", Viseme::kNn},
+    Entry{"ɳ", Viseme::kNn},
+    Entry{"ɴ", Viseme::kNn},
+    Entry{"l", Viseme::kNn},
+    Entry{"ɫ", Viseme::kNn},
+    Entry{"ʎ", Viseme::kNn},
+    Entry{"ɬ", Viseme::kNn},
+    Entry{"ɮ", Viseme::kNn},
+    Entry{"ɭ", Viseme::kNn},
+    Entry{"ʟ", Viseme::kNn},
+    Entry{"r", Viseme::kRR},
+    Entry{"ɹ", Viseme::kRR},
+    Entry{"ɻ", Viseme::kRR},
+    Entry{"ʁ", Viseme::kRR},
+    Entry{"ʀ", Viseme::kRR},
+    Entry{"ɽ", Viseme::kRR},
+    Entry{"ɚ", Viseme::kRR},
+    Entry{"ɝ", Viseme::kRR},
     // glides
-    Entry{"j", Viseme::kIh}, Entry{"w", Viseme::kOu}, Entry{"ɥ", Viseme::kOu},
+    Entry{"j", Viseme::kIh},
+    Entry{"w", Viseme::kOu},
+    Entry{"ɥ", Viseme::kOu},
     // vowels
-    Entry{"a", Viseme::kAa}, Entry{"ɑ", Viseme::kAa}, Entry{"ɐ", Viseme::kAa},
-    Entry{"æ", Viseme::kAa}, Entry{"ʌ", Viseme::kAa}, Entry{"ɶ", Viseme::kAa},
-    Entry{"e", Viseme::kE}, Entry{"ɛ", Viseme::kE}, Entry{"ə", Viseme::kE},
-    Entry{"ɜ", Viseme::kE}, Entry{"ɘ", Viseme::kE}, Entry{"ɞ", Viseme::kE},
-    Entry{"i", Viseme::kIh}, Entry{"ɪ", Viseme::kIh}, Entry{"ɨ", Viseme::kIh},
-    Entry{"y", Viseme::kIh}, Entry{"ʏ", Viseme::kIh}, Entry{"ɯ", Viseme::kIh},
-    Entry{"o", Viseme::kOh}, Entry{"ɔ", Viseme::kOh}, Entry{"ɒ", Viseme::kOh},
-    Entry{"ø", Viseme::kOh}, Entry{"œ", Viseme::kOh}, Entry{"ɤ", Viseme::kOh},
+    Entry{"a", Viseme::kAa},
+    Entry{"ɑ", Viseme::kAa},
+    Entry{"ɐ", Viseme::kAa},
+    Entry{"æ", Viseme::kAa},
+    Entry{"ʌ", Viseme::kAa},
+    Entry{"ɶ", Viseme::kAa},
+    Entry{"e", Viseme::kE},
+    Entry{"ɛ", Viseme::kE},
+    Entry{"ə", Viseme::kE},
+    Entry{"ɜ", Viseme::kE},
+    Entry{"ɘ", Viseme::kE},
+    Entry{"ɞ", Viseme::kE},
+    Entry{"i", Viseme::kIh},
+    Entry{"ɪ", Viseme::kIh},
+    Entry{"ɨ", Viseme::kIh},
+    Entry{"y", Viseme::kIh},
+    Entry{"ʏ", Viseme::kIh},
+    Entry{"ɯ", Viseme::kIh},
+    Entry{"o", Viseme::kOh},
+    Entry{"ɔ", Viseme::kOh},
+    Entry{"ɒ", Viseme::kOh},
+    Entry{"ø", Viseme::kOh},
+    Entry{"œ", Viseme::kOh},
+    Entry{"ɤ", Viseme::kOh},
     Entry{"ɵ", Viseme::kOh},
-    Entry{"u", Viseme::kOu}, Entry{"ʊ", Viseme::kOu}, Entry{"ʉ", Viseme::kOu},
+    Entry{"u", Viseme::kOu},
+    Entry{"ʊ", Viseme::kOu},
+    Entry{"ʉ", Viseme::kOu},
 };
 
 // Marks that change neither the mouth's shape nor the class: length, stress, syllable
 // breaks, tie bars, aspiration and other modifier letters.
-constexpr std::array<std::string_view, 14> kIgnored = {"ː", "ˑ", "ˈ", "ˌ", ".", "‿", "͡", "͜",
-                                                       "ʰ", "ʲ", "ʷ", "ˠ", "ˤ", "-"};
+constexpr std::array<std::string_view, 14> kIgnored = {"ː", "ˑ", "ˈ", "ˌ", ".", "‿", "͡",
+                                                       "͜",  "ʰ", "ʲ", "ʷ", "ˠ", "ˤ", "-"};
 
 size_t CodePointLength(unsigned char byte) {
   return byte >= 0xF0 ? 4 : byte >= 0xE0 ? 3 : byte >= 0xC0 ? 2 : 1;
@@ -90,9 +155,7 @@ bool LooksLikeVowel(std::string_view s) {
 
 }  // namespace
 
-const char* ToString(Viseme viseme) {
-  return VisemeNames()[static_cast<int>(viseme)].c_str();
-}
+const char* ToString(Viseme viseme) { return VisemeNames()[static_cast<int>(viseme)].c_str(); }
 
 Viseme VisemeFromString(std::string_view name) {
   const std::vector<std::string>& names = VisemeNames();
@@ -152,7 +215,8 @@ VisemeSequence ToVisemes(const std::vector<Phoneme>& phonemes) {
     const Phoneme& phoneme = phonemes[p];
     bool known = true;
     const std::vector<VisemePart> parts = VisemesOfPhoneme(phoneme.ipa, &known);
-    if (!known && std::find(out.unknown.begin(), out.unknown.end(), phoneme.ipa) == out.unknown.end())
+    if (!known &&
+        std::find(out.unknown.begin(), out.unknown.end(), phoneme.ipa) == out.unknown.end())
       out.unknown.push_back(phoneme.ipa);
     double start = phoneme.start;
     const double length = phoneme.end - phoneme.start;

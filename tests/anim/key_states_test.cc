@@ -74,8 +74,12 @@ TEST(GltfImportTest, AWeightAnimationComesBackAsTracks) {
   a.value = 0.0f;
   b.time = 1.0;
   b.value = -0.8f;
-  timeline.layers = {
-      {"l", LayerMode::kAdditive, 1.0f, {}, {{"jaw_side", {a, b}}, {"arkit:mouthSmileLeft", {b}}}, {}}};
+  timeline.layers = {{"l",
+                      LayerMode::kAdditive,
+                      1.0f,
+                      {},
+                      {{"jaw_side", {a, b}}, {"arkit:mouthSmileLeft", {b}}},
+                      {}}};
   timeline.layers[0].tracks[1].keys[0].value = 0.6f;
   const TimelineSampler sampler(timeline, DefaultRig());
   test::TempDir dir;

@@ -30,9 +30,13 @@ Timeline Sample() {
   b.bezier[1] = 0.1f;
   c.time = 2.5;
   c.value = 1e-7f;
-  timeline.layers = {
-      {"base", LayerMode::kOverride, 0.75f, {"mouth"}, {{"jaw_open", {a, b, c}}, {"au:L12", {c}}}, {}},
-      {"", LayerMode::kMultiply, 1.0f, {}, {{"arkit:jawOpen", {a}}}, {}}};
+  timeline.layers = {{"base",
+                      LayerMode::kOverride,
+                      0.75f,
+                      {"mouth"},
+                      {{"jaw_open", {a, b, c}}, {"au:L12", {c}}},
+                      {}},
+                     {"", LayerMode::kMultiply, 1.0f, {}, {{"arkit:jawOpen", {a}}}, {}}};
   return timeline;
 }
 

@@ -1,4 +1,6 @@
 // The facies program as a user runs it: exit codes, messages, files written or not.
+#include "support/cli.h"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -6,7 +8,6 @@
 #include <cstdio>
 
 #include "facies/core/io/mesh_io.h"
-#include "support/cli.h"
 #include "support/test_meshes.h"
 
 namespace facies {

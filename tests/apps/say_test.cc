@@ -14,9 +14,9 @@
 namespace facies {
 namespace {
 
+using test::Facies;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
-using test::Facies;
 
 TEST(SayTest, WritesEveryFormat) {
   test::TempDir dir;
@@ -43,7 +43,8 @@ TEST(SayTest, WritesEveryFormat) {
   EXPECT_THAT(run.out, HasSubstr("52 ARKit morph targets"));
   run = Facies("say 'Hello.' -o line.csv", dir);
   ASSERT_EQ(run.code, 0) << run.err;
-  EXPECT_THAT(test::ReadBytes(dir / "line.csv"), StartsWith("Timecode,BlendShapeCount,EyeBlinkLeft"));
+  EXPECT_THAT(test::ReadBytes(dir / "line.csv"),
+              StartsWith("Timecode,BlendShapeCount,EyeBlinkLeft"));
   run = Facies("say 'Hello.' -o voice.wav", dir);
   ASSERT_EQ(run.code, 0) << run.err;
   run = Facies("voices", dir);
@@ -84,8 +85,8 @@ TEST(SayTest, BadInputIsAClearErrorAndWritesNothing) {
 
 TEST(SayTest, ARecordingWithItsTranscript) {
   test::TempDir dir;
-  ASSERT_EQ(Facies("say 'Good morning, everyone.' --voice en-us+f3 --rate 150 -o rec.wav", dir).code,
-            0);
+  ASSERT_EQ(
+      Facies("say 'Good morning, everyone.' --voice en-us+f3 --rate 150 -o rec.wav", dir).code, 0);
   const auto run = Facies("say --audio rec.wav --text 'Good morning, everyone.' -o cues.tsv", dir);
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_THAT(run.err, HasSubstr("aligned the transcript"));

@@ -130,12 +130,14 @@ TEST(AudioTest, WavRoundTripAndResampling) {
   test::TempDir dir;
   Audio tone;
   tone.sample_rate = 16000;
-  for (int i = 0; i < 16000; ++i) tone.samples.push_back(0.5f * std::sin(2 * M_PI * 440 * i / 16000.0));
+  for (int i = 0; i < 16000; ++i)
+    tone.samples.push_back(0.5f * std::sin(2 * M_PI * 440 * i / 16000.0));
   WriteWav(tone, dir / "tone.wav");
   const Audio back = ReadAudio(dir / "tone.wav");
   EXPECT_EQ(back.sample_rate, 16000);
   ASSERT_EQ(back.samples.size(), tone.samples.size());
-  for (size_t i = 0; i < tone.samples.size(); i += 97) EXPECT_NEAR(back.samples[i], tone.samples[i], 1e-4f);
+  for (size_t i = 0; i < tone.samples.size(); i += 97)
+    EXPECT_NEAR(back.samples[i], tone.samples[i], 1e-4f);
   const Audio up = Resample(tone, 22050);
   EXPECT_NEAR(up.Duration(), 1.0, 0.002);
   // No temporary file left beside it.
@@ -149,7 +151,9 @@ TEST(AudioTest, NotAudioIsAClearError) {
               HasSubstr("notes.wav: not an audio file"));
   EXPECT_THAT(test::ErrorOf([&] { ReadAudio(dir / "missing.wav"); }),
               HasSubstr("missing.wav: no such audio file"));
-  EXPECT_THAT(test::ErrorOf([&] { WriteWav(Audio{{0.0f}, 22050}, dir / "nowhere" / "x.wav"); }),
+  EXPECT_THAT(test::ErrorOf([&] {
+                WriteWav(Audio{{0.0f}, 22050}, dir / "nowhere" / "x.wav");
+              }),
               HasSubstr("x.wav"));
 }
 

@@ -14,8 +14,8 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::DefaultRig;
+using ::testing::HasSubstr;
 
 struct Spoken {
   Utterance utterance;
@@ -192,7 +192,8 @@ TEST(CoarticulationTest, EmphasisOpensLouderVowelsWider) {
     float best = 0.0f;
     for (const Track& track : layer.tracks) {
       if (track.name != "jaw_open") continue;
-      for (double t = from; t < s.utterance.Duration(); t += 0.005) best = std::max(best, track.Evaluate(t));
+      for (double t = from; t < s.utterance.Duration(); t += 0.005)
+        best = std::max(best, track.Evaluate(t));
     }
     return best;
   };

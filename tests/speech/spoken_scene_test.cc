@@ -11,21 +11,21 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
 using test::DefaultRig;
+using ::testing::HasSubstr;
 
 TEST(SpokenSceneTest, SpeechOwnsTheMouthOnlyWhileALineIsSpoken) {
   const Rig& rig = DefaultRig();
   Timeline timeline;
   timeline.duration = 4.0;
   // Below the speech: the jaw held half open all along, and a smile.
-  timeline.layers.push_back({"keys",
-                             LayerMode::kAdditive,
-                             1.0f,
-                             {},
-                             {{"jaw_open", {MakeKey(0.0, 0.5f)}},
-                              {"emotion:happiness", {MakeKey(0.0, 0.6f)}}},
-                             {}});
+  timeline.layers.push_back(
+      {"keys",
+       LayerMode::kAdditive,
+       1.0f,
+       {},
+       {{"jaw_open", {MakeKey(0.0, 0.5f)}}, {"emotion:happiness", {MakeKey(0.0, 0.6f)}}},
+       {}});
   SceneLine line;
   line.text = "bob";
   line.start = 1.0;

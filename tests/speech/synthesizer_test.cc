@@ -61,7 +61,8 @@ TEST(SynthesizerTest, SsmlBreaksAddSilence) {
   SynthesisOptions ssml;
   ssml.ssml = true;
   const double plain = Synthesize("<speak>one two</speak>", ssml).Duration();
-  const double paused = Synthesize("<speak>one <break time=\"800ms\"/> two</speak>", ssml).Duration();
+  const double paused =
+      Synthesize("<speak>one <break time=\"800ms\"/> two</speak>", ssml).Duration();
   EXPECT_GT(paused, plain + 0.5);
 }
 

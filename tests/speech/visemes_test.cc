@@ -72,9 +72,8 @@ TEST(VisemesTest, NamesRoundTrip) {
 
 TEST(MouthCuesTest, RhubarbLayout) {
   // "map": m a p, between pauses.
-  const std::vector<Phoneme> phonemes = {{"", 0.0, 0.2},      {"m", 0.2, 0.3, 0},
-                                         {"æ", 0.3, 0.5, 0},  {"p", 0.5, 0.6, 0},
-                                         {"f", 0.6, 0.7, 0},  {"", 0.7, 1.0}};
+  const std::vector<Phoneme> phonemes = {{"", 0.0, 0.2},     {"m", 0.2, 0.3, 0}, {"æ", 0.3, 0.5, 0},
+                                         {"p", 0.5, 0.6, 0}, {"f", 0.6, 0.7, 0}, {"", 0.7, 1.0}};
   const VisemeSequence seq = ToVisemes(phonemes);
   const auto cues = MouthCues(seq, phonemes, 1.0);
   std::string shapes;
@@ -85,12 +84,15 @@ TEST(MouthCuesTest, RhubarbLayout) {
             "0.00\tX\n0.20\tA\n0.30\tC\n0.50\tA\n0.60\tG\n0.70\tX\n1.00\tX\n");
   const std::string json = MouthCuesJson(cues, 1.0, "map.wav");
   EXPECT_THAT(json, HasSubstr("\"soundFile\": \"map.wav\""));
-  EXPECT_THAT(json, HasSubstr("{\n      \"start\": 0.2,\n      \"end\": 0.3,\n      \"value\": \"A\""));
+  EXPECT_THAT(json,
+              HasSubstr("{\n      \"start\": 0.2,\n      \"end\": 0.3,\n      \"value\": \"A\""));
   MouthCueOptions basic;
   basic.extended = false;
   shapes.clear();
   for (const MouthCue& cue : MouthCues(seq, phonemes, 1.0, basic)) shapes += cue.shape;
-  EXPECT_EQ(shapes, "ACAB" "A");
+  EXPECT_EQ(shapes,
+            "ACAB"
+            "A");
 }
 
 }  // namespace

@@ -47,10 +47,14 @@ enum class Format { kMp4, kGlb, kTimeline, kCsv, kRhubarbTsv, kRhubarbJson, kWav
 Format FormatOf(const SayOptions& o, const std::string& output) {
   if (!o.format.empty()) {
     static const std::vector<std::pair<std::string, Format>> kNames = {
-        {"mp4", Format::kMp4},         {"glb", Format::kGlb},
-        {"gltf", Format::kGlb},        {"json", Format::kTimeline},
-        {"csv", Format::kCsv},         {"tsv", Format::kRhubarbTsv},
-        {"rhubarb", Format::kRhubarbTsv}, {"rhubarb-json", Format::kRhubarbJson},
+        {"mp4", Format::kMp4},
+        {"glb", Format::kGlb},
+        {"gltf", Format::kGlb},
+        {"json", Format::kTimeline},
+        {"csv", Format::kCsv},
+        {"tsv", Format::kRhubarbTsv},
+        {"rhubarb", Format::kRhubarbTsv},
+        {"rhubarb-json", Format::kRhubarbJson},
         {"wav", Format::kWav}};
     for (const auto& [name, format] : kNames) {
       if (name == o.format) return format;
@@ -71,13 +75,20 @@ Format FormatOf(const SayOptions& o, const std::string& output) {
 
 std::string ExtensionOf(Format format) {
   switch (format) {
-    case Format::kMp4: return ".mp4";
-    case Format::kGlb: return ".glb";
-    case Format::kTimeline: return ".json";
-    case Format::kCsv: return ".csv";
-    case Format::kRhubarbTsv: return ".tsv";
-    case Format::kRhubarbJson: return ".json";
-    case Format::kWav: return ".wav";
+    case Format::kMp4:
+      return ".mp4";
+    case Format::kGlb:
+      return ".glb";
+    case Format::kTimeline:
+      return ".json";
+    case Format::kCsv:
+      return ".csv";
+    case Format::kRhubarbTsv:
+      return ".tsv";
+    case Format::kRhubarbJson:
+      return ".json";
+    case Format::kWav:
+      return ".wav";
   }
   return ".mp4";
 }
@@ -182,8 +193,8 @@ std::string Write(const SayOptions& o, const Spoken& spoken, const Rig& rig, For
     }
     case Format::kTimeline:
       WriteTimeline(spoken.timeline, output);
-      std::snprintf(text, sizeof text, "timeline, %zu layers, %.2f s", spoken.timeline.layers.size(),
-                    u.Duration());
+      std::snprintf(text, sizeof text, "timeline, %zu layers, %.2f s",
+                    spoken.timeline.layers.size(), u.Duration());
       return text;
     case Format::kCsv: {
       const Timeline arkit = RetargetToArkit(spoken.timeline, rig, o.fps);
@@ -232,7 +243,8 @@ std::vector<BatchLine> ReadBatch(const std::string& path) {
     if (tab == std::string::npos) throw Error(where + ": expected id<TAB>text");
     BatchLine entry{line.substr(0, tab), line.substr(tab + 1)};
     if (entry.id.empty() ||
-        entry.id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+        entry.id.find_first_not_of(
+            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
             std::string::npos ||
         entry.id[0] == '.') {
       throw Error(where + ": id '" + entry.id +
@@ -254,7 +266,8 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   std::filesystem::create_directories(o.output);
   std::vector<size_t> todo;
   for (size_t i = 0; i < lines.size(); ++i) {
-    if (!std::filesystem::exists(std::filesystem::path(o.output) / (lines[i].id + ExtensionOf(format))))
+    if (!std::filesystem::exists(std::filesystem::path(o.output) /
+                                 (lines[i].id + ExtensionOf(format))))
       todo.push_back(i);
   }
   const size_t skipped = lines.size() - todo.size();
@@ -273,8 +286,9 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
       try {
         if (format == Format::kMp4 && !renderer) renderer = std::make_unique<Renderer>();
         const Spoken spoken = Speak(o, line.text, rig);
-        Write(o, spoken, rig, format, std::filesystem::path(o.output) / (line.id + ExtensionOf(format)),
-              renderer.get(), false);
+        Write(o, spoken, rig, format,
+              std::filesystem::path(o.output) / (line.id + ExtensionOf(format)), renderer.get(),
+              false);
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(mutex);
         failures.push_back(line.id + ": " + e.what());
@@ -290,7 +304,8 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   std::printf("wrote %zu of %zu lines into %s (%zu already there, %zu failed; %d jobs)\n",
               todo.size() - failures.size(), lines.size(), o.output.c_str(), skipped,
               failures.size(), jobs);
-  for (const std::string& failure : failures) std::fprintf(stderr, "facies: error: %s\n", failure.c_str());
+  for (const std::string& failure : failures)
+    std::fprintf(stderr, "facies: error: %s\n", failure.c_str());
   if (!failures.empty()) throw Error(std::to_string(failures.size()) + " of the lines failed");
 }
 
@@ -309,7 +324,8 @@ void RunSay(const SayOptions& o) {
                 ": a recording needs its transcript (--text \"what is said\"): facies times the "
                 "transcript's phonemes on the recording; it does not recognise speech");
   }
-  if (text.empty()) throw Error("nothing to say: give the text (facies say \"Hello.\" -o hello.mp4)");
+  if (text.empty())
+    throw Error("nothing to say: give the text (facies say \"Hello.\" -o hello.mp4)");
   const Format format = FormatOf(o, o.output);
   CheckNotAnInput(o.output, {o.audio, o.mesh, o.rig});
   CheckOutputFolder(o.output);

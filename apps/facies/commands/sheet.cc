@@ -1,5 +1,5 @@
-// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|... | --viseme all|...) -o sheet.png: a labelled
-// grid of renders, one per shape, to check a rig at a glance.
+// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|... | --viseme all|...) -o
+// sheet.png: a labelled grid of renders, one per shape, to check a rig at a glance.
 #include <cstdio>
 
 #include "commands/commands.h"
@@ -41,8 +41,7 @@ void RunSheet(const SheetOptions& o) {
   if (std::filesystem::path(o.output).extension() != ".png")
     throw Error(o.output + ": a contact sheet is a .png");
   CheckNotAnInput(o.output, {o.mesh, o.rig});
-  const int chosen =
-      !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty();
+  const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty();
   if (chosen != 1)
     throw Error("choose one of --au, --emotion, --arkit or --viseme (a list, or 'all')");
   const Rig rig = LoadRig(o.mesh, o.rig);

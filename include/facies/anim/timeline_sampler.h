@@ -51,8 +51,8 @@ class TimelineSampler {
   struct ResolvedLayer {
     const Layer* layer;
     std::vector<ResolvedTrack> tracks;
-    std::vector<uint8_t> allowed;  // per rig parameter: in the layer's groups
-    std::vector<int> touched;      // parameters its tracks move (and that are allowed)
+    std::vector<uint8_t> allowed;       // per rig parameter: in the layer's groups
+    std::vector<int> touched;           // parameters its tracks move (and that are allowed)
     mutable size_t weight_segment = 0;  // the weight keys' last segment
   };
   Timeline timeline_;

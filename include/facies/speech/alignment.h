@@ -45,7 +45,6 @@ TimeWarp AlignAudio(const Audio& reference, const Audio& recording,
 // The synthetic utterance retimed onto the recording: its phonemes and words at the warped
 // times, with the recording as its audio.
 Utterance AlignUtterance(const Utterance& synthetic, const Audio& recording,
-                         const AlignmentOptions& options = {},
-                         AlignmentSummary* summary = nullptr);
+                         const AlignmentOptions& options = {}, AlignmentSummary* summary = nullptr);
 
 }  // namespace facies

@@ -31,16 +31,18 @@ struct CoarticulationOptions {
   float max_jaw_speed = 6.0f;
   float max_lip_speed = 12.0f;
   // Rig parameters that part the lips, held at the bilabial's value at its centre.
-  std::vector<std::string> lip_opening = {
-      "jaw_open",  "tongue_out", "depressor_labii_inferioris_left",
-      "depressor_labii_inferioris_right", "levator_labii_superioris_left",
-      "levator_labii_superioris_right"};
+  std::vector<std::string> lip_opening = {"jaw_open",
+                                          "tongue_out",
+                                          "depressor_labii_inferioris_left",
+                                          "depressor_labii_inferioris_right",
+                                          "levator_labii_superioris_left",
+                                          "levator_labii_superioris_right"};
   // Emphasis: a vowel louder than the utterance's median vowel opens the jaw more, by this
   // fraction of its relative loudness (0 turns it off), within [0.75, 1.3] times its target.
   float emphasis = 0.5f;
-  double sample_rate = 100.0;   // Hz: the curves are computed at this rate, then simplified
-  float key_tolerance = 0.002f; // keys that linear interpolation reproduces this closely go
-  void Check() const;           // throws facies::Error naming the field
+  double sample_rate = 100.0;    // Hz: the curves are computed at this rate, then simplified
+  float key_tolerance = 0.002f;  // keys that linear interpolation reproduces this closely go
+  void Check() const;            // throws facies::Error naming the field
 };
 
 // The speech layer: tracks for the rig parameters the visemes move (an override layer, so

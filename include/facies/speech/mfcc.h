@@ -9,10 +9,10 @@
 namespace facies {
 
 struct MfccOptions {
-  int sample_rate = 16000;     // Hz: the audio is resampled to this first
-  double frame_length = 0.025; // s (Hamming window)
-  double hop = 0.01;           // s between frames
-  int num_filters = 26;        // triangular mel filters
+  int sample_rate = 16000;      // Hz: the audio is resampled to this first
+  double frame_length = 0.025;  // s (Hamming window)
+  double hop = 0.01;            // s between frames
+  int num_filters = 26;         // triangular mel filters
   // Cepstral coefficients kept, c0 (energy) first. 8, not the recognisers' usual 13: the
   // aligner compares different voices, and the higher coefficients carry the speaker more
   // than the sound (docs/speech.md has the measurements).

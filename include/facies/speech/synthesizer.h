@@ -14,8 +14,8 @@ struct SynthesisOptions {
   // An espeak-ng voice: a language ("en-us", "de"), a voice name ("German") or identifier
   // ("gmw/de"), optionally with a variant ("en-us+f3").
   std::string voice = "en-us";
-  int rate = 175;   // words per minute, 80..450
-  int pitch = 50;   // base pitch, 0..100
+  int rate = 175;     // words per minute, 80..450
+  int pitch = 50;     // base pitch, 0..100
   bool ssml = false;  // the text is SSML (<speak>, <break>, <prosody>, ... as espeak-ng reads them)
   // Throws facies::Error naming the field (the voice is checked when synthesising).
   void Check() const;
