@@ -64,7 +64,8 @@ TEST(AnimationExportTest, WeightsReproduceTheRigForMuscles) {
                       LayerMode::kAdditive,
                       1.0f,
                       {},
-                      {{"zygomaticus_major_left", {key}}, {"risorius_left", {key}}}}};
+                      {{"zygomaticus_major_left", {key}}, {"risorius_left", {key}}},
+                      {}}};
   const TimelineSampler sampler(timeline, DefaultRig());
   const GltfScene scene = MakeParamsAnimation(DefaultRig(), sampler, 30.0);
   Positions blended = scene.mesh.positions;
