@@ -9,10 +9,12 @@ namespace facies::cli {
 
 class Progress {
  public:
-  Progress(std::string what, int total);
+  // `unit` names what is counted ("frames", "lines").
+  Progress(std::string what, int total, std::string unit = "frames");
   void Update(int done);  // call after each item; the last call finishes the line
  private:
   std::string what_;
+  std::string unit_;
   int total_;
   int last_tenth_ = -1;
   bool terminal_;

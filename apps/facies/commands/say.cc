@@ -278,7 +278,7 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   std::mutex mutex;
   std::vector<std::string> failures;
   int done = 0;
-  Progress progress("say", static_cast<int>(todo.size()));
+  Progress progress("say", static_cast<int>(todo.size()), "lines");
   auto work = [&] {
     std::unique_ptr<Renderer> renderer;
     for (size_t k = next++; k < todo.size(); k = next++) {

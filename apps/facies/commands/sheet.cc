@@ -95,7 +95,7 @@ void RunSheet(const SheetOptions& o) {
   options.Check();
   Renderer renderer;
   std::vector<Image> tiles;
-  Progress progress("sheet", static_cast<int>(poses.size()));
+  Progress progress("sheet", static_cast<int>(poses.size()), "renders");
   for (const RigParams& pose : poses) {
     tiles.push_back(renderer.Render(rig.Pose(pose), options));
     progress.Update(static_cast<int>(tiles.size()));
