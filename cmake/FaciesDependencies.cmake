@@ -7,6 +7,7 @@ find_package(tinyobjloader REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
 # libepoxy, stb, espeak-ng, libsndfile and libsamplerate ship pkg-config files but no CMake
 # configs.
 find_package(PkgConfig REQUIRED)
