@@ -3,7 +3,8 @@ facies_add_library(NAME capture
     bundle_adjustment.cc
     calibration.cc
     camera.cc
+    face_fit.cc
     triangulation.cc
     two_photo.cc
-  PUBLIC_DEPS facies::core Eigen3::Eigen
+  PUBLIC_DEPS facies::core facies::model Eigen3::Eigen
   PRIVATE_DEPS Ceres::ceres)

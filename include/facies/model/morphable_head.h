@@ -33,6 +33,8 @@ class MorphableHead {
   Mesh Sample(uint64_t seed, float scale = 1.0f) const { return Apply(SampleWeights(seed, scale)); }
   // Positions only, into `positions` (#V by 3); allocates nothing when it has that size.
   void ApplyTo(const Eigen::VectorXf& weights, Positions* positions) const;
+  // 3#V by #modes: column k is mode k (cm per unit weight), xyz of vertex 0, then vertex 1...
+  const Eigen::MatrixXf& modes() const { return modes_; }
 
  private:
   Mesh neutral_;
