@@ -3,8 +3,9 @@ facies_add_library(NAME capture
     bundle_adjustment.cc
     calibration.cc
     camera.cc
+    capture_project.cc
     face_fit.cc
     triangulation.cc
     two_photo.cc
   PUBLIC_DEPS facies::core facies::model Eigen3::Eigen
-  PRIVATE_DEPS Ceres::ceres)
+  PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json)

@@ -2,7 +2,6 @@ facies_add_library(NAME render
   SOURCES
     contact_sheet.cc
     egl_context.cc
-    image.cc
     renderer.cc
     video_writer.cc
   PUBLIC_DEPS facies::core

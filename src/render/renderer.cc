@@ -557,10 +557,30 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
 
   const CameraPose camera = FrameCamera(mesh, options);
   const float distance = Distance(camera);
-  const Eigen::Matrix4f view = LookAt(camera.eye, camera.target, camera.up);
-  const Eigen::Matrix4f projection = Perspective(
+  Eigen::Matrix4f view = LookAt(camera.eye, camera.target, camera.up);
+  Eigen::Matrix4f projection = Perspective(
       camera.fov_deg, static_cast<float>(options.width) / static_cast<float>(options.height),
       0.05f * distance, 5.0f * distance);
+  if (options.pinhole) {
+    // Vision's camera (y down, z forward) to OpenGL's eye space (y up, z backward), and the
+    // intrinsics as a projection whose window y counts up from the bottom row.
+    const PinholeCamera& c = *options.pinhole;
+    view = Eigen::Vector4f(1, -1, -1, 1).asDiagonal() * c.camera_from_world;
+    const Box3f box = BoundingBox(mesh.positions);
+    const Eigen::Vector4f centre = view * box.center().homogeneous();
+    const float radius = 0.5f * box.diagonal().norm();
+    const float far = std::max(1e-3f, -centre.z() + 2.0f * radius);
+    const float near = std::max(1e-3f * far, -centre.z() - 2.0f * radius);
+    const float w = static_cast<float>(options.width), h = static_cast<float>(options.height);
+    projection.setZero();
+    projection(0, 0) = 2.0f * c.fx / w;
+    projection(0, 2) = 1.0f - 2.0f * c.cx / w;
+    projection(1, 1) = 2.0f * c.fy / h;
+    projection(1, 2) = 2.0f * c.cy / h - 1.0f;
+    projection(2, 2) = -(far + near) / (far - near);
+    projection(2, 3) = -2.0f * far * near / (far - near);
+    projection(3, 2) = -1.0f;
+  }
   auto setup = [&](GLuint program) {
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "view"), 1, GL_FALSE, view.data());

@@ -153,7 +153,7 @@ TEST(ImageTest, PngRoundTripAndErrors) {
               HasSubstr("does not exist"));
   test::WriteText(dir / "bad.png", "not a png");
   EXPECT_THAT(test::ErrorOf([&] { ReadPng(dir / "bad.png"); }),
-              HasSubstr("bad.png: not a readable PNG"));
+              HasSubstr("bad.png: not an image"));
 }
 
 }  // namespace

@@ -16,5 +16,7 @@ void AddRenderCommand(CLI::App& app);
 void AddSheetCommand(CLI::App& app);
 void AddSayCommand(CLI::App& app);
 void AddVoicesCommand(CLI::App& app);
+// calibrate, triangulate, reconstruct
+void AddCaptureCommands(CLI::App& app);
 
 }  // namespace facies::cli

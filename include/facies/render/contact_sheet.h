@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "facies/render/image.h"
+#include "facies/core/image.h"
 
 namespace facies {
 

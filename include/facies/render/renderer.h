@@ -4,11 +4,12 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "facies/core/mesh.h"
-#include "facies/render/image.h"
+#include "facies/core/image.h"
 
 namespace facies {
 
@@ -39,6 +40,13 @@ struct OverlayLine {
   Vec3f color = Vec3f(1.0f, 0.3f, 0.2f);
 };
 
+// A calibrated pinhole camera (photogrammetry's convention: camera x right, y down, z
+// forward; intrinsics in pixels, y measured down from the top row).
+struct PinholeCamera {
+  Eigen::Matrix4f camera_from_world = Eigen::Matrix4f::Identity();
+  float fx = 1000.0f, fy = 1000.0f, cx = 256.0f, cy = 256.0f;
+};
+
 struct RenderOptions {
   int width = 512;
   int height = 512;
@@ -52,6 +60,8 @@ struct RenderOptions {
   bool wireframe = false;
   std::vector<OverlayLine> overlay;
   int samples = 4;  // multisampling
+  // When set, this camera instead of the preset and orbit (the lights stay in its frame).
+  std::optional<PinholeCamera> pinhole;
 
   // Throws facies::Error naming the bad field (sizes 16..3840 x 16..2160, samples 1..16).
   void Check() const;

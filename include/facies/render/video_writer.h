@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "facies/render/image.h"
+#include "facies/core/image.h"
 
 namespace facies {
 

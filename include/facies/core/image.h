@@ -19,7 +19,8 @@ struct Image {
 
 // Writes a PNG (stb_image_write) atomically; throws facies::Error naming the path.
 void WritePng(const Image& image, const std::filesystem::path& path);
-// Reads a PNG as RGB (stb_image); throws facies::Error naming the path.
+// Reads a PNG (or a JPEG, BMP, TGA: whatever stb_image decodes) as RGB; throws facies::Error
+// naming the path when it is missing or not an image.
 Image ReadPng(const std::filesystem::path& path);
 
 }  // namespace facies

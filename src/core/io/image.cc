@@ -1,4 +1,4 @@
-#include "facies/render/image.h"
+#include "facies/core/image.h"
 
 #include <stb_image.h>
 #include <stb_image_write.h>
@@ -28,7 +28,7 @@ Image ReadPng(const std::filesystem::path& path) {
       stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
                             static_cast<int>(bytes.size()), &width, &height, &channels, 3);
   if (pixels == nullptr)
-    throw Error(path.string() + ": not a readable PNG (" + stbi_failure_reason() + ")");
+    throw Error(path.string() + ": not an image (PNG, JPEG, BMP, TGA) stb_image reads (" + stbi_failure_reason() + ")");
   Image image{width, height,
               std::vector<uint8_t>(pixels, pixels + static_cast<size_t>(width) * height * 3)};
   stbi_image_free(pixels);

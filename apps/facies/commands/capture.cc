@@ -1,0 +1,166 @@
+// facies calibrate | triangulate | reconstruct PROJECT.json: photogrammetry from a capture
+// project (docs/formats.md): cameras from reference points, 3D points from several photos,
+// and a personal, rigged head fitted to the measured landmarks.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "commands/commands.h"
+#include "commands/common.h"
+#include "facies/capture/capture_project.h"
+#include "facies/capture/face_fit.h"
+#include "facies/core/error.h"
+#include "facies/core/file.h"
+#include "facies/core/io/mesh_io.h"
+#include "facies/model/morphable_head.h"
+#include "facies/rig/rig.h"
+#include "facies/rig/rig_spec.h"
+
+namespace facies::cli {
+namespace {
+
+using nlohmann::ordered_json;
+
+struct CaptureOptions {
+  std::string project;
+  std::string output;
+};
+
+ordered_json Rows(const Eigen::MatrixXd& m) {
+  ordered_json rows = ordered_json::array();
+  for (int r = 0; r < m.rows(); ++r) {
+    ordered_json row = ordered_json::array();
+    for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+void PrintCalibration(const CaptureProject& project, const CaptureSolution& solution) {
+  for (size_t c = 0; c < project.photos.size(); ++c) {
+    const CalibrationSummary& s = solution.calibrations[c];
+    const Intrinsics& k = solution.cameras[c].intrinsics;
+    std::printf("photo '%s': %zu reference points, %s; f = %.1f x %.1f px, centre (%.1f, %.1f)\n",
+                project.photos[c].name.c_str(), s.residuals.size(), s.BriefReport().c_str(),
+                k.fx, k.fy, k.cx, k.cy);
+    double worst = 0.0;
+    for (double r : s.residuals) worst = std::max(worst, r);
+    std::printf("  largest residual %.3f px\n", worst);
+  }
+}
+
+void PrintPoints(const CaptureSolution& solution) {
+  if (solution.bundle_adjusted) std::printf("%s\n", solution.bundle.BriefReport().c_str());
+  int flagged = 0;
+  for (const auto& [name, p] : solution.points) {
+    if (p.behind || p.small_angle) {
+      std::printf("  %s: %s%s (widest angle between rays %.1f degrees)\n", name.c_str(),
+                  p.behind ? "behind a camera " : "", p.small_angle ? "poorly determined depth" : "",
+                  p.angle_deg);
+      ++flagged;
+    }
+  }
+  double sum = 0.0;
+  int n = 0;
+  for (const auto& [name, p] : solution.points) {
+    for (double r : p.residuals) sum += r * r, ++n;
+  }
+  std::printf("%zu points triangulated, reprojection RMS %.3f px, %d flagged\n",
+              solution.points.size(), n > 0 ? std::sqrt(sum / n) : 0.0, flagged);
+}
+
+void RunCalibrate(const CaptureOptions& o) {
+  const CaptureProject project = ReadCaptureProject(o.project);
+  CaptureProject calibrate_only = project;
+  calibrate_only.bundle_adjust = false;
+  const CaptureSolution solution = SolveCapture(calibrate_only);
+  PrintCalibration(project, solution);
+  if (o.output.empty()) return;
+  CheckNotAnInput(o.output, {o.project});
+  ordered_json cameras = ordered_json::array();
+  for (size_t c = 0; c < project.photos.size(); ++c) {
+    const Camera& camera = solution.cameras[c];
+    cameras.push_back({{"photo", project.photos[c].name},
+                       {"K", Rows(camera.intrinsics.K())},
+                       {"R", Rows(camera.rotation)},
+                       {"t", {camera.translation.x(), camera.translation.y(), camera.translation.z()}},
+                       {"distortion", {camera.distortion.k1, camera.distortion.k2}},
+                       {"P", Rows(camera.Projection())},
+                       {"rms_px", solution.calibrations[c].final_rms}});
+  }
+  WriteFileAtomically(o.output, ordered_json{{"facies_cameras", 1}, {"cameras", cameras}}.dump(1) + "\n");
+  std::printf("wrote %s\n", o.output.c_str());
+}
+
+void RunTriangulate(const CaptureOptions& o) {
+  const CaptureProject project = ReadCaptureProject(o.project);
+  const CaptureSolution solution = SolveCapture(project);
+  PrintCalibration(project, solution);
+  PrintPoints(solution);
+  if (o.output.empty()) return;
+  CheckNotAnInput(o.output, {o.project});
+  ordered_json points = ordered_json::object();
+  for (const auto& [name, p] : solution.points) {
+    ordered_json flags = ordered_json::array();
+    if (p.behind) flags.push_back("behind");
+    if (p.small_angle) flags.push_back("small_angle");
+    points[name] = {{"x", {p.x_in_world.x(), p.x_in_world.y(), p.x_in_world.z()}},
+                    {"rms_px", p.RmsResidual()},
+                    {"angle_deg", p.angle_deg},
+                    {"flags", flags}};
+  }
+  WriteFileAtomically(o.output, ordered_json{{"facies_points", 1}, {"points", points}}.dump(1) + "\n");
+  std::printf("wrote %s\n", o.output.c_str());
+}
+
+void RunReconstruct(const CaptureOptions& o) {
+  MeshFormatForPath(o.output);  // an unknown extension fails before any work
+  CheckNotAnInput(o.output, {o.project});
+  const CaptureProject project = ReadCaptureProject(o.project);
+  const CaptureSolution solution = SolveCapture(project);
+  PrintCalibration(project, solution);
+  PrintPoints(solution);
+  const MorphableHead model = MorphableHead::Load();
+  std::vector<MeasuredLandmark> landmarks;
+  for (const auto& [name, p] : solution.points) {
+    if (model.neutral().FindLandmark(name) != nullptr && !p.behind)
+      landmarks.push_back({name, p.x_in_world});
+  }
+  if (landmarks.size() < 4) {
+    throw Error(o.project + ": a head needs at least 4 of the 68 landmarks (facies info "
+                "--landmarks) measured in two photos or more; found " +
+                std::to_string(landmarks.size()));
+  }
+  FaceFitSummary fit;
+  const Mesh head = FitPersonalHead(model, landmarks, {}, &fit);
+  std::printf("fitted the head to %zu landmarks: %s\n", landmarks.size(), fit.BriefReport().c_str());
+  const Rig rig = Rig::Build(DefaultRigSpec(), head);  // the default rig fits it
+  PrintNotes(WriteMesh(head, o.output));
+  std::printf("wrote %s (%s vertices; the default rig fits it, face scale %.3f)\n",
+              o.output.c_str(), WithThousands(head.NumVertices()).c_str(), rig.face_scale());
+}
+
+CLI::App* Add(CLI::App& app, const char* name, const char* help, void (*run)(const CaptureOptions&),
+              bool output_required) {
+  auto o = std::make_shared<CaptureOptions>();
+  CLI::App* command = app.add_subcommand(name, help);
+  command->add_option("project", o->project, "Capture project (.json, docs/formats.md)")->required();
+  auto* out = command->add_option("-o,--output", o->output, "Output file");
+  if (output_required) out->required();
+  command->callback([o, run] { run(*o); });
+  return command;
+}
+
+}  // namespace
+
+void AddCaptureCommands(CLI::App& app) {
+  Add(app, "calibrate", "Calibrate each photo's camera from its reference points (DLT + refinement)",
+      RunCalibrate, false);
+  Add(app, "triangulate",
+      "Calibrate, then triangulate every point seen in two photos or more (and bundle-adjust)",
+      RunTriangulate, false);
+  Add(app, "reconstruct",
+      "Calibrate, triangulate and fit a personal, rigged head to the measured landmarks",
+      RunReconstruct, true);
+}
+
+}  // namespace facies::cli
