@@ -5,6 +5,7 @@ facies_add_library(NAME capture
     camera.cc
     capture_project.cc
     face_fit.cc
+    texture.cc
     triangulation.cc
     two_photo.cc
   PUBLIC_DEPS facies::core facies::model Eigen3::Eigen

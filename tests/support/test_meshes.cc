@@ -30,8 +30,8 @@ Mesh MakeCube() {
     for (int k = 0; k < 4; ++k) mesh.corner_uvs.push_back((uv + k) % 14);
     uv += 2;
   }
-  mesh.materials = {{"red", Vec3f(0.8f, 0.1f, 0.1f), Vec3f(0.5f, 0.5f, 0.5f), 32.0f, 1.0f},
-                    {"glass", Vec3f(0.2f, 0.3f, 0.9f), Vec3f(1, 1, 1), 96.0f, 0.25f}};
+  mesh.materials = {{"red", Vec3f(0.8f, 0.1f, 0.1f), Vec3f(0.5f, 0.5f, 0.5f), 32.0f, 1.0f, ""},
+                    {"glass", Vec3f(0.2f, 0.3f, 0.9f), Vec3f(1, 1, 1), 96.0f, 0.25f, ""}};
   mesh.face_materials = {0, 0, 1, 1, 0, 0};
   mesh.parts = {{"bottom_half", {0, 1, 2, 3}, {0}},
                 {"sides", {0, 1, 2, 3, 4, 5, 6, 7}, {2, 3, 4, 5}}};

@@ -8,6 +8,8 @@
 #include "commands/common.h"
 #include "facies/capture/capture_project.h"
 #include "facies/capture/face_fit.h"
+#include "facies/capture/texture.h"
+#include "facies/core/image.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/mesh_io.h"
@@ -131,9 +133,44 @@ void RunReconstruct(const CaptureOptions& o) {
                 std::to_string(landmarks.size()));
   }
   FaceFitSummary fit;
-  const Mesh head = FitPersonalHead(model, landmarks, {}, &fit);
+  Mesh head = FitPersonalHead(model, landmarks, {}, &fit);
   std::printf("fitted the head to %zu landmarks: %s\n", landmarks.size(), fit.BriefReport().c_str());
   const Rig rig = Rig::Build(DefaultRigSpec(), head);  // the default rig fits it
+  // The skin's texture from the photos that have images, beside the mesh.
+  std::vector<Image> images;
+  std::vector<TexturePhoto> photos;
+  images.reserve(project.photos.size());
+  for (size_t c = 0; c < project.photos.size(); ++c) {
+    if (project.photos[c].image.empty()) continue;
+    try {
+      images.push_back(ReadPng(project.folder / project.photos[c].image));
+    } catch (const Error& e) {
+      throw Error("photo '" + project.photos[c].name + "': " + e.what());
+    }
+    photos.push_back({&images.back(), solution.cameras[c]});
+  }
+  if (!photos.empty()) {
+    std::vector<int32_t> skin;
+    for (const char* part : {"face", "head_and_neck"}) {
+      if (const Part* p = head.FindPart(part)) skin.insert(skin.end(), p->faces.begin(), p->faces.end());
+    }
+    std::filesystem::path texture = o.output;
+    texture.replace_extension(".png");
+    CheckNotAnInput(texture, {o.project});
+    TextureSummary summary;
+    WritePng(BakeTexture(head, photos, skin, {}, &summary), texture);
+    std::vector<bool> textured(head.materials.size(), false);
+    for (int32_t f : skin) {
+      if (!head.face_materials.empty() && head.face_materials[f] >= 0) textured[head.face_materials[f]] = true;
+    }
+    for (size_t m = 0; m < head.materials.size(); ++m) {
+      if (!textured[m]) continue;
+      head.materials[m].diffuse_map = texture.filename().string();
+      head.materials[m].diffuse = Vec3f::Ones();  // the texture carries the colour
+    }
+    std::printf("wrote %s (%.0f%% of the skin seen in %zu photos, the rest filled in)\n",
+                texture.c_str(), 100 * summary.seen, photos.size());
+  }
   PrintNotes(WriteMesh(head, o.output));
   std::printf("wrote %s (%s vertices; the default rig fits it, face scale %.3f)\n",
               o.output.c_str(), WithThousands(head.NumVertices()).c_str(), rig.face_scale());

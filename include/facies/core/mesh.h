@@ -20,6 +20,9 @@ struct Material {
   Vec3f specular = Vec3f::Zero();           // Ks
   float shininess = 0.0f;                   // Ns, Phong exponent
   float opacity = 1.0f;                     // d: 1 opaque, 0 invisible
+  // A colour texture over the UVs (OBJ map_Kd, glTF baseColorTexture): an image file,
+  // relative to the mesh file's folder; empty for none.
+  std::string diffuse_map;
 
   bool operator==(const Material&) const = default;
 };

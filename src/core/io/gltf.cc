@@ -442,7 +442,29 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
     target_names.emplace_back(target.name);
   }
 
-  for (const Material& m : mesh.materials) model.materials.push_back(ToGltf(m));
+  for (const Material& m : mesh.materials) {
+    tinygltf::Material material = ToGltf(m);
+    if (!m.diffuse_map.empty()) {
+      // The texture stays a file beside the glTF (its URI, relative to the glTF's folder).
+      tinygltf::Image image;
+      image.uri = m.diffuse_map;
+      image.mimeType = "image/png";
+      model.images.push_back(image);
+      if (model.samplers.empty()) {
+        tinygltf::Sampler sampler;
+        sampler.magFilter = TINYGLTF_TEXTURE_FILTER_LINEAR;
+        sampler.minFilter = TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR;
+        model.samplers.push_back(sampler);
+      }
+      tinygltf::Texture texture;
+      texture.source = static_cast<int>(model.images.size()) - 1;
+      texture.sampler = 0;
+      model.textures.push_back(texture);
+      material.pbrMetallicRoughness.baseColorTexture.index =
+          static_cast<int>(model.textures.size()) - 1;
+    }
+    model.materials.push_back(material);
+  }
 
   // One primitive per run of faces with one material keeps the faces in order.
   tinygltf::Mesh gltf_mesh;
@@ -751,7 +773,15 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
     mesh.uvs.resize(0, 2);
   }
 
-  for (const tinygltf::Material& m : model.materials) mesh.materials.push_back(FromGltf(m, source));
+  for (const tinygltf::Material& m : model.materials) {
+    mesh.materials.push_back(FromGltf(m, source));
+    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
+    if (texture >= 0 && texture < static_cast<int>(model.textures.size())) {
+      const int image = model.textures[texture].source;
+      if (image >= 0 && image < static_cast<int>(model.images.size()))
+        mesh.materials.back().diffuse_map = model.images[image].uri;
+    }
+  }
   if (std::all_of(mesh.face_materials.begin(), mesh.face_materials.end(),
                   [](int m) { return m < 0; })) {
     mesh.face_materials.clear();

@@ -152,7 +152,7 @@ Mesh ReadObjFromString(std::string_view text, std::string_view source, const fs:
   for (const tinyobj::material_t& m : materials) {
     mesh.materials.push_back({m.name, Vec3f(m.diffuse[0], m.diffuse[1], m.diffuse[2]),
                               Vec3f(m.specular[0], m.specular[1], m.specular[2]), m.shininess,
-                              m.dissolve});
+                              m.dissolve, m.diffuse_texname});
   }
   bool any_material = false;
   for (int32_t& id : mesh.face_materials) {
@@ -212,6 +212,7 @@ std::string MtlText(const Mesh& mesh) {
     out += "\nd ";
     AppendFloat(&out, m.opacity);
     out += "\nillum 2\n";
+    if (!m.diffuse_map.empty()) out += "map_Kd " + m.diffuse_map + "\n";
   }
   return out;
 }
