@@ -61,3 +61,7 @@ facies_add_test(NAME capture
   SOURCES capture/camera_test.cc capture/calibration_test.cc capture/triangulation_test.cc
     capture/bundle_adjustment_test.cc capture/face_fit_test.cc
   DEPS facies_capture_test_support)
+facies_add_test(NAME reconstruct
+  SOURCES capture/reconstruct_test.cc
+  DEPS facies_capture_test_support facies_cli_test_support facies::render nlohmann_json::nlohmann_json)
+add_dependencies(reconstruct_test facies)

@@ -19,7 +19,7 @@ struct TexturePhoto {
 
 struct TextureOptions {
   int size = 1024;          // the texture is size x size
-  double min_cos = 0.2;     // ignore views more grazing than this (cosine to the normal)
+  double min_cos = 0.3;     // ignore views more grazing than this (cosine to the normal)
   double weight_power = 2;  // blend weight cos^power
   void Check() const;       // throws facies::Error naming the field
 };
