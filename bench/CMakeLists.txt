@@ -5,3 +5,4 @@ facies_add_benchmark(NAME render SOURCES render/render_bench.cc DEPS facies::ren
 facies_add_benchmark(NAME speech SOURCES speech/speech_bench.cc DEPS facies::speech facies::model)
 target_compile_definitions(speech_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
 add_dependencies(speech_bench facies)
+facies_add_benchmark(NAME triangulate SOURCES capture/triangulate_bench.cc DEPS facies::capture)

@@ -5,9 +5,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
+#include "facies/core/check.h"
 #include "facies/core/error.h"
 
 namespace facies {
@@ -164,6 +166,82 @@ TriangulatedPoint Triangulate(const std::vector<Camera>& cameras,
   }
   out.small_angle = out.angle_deg < options.min_angle_deg;
   return out;
+}
+
+void TriangulateLinear(const std::vector<Matrix34d>& projections, const double* pixels,
+                       size_t num_points, TriangulationMethod method, Eigen::Vector3d* points) {
+  const size_t views = projections.size();
+  FACIES_CHECK(views >= 2);
+  // The projections' rows as plain arrays (the inner loop is scalar code the compiler keeps
+  // in registers).
+  std::vector<std::array<double, 12>> p(views);
+  for (size_t v = 0; v < views; ++v) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) p[v][4 * r + c] = projections[v](r, c);
+    }
+  }
+  for (size_t i = 0; i < num_points; ++i) {
+    const double* xy = pixels + 2 * views * i;
+    // The 10 distinct entries of the symmetric A^T A of the rows scaled to unit length in
+    // their first three components.
+    double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s11 = 0, s12 = 0, s13 = 0, s22 = 0, s23 = 0,
+           s33 = 0;
+    for (size_t v = 0; v < views; ++v) {
+      const double* m = p[v].data();
+      // Both rows of the view, each scaled to unit length in its first three components
+      // (one division for the two).
+      const double x0 = xy[2 * v], y0 = xy[2 * v + 1];
+      const double a0 = x0 * m[8] - m[0], a1 = x0 * m[9] - m[1], a2 = x0 * m[10] - m[2],
+                   a3 = x0 * m[11] - m[3];
+      const double b0 = y0 * m[8] - m[4], b1 = y0 * m[9] - m[5], b2 = y0 * m[10] - m[6],
+                   b3 = y0 * m[11] - m[7];
+      const double na = a0 * a0 + a1 * a1 + a2 * a2, nb = b0 * b0 + b1 * b1 + b2 * b2;
+      const double inverse = 1.0 / (na * nb);
+      const double wa = nb * inverse, wb = na * inverse;
+      s00 += wa * a0 * a0 + wb * b0 * b0, s01 += wa * a0 * a1 + wb * b0 * b1;
+      s02 += wa * a0 * a2 + wb * b0 * b2, s03 += wa * a0 * a3 + wb * b0 * b3;
+      s11 += wa * a1 * a1 + wb * b1 * b1, s12 += wa * a1 * a2 + wb * b1 * b2;
+      s13 += wa * a1 * a3 + wb * b1 * b3, s22 += wa * a2 * a2 + wb * b2 * b2;
+      s23 += wa * a2 * a3 + wb * b2 * b3, s33 += wa * a3 * a3 + wb * b3 * b3;
+    }
+    // The inhomogeneous least squares M x = -(s03, s13, s23), M symmetric, by Cramer's rule
+    // (the cofactors of a symmetric 3x3).
+    const double c00 = s11 * s22 - s12 * s12, c01 = s02 * s12 - s01 * s22,
+                 c02 = s01 * s12 - s02 * s11, c11 = s00 * s22 - s02 * s02,
+                 c12 = s01 * s02 - s00 * s12, c22 = s00 * s11 - s01 * s01;
+    const double det = s00 * c00 + s01 * c01 + s02 * c02;
+    const double r0 = -s03, r1 = -s13, r2 = -s23;
+    Eigen::Vector3d x = Eigen::Vector3d(c00 * r0 + c01 * r1 + c02 * r2, c01 * r0 + c11 * r1 + c12 * r2,
+                                        c02 * r0 + c12 * r1 + c22 * r2) /
+                        det;
+    if (method == TriangulationMethod::kSvd) {
+      // The homogeneous solution, A's least right singular vector = A^T A's least
+      // eigenvector, by inverse iteration from the inhomogeneous one (it starts next to it:
+      // two steps reach machine precision for any point that is not at infinity).
+      // A^T A = L D L^T (it is positive definite), written out for the 4x4.
+      const double d0 = s00, l10 = s01 / d0, l20 = s02 / d0, l30 = s03 / d0;
+      const double d1 = s11 - l10 * l10 * d0;
+      const double l21 = (s12 - l20 * l10 * d0) / d1, l31 = (s13 - l30 * l10 * d0) / d1;
+      const double d2 = s22 - l20 * l20 * d0 - l21 * l21 * d1;
+      const double l32 = (s23 - l30 * l20 * d0 - l31 * l21 * d1) / d2;
+      const double d3 = s33 - l30 * l30 * d0 - l31 * l31 * d1 - l32 * l32 * d2;
+      Eigen::Vector4d h(x.x(), x.y(), x.z(), 1.0);
+      // A^T A singular to rounding (two views that agree exactly): the inhomogeneous
+      // solution is already the exact one.
+      const bool singular = !(d3 > 1e-15 * (s00 + s11 + s22 + s33));
+      for (int it = 0; it < (singular ? 0 : 2); ++it) {
+        h /= h.norm();
+        // Forward (L), diagonal (D), backward (L^T) substitution.
+        const double y0 = h(0), y1 = h(1) - l10 * y0, y2 = h(2) - l20 * y0 - l21 * y1,
+                     y3 = h(3) - l30 * y0 - l31 * y1 - l32 * y2;
+        const double z3 = y3 / d3, z2 = y2 / d2 - l32 * z3, z1 = y1 / d1 - l21 * z2 - l31 * z3,
+                     z0 = y0 / d0 - l10 * z1 - l20 * z2 - l30 * z3;
+        h = Eigen::Vector4d(z0, z1, z2, z3);
+      }
+      x = h.head<3>() / h(3);
+    }
+    points[i] = x;
+  }
 }
 
 }  // namespace facies

@@ -101,6 +101,38 @@ TEST(TriangulationTest, ResidualsAnglesAndFlags) {
               HasSubstr("camera 7 does not exist"));
 }
 
+TEST(TriangulationTest, TheBatchPathAgreesWithThePointByPointOne) {
+  test::SyntheticOptions options;
+  options.num_cameras = 4;
+  options.noise_px = 0.5;
+  const test::SyntheticCapture s = test::MakeSyntheticCapture(test::BuiltinHead(), options);
+  std::vector<Matrix34d> projections;
+  for (const Camera& c : s.cameras) projections.push_back(c.Projection());
+  // Every point projected into every camera (the batch takes complete views).
+  std::vector<double> pixels;
+  for (const Eigen::Vector3d& x : s.points) {
+    for (const Camera& c : s.cameras) {
+      const Eigen::Vector2d p = c.Project(x) + Eigen::Vector2d(0.3, -0.2);
+      pixels.insert(pixels.end(), {p.x(), p.y()});
+    }
+  }
+  for (TriangulationMethod method : {TriangulationMethod::kSvd, TriangulationMethod::kNormalEquations}) {
+    std::vector<Eigen::Vector3d> batch(s.points.size());
+    TriangulateLinear(projections, pixels.data(), s.points.size(), method, batch.data());
+    TriangulationOptions single;
+    single.method = method;
+    single.refine = false;
+    for (size_t i = 0; i < s.points.size(); ++i) {
+      std::vector<Observation> observations;
+      for (size_t c = 0; c < s.cameras.size(); ++c)
+        observations.push_back({static_cast<int>(c), {pixels[8 * i + 2 * c], pixels[8 * i + 2 * c + 1]}});
+      const Eigen::Vector3d x = Triangulate(s.cameras, observations, single).x_in_world;
+      EXPECT_LT((batch[i] - x).norm(), 1e-6) << ToString(method) << " point " << i;
+      EXPECT_LT((batch[i] - s.points[i]).norm(), 0.2);
+    }
+  }
+}
+
 TEST(TriangulationTest, RansacRejectsAnOutlierView) {
   test::SyntheticOptions options;
   options.num_cameras = 5;

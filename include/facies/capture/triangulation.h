@@ -53,4 +53,13 @@ TriangulatedPoint Triangulate(const std::vector<Camera>& cameras,
                               const std::vector<Observation>& observations,
                               const TriangulationOptions& options = {});
 
+// The fast path for many points seen in the same views (dense reconstruction): linear
+// triangulation only, no refinement, flags or RANSAC. `pixels` holds, for each point, its
+// pixel in each view: x0, y0, x1, y1, ... (2 x #views doubles per point); `points` gets
+// #points results. Both methods accumulate the 4x4 A^T A of the unit-scaled rows (allocating
+// nothing): kNormalEquations solves its 3x3 inhomogeneous part, kSvd takes its least
+// eigenvector (A's least right singular vector) with a symmetric eigen solver.
+void TriangulateLinear(const std::vector<Matrix34d>& projections, const double* pixels,
+                       size_t num_points, TriangulationMethod method, Eigen::Vector3d* points);
+
 }  // namespace facies
