@@ -118,7 +118,12 @@ CaptureSolution SolveCapture(const CaptureProject& project) {
     }
   }
   for (const auto& [name, observations] : seen) {
-    if (observations.size() >= 2) out.points[name] = Triangulate(out.cameras, observations);
+    if (observations.size() >= 2) {
+      out.points[name] = Triangulate(out.cameras, observations);
+    } else {
+      out.warnings.push_back("'" + name + "' is measured in only one photo ('" +
+                             project.photos[observations[0].camera].name + "'): skipped");
+    }
   }
   if (project.bundle_adjust && !out.points.empty()) {
     std::vector<Eigen::Vector3d> positions;

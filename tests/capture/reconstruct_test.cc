@@ -59,6 +59,9 @@ TEST(ReconstructTest, ATexturedHeadFromRenderedPhotos) {
           o.point < 68 ? head.landmarks[o.point].name : "ref" + std::to_string(o.point);
       points[name] = {o.pixel.x(), o.pixel.y()};
     }
+    // A misspelt landmark (in two photos) and a point only one photo shows: warnings.
+    if (c < 2) points["nose_tipp"] = points["nose_tip"];
+    if (c == 2) points["lonely"] = {100.0, 100.0};
     photos.push_back({{"name", "view" + std::to_string(c)}, {"image", file}, {"points", points}});
   }
   nlohmann::json references = nlohmann::json::object();
@@ -77,6 +80,8 @@ TEST(ReconstructTest, ATexturedHeadFromRenderedPhotos) {
   }
   ASSERT_EQ(run.code, 0) << run.err << run.out;
   EXPECT_THAT(run.out, HasSubstr("reprojection RMS"));
+  EXPECT_THAT(run.err, HasSubstr("'nose_tipp' is not one of the 68 landmarks (did you mean 'nose_tip'?)"));
+  EXPECT_THAT(run.err, HasSubstr("'lonely' is measured in only one photo ('view2'): skipped"));
   EXPECT_THAT(run.out, HasSubstr("fitted the head to"));
   const Mesh me = ReadMesh(dir / "me.glb");
   ASSERT_EQ(me.NumVertices(), head.NumVertices());

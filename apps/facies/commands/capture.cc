@@ -13,6 +13,7 @@
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/mesh_io.h"
+#include "facies/core/names.h"
 #include "facies/model/morphable_head.h"
 #include "facies/rig/rig.h"
 #include "facies/rig/rig_spec.h"
@@ -51,6 +52,8 @@ void PrintCalibration(const CaptureProject& project, const CaptureSolution& solu
 }
 
 void PrintPoints(const CaptureSolution& solution) {
+  for (const std::string& warning : solution.warnings)
+    std::fprintf(stderr, "facies: warning: %s\n", warning.c_str());
   if (solution.bundle_adjusted) std::printf("%s\n", solution.bundle.BriefReport().c_str());
   int flagged = 0;
   for (const auto& [name, p] : solution.points) {
@@ -123,9 +126,26 @@ void RunReconstruct(const CaptureOptions& o) {
   PrintPoints(solution);
   const MorphableHead model = MorphableHead::Load();
   std::vector<MeasuredLandmark> landmarks;
+  std::vector<std::string> names;
+  for (const Landmark& l : model.neutral().landmarks) names.push_back(l.name);
   for (const auto& [name, p] : solution.points) {
-    if (model.neutral().FindLandmark(name) != nullptr && !p.behind)
-      landmarks.push_back({name, p.x_in_world});
+    if (model.neutral().FindLandmark(name) == nullptr) {
+      // Not a landmark: a typo is likelier than a deliberate extra point near a landmark name.
+      const std::vector<std::string> close = CloseMatches(name, names, 1);
+      if (!close.empty()) {
+        std::fprintf(stderr,
+                     "facies: warning: '%s' is not one of the 68 landmarks (did you mean '%s'?): "
+                     "triangulated, not used for the head\n",
+                     name.c_str(), close[0].c_str());
+      }
+      continue;
+    }
+    if (p.behind) {
+      std::fprintf(stderr, "facies: warning: '%s' triangulates behind a camera: not used\n",
+                   name.c_str());
+      continue;
+    }
+    landmarks.push_back({name, p.x_in_world});
   }
   if (landmarks.size() < 4) {
     throw Error(o.project + ": a head needs at least 4 of the 68 landmarks (facies info "

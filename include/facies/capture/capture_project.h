@@ -45,6 +45,8 @@ struct CaptureSolution {
   std::map<std::string, TriangulatedPoint> points;
   BundleSummary bundle;  // when bundle adjustment ran
   bool bundle_adjusted = false;
+  // Points measured in only one photo (skipped), for the caller to report.
+  std::vector<std::string> warnings;
 };
 
 // Calibrates every photo from the reference points it shows, triangulates the other named
