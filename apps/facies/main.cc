@@ -11,9 +11,9 @@ namespace {
 
 // The verb table, in the order `facies --help` lists them.
 constexpr void (*kVerbs[])(CLI::App&) = {
-    facies::cli::AddInfoCommand,   facies::cli::AddConvertCommand, facies::cli::AddHeadCommand,
-    facies::cli::AddPoseCommand,   facies::cli::AddRigCommand,     facies::cli::AddAnimateCommand,
-    facies::cli::AddRenderCommand, facies::cli::AddSheetCommand,   facies::cli::AddSayCommand,
+    facies::cli::AddInfoCommand,   facies::cli::AddConvertCommand,  facies::cli::AddHeadCommand,
+    facies::cli::AddPoseCommand,   facies::cli::AddRigCommand,      facies::cli::AddAnimateCommand,
+    facies::cli::AddRenderCommand, facies::cli::AddSheetCommand,    facies::cli::AddSayCommand,
     facies::cli::AddVoicesCommand, facies::cli::AddCaptureCommands,
 };
 

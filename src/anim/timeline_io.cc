@@ -308,7 +308,8 @@ Timeline TimelineFromGltf(const std::filesystem::path& path) {
   if (scene.animations.empty()) Fail(path.string(), "the file has no morph-weight animation");
   const MorphAnimation& animation = scene.animations.front();
   const std::vector<std::string>& arkit = ArkitBlendshapeNames();
-  Layer layer{animation.name.empty() ? "gltf" : animation.name, LayerMode::kAdditive, 1.0f, {}, {}, {}};
+  Layer layer{
+      animation.name.empty() ? "gltf" : animation.name, LayerMode::kAdditive, 1.0f, {}, {}, {}};
   for (size_t t = 0; t < scene.mesh.morph_targets.size(); ++t) {
     std::string name = scene.mesh.morph_targets[t].name;
     float sign = 1.0f;

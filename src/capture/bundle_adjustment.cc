@@ -90,7 +90,7 @@ BundleSummary BundleAdjust(const std::vector<PointObservation>& observations,
     k[c] = {camera.intrinsics.fx, camera.intrinsics.fy, camera.intrinsics.cx, camera.intrinsics.cy};
     ceres::RotationMatrixToAngleAxis(
         ceres::ColumnMajorAdapter3x3(static_cast<const double*>(camera.rotation.data())),
-                                     pose[c].data());
+        pose[c].data());
     for (int i = 0; i < 3; ++i) pose[c][3 + i] = camera.translation(i);
     d[c] = {camera.distortion.k1, camera.distortion.k2};
   }
@@ -98,8 +98,8 @@ BundleSummary BundleAdjust(const std::vector<PointObservation>& observations,
   for (const PointObservation& o : observations) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Reprojection, 2, 4, 6, 2, 3>(
                                  new Reprojection{o.pixel, (*cameras)[o.camera].intrinsics.skew}),
-                             nullptr, k[o.camera].data(), pose[o.camera].data(),
-                             d[o.camera].data(), (*points)[o.point].data());
+                             nullptr, k[o.camera].data(), pose[o.camera].data(), d[o.camera].data(),
+                             (*points)[o.point].data());
   }
   for (size_t c = 0; c < n; ++c) {
     if (!problem.HasParameterBlock(pose[c].data())) continue;
@@ -113,7 +113,8 @@ BundleSummary BundleAdjust(const std::vector<PointObservation>& observations,
   if (options.fixed_points.size() < 3) {
     // The gauge: the first camera's pose, and the second camera's translation along the
     // coordinate where it is largest (its distance, in effect) stay as given.
-    if (problem.HasParameterBlock(pose[0].data())) problem.SetParameterBlockConstant(pose[0].data());
+    if (problem.HasParameterBlock(pose[0].data()))
+      problem.SetParameterBlockConstant(pose[0].data());
     if (n > 1 && problem.HasParameterBlock(pose[1].data())) {
       int largest = 3;
       for (int i = 4; i < 6; ++i) {
@@ -141,7 +142,8 @@ BundleSummary BundleAdjust(const std::vector<PointObservation>& observations,
   }
   summary.final_rms = Rms(observations, *cameras, *points);
   summary.iterations = static_cast<int>(result.iterations.size());
-  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return summary;
 }
 

@@ -14,13 +14,16 @@ namespace facies {
 namespace {
 
 std::string PointName(const std::vector<Correspondence>& points, size_t i) {
-  return "point " + std::to_string(i) + (points[i].name.empty() ? "" : " ('" + points[i].name + "')");
+  return "point " + std::to_string(i) +
+         (points[i].name.empty() ? "" : " ('" + points[i].name + "')");
 }
 
 void CheckPoints(const std::vector<Correspondence>& points) {
   if (points.size() < 6) {
-    throw Error("calibration needs at least 6 reference points (each gives 2 of the 11 "
-                "unknowns' equations), got " + std::to_string(points.size()));
+    throw Error(
+        "calibration needs at least 6 reference points (each gives 2 of the 11 "
+        "unknowns' equations), got " +
+        std::to_string(points.size()));
   }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (size_t i = 0; i < points.size(); ++i) {
@@ -46,8 +49,9 @@ void CheckPoints(const std::vector<Correspondence>& points) {
   if (s(1) <= 1e-6 * s(0))
     throw Error("the reference points lie on one line: calibration needs points spread in 3D");
   if (s(2) <= 1e-6 * s(0)) {
-    throw Error("the reference points lie on one plane: the DLT needs points off that plane "
-                "(add points at other depths)");
+    throw Error(
+        "the reference points lie on one plane: the DLT needs points off that plane "
+        "(add points at other depths)");
   }
 }
 
@@ -110,9 +114,8 @@ void CalibrationOptions::Check() const {
 
 std::string CalibrationSummary::BriefReport() const {
   char text[200];
-  std::snprintf(text, sizeof text,
-                "reprojection RMS %.3f px (DLT %.3f px), %d iterations, %.1f ms", final_rms,
-                dlt_rms, iterations, seconds * 1000);
+  std::snprintf(text, sizeof text, "reprojection RMS %.3f px (DLT %.3f px), %d iterations, %.1f ms",
+                final_rms, dlt_rms, iterations, seconds * 1000);
   return text;
 }
 
@@ -162,10 +165,9 @@ Camera Calibrate(const std::vector<Correspondence>& points, const CalibrationOpt
     double d[2] = {0.0, 0.0};
     ceres::Problem problem;
     for (const Correspondence& c : points) {
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<Reprojection, 2, 5, 6, 2>(
-              new Reprojection{c.x_in_world, c.pixel}),
-          nullptr, k, pose, d);
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Reprojection, 2, 5, 6, 2>(
+                                   new Reprojection{c.x_in_world, c.pixel}),
+                               nullptr, k, pose, d);
     }
     if (options.zero_skew) problem.SetManifold(k, new ceres::SubsetManifold(5, {4}));
     if (!options.distortion) problem.SetParameterBlockConstant(d);

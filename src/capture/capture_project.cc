@@ -57,7 +57,7 @@ CaptureProject ParseCaptureProject(std::string_view text, std::string_view sourc
     if (!p.is_object()) Fail(where, "expected {\"name\": ..., \"points\": {...}}");
     CapturePhoto photo;
     photo.name = p.contains("name") && p["name"].is_string() ? p["name"].get<std::string>()
-                                                              : "photo " + std::to_string(i);
+                                                             : "photo " + std::to_string(i);
     if (p.contains("image")) {
       if (!p["image"].is_string()) Fail(where, "image: expected a file name");
       photo.image = p["image"].get<std::string>();
@@ -154,7 +154,8 @@ CaptureSolution SolveCapture(const CaptureProject& project) {
       point.x_in_world = positions[index[name]];
       point.residuals.clear();
       for (const Observation& o : seen[name])
-        point.residuals.push_back((out.cameras[o.camera].Project(point.x_in_world) - o.pixel).norm());
+        point.residuals.push_back(
+            (out.cameras[o.camera].Project(point.x_in_world) - o.pixel).norm());
     }
   }
   return out;

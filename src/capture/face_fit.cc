@@ -45,7 +45,8 @@ Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredLandm
       if (landmarks[j].name == landmarks[i].name)
         throw Error("landmark '" + landmarks[i].name + "' is measured twice");
     }
-    if (!landmarks[i].x.allFinite()) throw Error("landmark '" + landmarks[i].name + "': not finite");
+    if (!landmarks[i].x.allFinite())
+      throw Error("landmark '" + landmarks[i].name + "': not finite");
     vertex[i] = l->vertex;
     measured.col(i) = landmarks[i].x;
   }
@@ -57,7 +58,8 @@ Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredLandm
     base.segment<3>(3 * i) = neutral.positions.row(vertex[i]).cast<double>().transpose();
     m.middleRows(3 * i, 3) = model.modes().middleRows(3 * vertex[i], 3).cast<double>();
   }
-  const Eigen::MatrixXd normal = m.transpose() * m + options.regularization * Eigen::MatrixXd::Identity(modes, modes);
+  const Eigen::MatrixXd normal =
+      m.transpose() * m + options.regularization * Eigen::MatrixXd::Identity(modes, modes);
   const Eigen::LDLT<Eigen::MatrixXd> solver(normal);
   Eigen::VectorXd w = Eigen::VectorXd::Zero(modes);
   Eigen::Matrix4d world_from_model = Eigen::Matrix4d::Identity();
@@ -66,8 +68,8 @@ Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredLandm
     return Eigen::Map<const Eigen::Matrix3Xd>(p.data(), 3, n).eval();
   };
   auto rms = [&](const Eigen::Matrix3Xd& p) {
-    const Eigen::Matrix3Xd world =
-        (world_from_model.topLeftCorner<3, 3>() * p).colwise() + world_from_model.topRightCorner<3, 1>();
+    const Eigen::Matrix3Xd world = (world_from_model.topLeftCorner<3, 3>() * p).colwise() +
+                                   world_from_model.topRightCorner<3, 1>();
     return std::sqrt((world - measured).squaredNorm() / n);
   };
   double rms_similarity = 0.0;
@@ -115,7 +117,8 @@ Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredLandm
       const Eigen::Vector3d p = out.positions.row(v).cast<double>().transpose();
       Eigen::Vector3d d = coefficients.row(n).transpose();
       for (int k = 0; k < 3; ++k) d += coefficients.row(n + 1 + k).transpose() * p(k);
-      for (int j = 0; j < n; ++j) d += coefficients.row(j).transpose() * (p - centres.col(j)).norm();
+      for (int j = 0; j < n; ++j)
+        d += coefficients.row(j).transpose() * (p - centres.col(j)).norm();
       out.positions.row(v) = (p + d).cast<float>().transpose();
     }
   }
@@ -125,7 +128,8 @@ Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredLandm
     summary->rms_model = rms_model;
     double sum = 0.0;
     for (int i = 0; i < n; ++i)
-      sum += (out.positions.row(vertex[i]).cast<double>().transpose() - measured.col(i)).squaredNorm();
+      sum +=
+          (out.positions.row(vertex[i]).cast<double>().transpose() - measured.col(i)).squaredNorm();
     summary->rms_final = std::sqrt(sum / n);
     summary->scale = scale;
     summary->weights = w.cast<float>();

@@ -17,8 +17,8 @@ struct Triangle {
 
 // Calls visit(x, y, barycentric) for each pixel centre of a w x h grid inside the triangle.
 template <typename Visit>
-void Raster(const Eigen::Vector2d a, const Eigen::Vector2d b, const Eigen::Vector2d c, int w,
-            int h, Visit&& visit) {
+void Raster(const Eigen::Vector2d a, const Eigen::Vector2d b, const Eigen::Vector2d c, int w, int h,
+            Visit&& visit) {
   const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   if (std::abs(area) < 1e-12) return;
   const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}))));
@@ -61,7 +61,8 @@ void PushPull(std::vector<Eigen::Vector3d>* color, std::vector<double>* weight, 
   std::vector<double> coarse_weight(coarse.size(), 0.0);
   for (int y = 0; y < size; ++y) {
     for (int x = 0; x < size; ++x) {
-      const size_t i = static_cast<size_t>(y) * size + x, j = static_cast<size_t>(y / 2) * half + x / 2;
+      const size_t i = static_cast<size_t>(y) * size + x,
+                   j = static_cast<size_t>(y / 2) * half + x / 2;
       coarse[j] += (*weight)[i] * (*color)[i];
       coarse_weight[j] += (*weight)[i];
     }
@@ -157,7 +158,8 @@ Image BakeTexture(const Mesh& mesh, const std::vector<TexturePhoto>& photos,
     const Eigen::Vector3d normal = (tri.p[1] - tri.p[0]).cross(tri.p[2] - tri.p[0]).normalized();
     if (!normal.allFinite()) continue;
     Eigen::Vector2d q[3];
-    for (int c = 0; c < 3; ++c) q[c] = Eigen::Vector2d(tri.uv[c].x() * size, (1.0 - tri.uv[c].y()) * size);
+    for (int c = 0; c < 3; ++c)
+      q[c] = Eigen::Vector2d(tri.uv[c].x() * size, (1.0 - tri.uv[c].y()) * size);
     Raster(q[0], q[1], q[2], size, size, [&](int x, int y, const Eigen::Vector3d& l) {
       const size_t texel = static_cast<size_t>(y) * size + x;
       inside[texel] = true;

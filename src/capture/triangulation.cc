@@ -62,8 +62,9 @@ struct PointReprojection {
   Eigen::Vector2d pixel;
   template <typename T>
   bool operator()(const T* x, T* residual) const {
-    const Eigen::Matrix<T, 3, 1> p = camera.rotation.cast<T>() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(x) +
-                                     camera.translation.cast<T>();
+    const Eigen::Matrix<T, 3, 1> p =
+        camera.rotation.cast<T>() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(x) +
+        camera.translation.cast<T>();
     const T u = p.x() / p.z(), v = p.y() / p.z();
     const T r2 = u * u + v * v;
     const T f = T(1) + T(camera.distortion.k1) * r2 + T(camera.distortion.k2) * r2 * r2;
@@ -139,7 +140,8 @@ TriangulatedPoint Triangulate(const std::vector<Camera>& cameras,
       const int a = static_cast<int>(pick(rng));
       int b = static_cast<int>(pick(rng));
       if (a == b) continue;
-      const Eigen::Vector3d x = SolveLinear(LinearSystem(cameras, observations, {a, b}), options.method);
+      const Eigen::Vector3d x =
+          SolveLinear(LinearSystem(cameras, observations, {a, b}), options.method);
       std::vector<int> agree;
       for (int i : all) {
         if (cameras[observations[i].camera].InFront(x) && residual(x, i) < options.inlier_px)
@@ -184,8 +186,7 @@ void TriangulateLinear(const std::vector<Matrix34d>& projections, const double* 
     const double* xy = pixels + 2 * views * i;
     // The 10 distinct entries of the symmetric A^T A of the rows scaled to unit length in
     // their first three components.
-    double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s11 = 0, s12 = 0, s13 = 0, s22 = 0, s23 = 0,
-           s33 = 0;
+    double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s11 = 0, s12 = 0, s13 = 0, s22 = 0, s23 = 0, s33 = 0;
     for (size_t v = 0; v < views; ++v) {
       const double* m = p[v].data();
       // Both rows of the view, each scaled to unit length in its first three components
@@ -211,9 +212,10 @@ void TriangulateLinear(const std::vector<Matrix34d>& projections, const double* 
                  c12 = s01 * s02 - s00 * s12, c22 = s00 * s11 - s01 * s01;
     const double det = s00 * c00 + s01 * c01 + s02 * c02;
     const double r0 = -s03, r1 = -s13, r2 = -s23;
-    Eigen::Vector3d x = Eigen::Vector3d(c00 * r0 + c01 * r1 + c02 * r2, c01 * r0 + c11 * r1 + c12 * r2,
-                                        c02 * r0 + c12 * r1 + c22 * r2) /
-                        det;
+    Eigen::Vector3d x =
+        Eigen::Vector3d(c00 * r0 + c01 * r1 + c02 * r2, c01 * r0 + c11 * r1 + c12 * r2,
+                        c02 * r0 + c12 * r1 + c22 * r2) /
+        det;
     if (method == TriangulationMethod::kSvd) {
       // The homogeneous solution, A's least right singular vector = A^T A's least
       // eigenvector, by inverse iteration from the inhomogeneous one (it starts next to it:

@@ -27,8 +27,8 @@ TEST(BundleAdjustmentTest, LowersTheErrorToTheNoiseFloor) {
   std::vector<Camera> cameras = s.cameras;
   for (size_t c = 1; c < cameras.size(); ++c) {
     const Eigen::Vector3d axis(n(rng), n(rng), n(rng));
-    cameras[c].rotation = Eigen::AngleAxisd(M_PI / 180, axis.normalized()).toRotationMatrix() *
-                          cameras[c].rotation;
+    cameras[c].rotation =
+        Eigen::AngleAxisd(M_PI / 180, axis.normalized()).toRotationMatrix() * cameras[c].rotation;
     cameras[c].translation += 0.5 * Eigen::Vector3d(n(rng), n(rng), n(rng));
   }
   std::vector<Eigen::Vector3d> points = s.points;
@@ -71,10 +71,14 @@ TEST(BundleAdjustmentTest, FixedReferencePointsKeepTheWorldFrame) {
 TEST(BundleAdjustmentTest, BadInputIsRefused) {
   std::vector<Camera> cameras(2);
   std::vector<Eigen::Vector3d> points(1, Eigen::Vector3d(0, 0, 5));
-  EXPECT_THAT(test::ErrorOf([&] { BundleAdjust({{0, 3, {0, 0}}}, &cameras, &points); }),
+  EXPECT_THAT(test::ErrorOf([&] {
+                BundleAdjust({{0, 3, {0, 0}}}, &cameras, &points);
+              }),
               HasSubstr("point 3 does not exist"));
   std::vector<Camera> one(1);
-  EXPECT_THAT(test::ErrorOf([&] { BundleAdjust({{0, 0, {0, 0}}}, &one, &points); }),
+  EXPECT_THAT(test::ErrorOf([&] {
+                BundleAdjust({{0, 0, {0, 0}}}, &one, &points);
+              }),
               HasSubstr("gauge"));
 }
 

@@ -78,7 +78,8 @@ TEST(CalibrationTest, RadialDistortionIsEstimated) {
   distorted.distortion = {-0.15, 0.05};
   std::vector<Correspondence> points;
   for (const PointObservation& o : s.observations) {
-    if (o.camera == 0) points.push_back({s.points[o.point], distorted.Project(s.points[o.point]), ""});
+    if (o.camera == 0)
+      points.push_back({s.points[o.point], distorted.Project(s.points[o.point]), ""});
   }
   CalibrationOptions with;
   with.distortion = true;
@@ -91,7 +92,8 @@ TEST(CalibrationTest, RadialDistortionIsEstimated) {
 
 TEST(CalibrationTest, DegenerateInputIsRefused) {
   std::vector<Correspondence> five;
-  for (int i = 0; i < 5; ++i) five.push_back({{1.0 * i, i * i * 0.5, i * 0.3 + 1}, {10.0 * i, 3.0 * i}, ""});
+  for (int i = 0; i < 5; ++i)
+    five.push_back({{1.0 * i, i * i * 0.5, i * 0.3 + 1}, {10.0 * i, 3.0 * i}, ""});
   EXPECT_THAT(test::ErrorOf([&] { Calibrate(five); }), HasSubstr("at least 6 reference points"));
   std::vector<Correspondence> line, plane, duplicated;
   for (int i = 0; i < 8; ++i) {

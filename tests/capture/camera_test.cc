@@ -58,12 +58,13 @@ TEST(CameraTest, ProjectionConventions) {
 TEST(TwoPhotoTest, OrthographicViewsGiveTheShapeBack) {
   // Points of a known shape seen from the front (x, y) and the side (z, y) at another scale
   // and offset, as photos would.
-  const std::vector<Eigen::Vector3d> shape = {
-      {0, 0, 5}, {3, 2, 2}, {-3, 2, 2}, {0, -4, 3}, {2, -2, 1}, {-1, 5, 0}};
+  const std::vector<Eigen::Vector3d> shape = {{0, 0, 5},  {3, 2, 2},  {-3, 2, 2},
+                                              {0, -4, 3}, {2, -2, 1}, {-1, 5, 0}};
   std::vector<TwoPhotoPoint> points;
   for (size_t i = 0; i < shape.size(); ++i) {
     const Eigen::Vector3d& x = shape[i];
-    points.push_back({"p" + std::to_string(i), {400 + 10 * x.x(), 300 - 10 * x.y()},
+    points.push_back({"p" + std::to_string(i),
+                      {400 + 10 * x.x(), 300 - 10 * x.y()},
                       {200 + 7 * x.z(), 150 - 7 * x.y()}});
   }
   const TwoPhotoResult result = TwoPhotoReconstruct(points);

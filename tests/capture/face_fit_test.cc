@@ -22,7 +22,7 @@ const MorphableHead& Model() {
 
 // Someone's head (a sampled identity) measured in millimetres, turned and moved.
 struct Subject {
-  Mesh truth;                     // in the measured frame
+  Mesh truth;  // in the measured frame
   std::vector<MeasuredLandmark> landmarks;
 };
 
@@ -54,7 +54,7 @@ TEST(FaceFitTest, LandmarksOfASampledIdentityGiveItsFace) {
     FaceFitSummary summary;
     const Mesh fitted = FitPersonalHead(Model(), s.landmarks, {}, &summary);
     EXPECT_NEAR(summary.scale, 10.0, 1.0);  // the identity modes also change the size
-    EXPECT_LT(summary.rms_final, 1e-3);  // through the measured points
+    EXPECT_LT(summary.rms_final, 1e-3);     // through the measured points
     EXPECT_LT(summary.rms_model, summary.rms_similarity);
     const double rms = FaceRmsMm(fitted, s.truth);
     EXPECT_LT(rms, 2.0) << "seed " << seed;
@@ -73,7 +73,8 @@ TEST(FaceFitTest, NoisyMeasurements) {
   Subject s = Measure(11);
   std::mt19937_64 rng(4);
   std::normal_distribution<double> noise(0.0, 0.5);  // mm
-  for (MeasuredLandmark& l : s.landmarks) l.x += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+  for (MeasuredLandmark& l : s.landmarks)
+    l.x += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
   FaceFitOptions smooth;
   smooth.correct = false;  // through noisy points would pass through the noise
   EXPECT_LT(FaceRmsMm(FitPersonalHead(Model(), s.landmarks, smooth), s.truth), 2.0);
@@ -91,11 +92,14 @@ TEST(FaceFitTest, ASubsetOfLandmarksAndTheRigFitsTheResult) {
 }
 
 TEST(FaceFitTest, BadLandmarksAreRefused) {
-  EXPECT_THAT(test::ErrorOf([] { FitPersonalHead(Model(), {{"nose_tip", {0, 0, 0}}}); }),
+  EXPECT_THAT(test::ErrorOf([] {
+                FitPersonalHead(Model(), {{"nose_tip", {0, 0, 0}}});
+              }),
               HasSubstr("at least 4"));
-  std::vector<MeasuredLandmark> typo = {
-      {"nose_tip", {0, 0, 0}}, {"chin", {0, -1, 0}}, {"left_eye_outer_corner", {1, 1, 0}},
-      {"nose_tipp", {0, 0, 1}}};
+  std::vector<MeasuredLandmark> typo = {{"nose_tip", {0, 0, 0}},
+                                        {"chin", {0, -1, 0}},
+                                        {"left_eye_outer_corner", {1, 1, 0}},
+                                        {"nose_tipp", {0, 0, 1}}};
   EXPECT_THAT(test::ErrorOf([&] { FitPersonalHead(Model(), typo); }),
               HasSubstr("unknown landmark 'nose_tipp'"));
 }

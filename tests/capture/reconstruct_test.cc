@@ -67,20 +67,21 @@ TEST(ReconstructTest, ATexturedHeadFromRenderedPhotos) {
   nlohmann::json references = nlohmann::json::object();
   for (size_t p = 68; p < s.points.size(); ++p)
     references["ref" + std::to_string(p)] = {s.points[p].x(), s.points[p].y(), s.points[p].z()};
-  test::WriteText(dir / "project.json",
-                  nlohmann::json{{"facies_capture", 1},
-                                 {"reference_points", references},
-                                 {"photos", photos}}
-                      .dump(1));
+  test::WriteText(
+      dir / "project.json",
+      nlohmann::json{{"facies_capture", 1}, {"reference_points", references}, {"photos", photos}}
+          .dump(1));
 
   const test::CliRun run = test::Facies("reconstruct project.json -o me.glb", dir);
   if (const char* keep = std::getenv("FACIES_KEEP_RECONSTRUCTION")) {
-    std::filesystem::copy(dir.path(), keep, std::filesystem::copy_options::overwrite_existing |
-                                                std::filesystem::copy_options::recursive);
+    std::filesystem::copy(dir.path(), keep,
+                          std::filesystem::copy_options::overwrite_existing |
+                              std::filesystem::copy_options::recursive);
   }
   ASSERT_EQ(run.code, 0) << run.err << run.out;
   EXPECT_THAT(run.out, HasSubstr("reprojection RMS"));
-  EXPECT_THAT(run.err, HasSubstr("'nose_tipp' is not one of the 68 landmarks (did you mean 'nose_tip'?)"));
+  EXPECT_THAT(run.err,
+              HasSubstr("'nose_tipp' is not one of the 68 landmarks (did you mean 'nose_tip'?)"));
   EXPECT_THAT(run.err, HasSubstr("'lonely' is measured in only one photo ('view2'): skipped"));
   EXPECT_THAT(run.out, HasSubstr("fitted the head to"));
   const Mesh me = ReadMesh(dir / "me.glb");
@@ -108,7 +109,8 @@ TEST(ReconstructTest, ATexturedHeadFromRenderedPhotos) {
     if (pixel.x() < 0 || pixel.y() < 0 || pixel.x() >= 1280 || pixel.y() >= 960) continue;
     const Vec2f uv = me.CornerUv(corner);
     const int tx = std::clamp(static_cast<int>(uv.x() * texture.width), 0, texture.width - 1);
-    const int ty = std::clamp(static_cast<int>((1 - uv.y()) * texture.height), 0, texture.height - 1);
+    const int ty =
+        std::clamp(static_cast<int>((1 - uv.y()) * texture.height), 0, texture.height - 1);
     const uint8_t* a = texture.Pixel(tx, ty);
     const uint8_t* b = images[1].Pixel(static_cast<int>(pixel.x()), static_cast<int>(pixel.y()));
     for (int k = 0; k < 3; ++k) error += std::abs(a[k] - b[k]) / 3.0;

@@ -42,7 +42,8 @@ test::SyntheticCapture Capture(double noise, uint64_t seed = 1) {
 
 TEST(TriangulationTest, ExactWithoutNoiseByEveryMethod) {
   const test::SyntheticCapture s = Capture(0.0);
-  for (TriangulationMethod method : {TriangulationMethod::kSvd, TriangulationMethod::kNormalEquations}) {
+  for (TriangulationMethod method :
+       {TriangulationMethod::kSvd, TriangulationMethod::kNormalEquations}) {
     TriangulationOptions options;
     options.method = method;
     options.refine = false;
@@ -91,13 +92,14 @@ TEST(TriangulationTest, ResidualsAnglesAndFlags) {
   behind.translation = -behind.rotation * s.cameras[0].Centre();
   TriangulationOptions linear;
   linear.refine = false;
-  const TriangulatedPoint back = Triangulate({s.cameras[1], behind},
-                                             {{0, s.cameras[1].Project(x)}, {1, behind.Project(x)}},
-                                             linear);
+  const TriangulatedPoint back = Triangulate(
+      {s.cameras[1], behind}, {{0, s.cameras[1].Project(x)}, {1, behind.Project(x)}}, linear);
   EXPECT_TRUE(back.behind);
   EXPECT_THAT(test::ErrorOf([&] { Triangulate(s.cameras, {observations[0]}); }),
               HasSubstr("at least 2 photos"));
-  EXPECT_THAT(test::ErrorOf([&] { Triangulate(s.cameras, {{0, {1, 1}}, {7, {1, 1}}}); }),
+  EXPECT_THAT(test::ErrorOf([&] {
+                Triangulate(s.cameras, {{0, {1, 1}}, {7, {1, 1}}});
+              }),
               HasSubstr("camera 7 does not exist"));
 }
 
@@ -116,7 +118,8 @@ TEST(TriangulationTest, TheBatchPathAgreesWithThePointByPointOne) {
       pixels.insert(pixels.end(), {p.x(), p.y()});
     }
   }
-  for (TriangulationMethod method : {TriangulationMethod::kSvd, TriangulationMethod::kNormalEquations}) {
+  for (TriangulationMethod method :
+       {TriangulationMethod::kSvd, TriangulationMethod::kNormalEquations}) {
     std::vector<Eigen::Vector3d> batch(s.points.size());
     TriangulateLinear(projections, pixels.data(), s.points.size(), method, batch.data());
     TriangulationOptions single;
@@ -125,7 +128,8 @@ TEST(TriangulationTest, TheBatchPathAgreesWithThePointByPointOne) {
     for (size_t i = 0; i < s.points.size(); ++i) {
       std::vector<Observation> observations;
       for (size_t c = 0; c < s.cameras.size(); ++c)
-        observations.push_back({static_cast<int>(c), {pixels[8 * i + 2 * c], pixels[8 * i + 2 * c + 1]}});
+        observations.push_back(
+            {static_cast<int>(c), {pixels[8 * i + 2 * c], pixels[8 * i + 2 * c + 1]}});
       const Eigen::Vector3d x = Triangulate(s.cameras, observations, single).x_in_world;
       EXPECT_LT((batch[i] - x).norm(), 1e-6) << ToString(method) << " point " << i;
       EXPECT_LT((batch[i] - s.points[i]).norm(), 0.2);
@@ -146,7 +150,8 @@ TEST(TriangulationTest, RansacRejectsAnOutlierView) {
   observations[1].pixel += Eigen::Vector2d(60, -40);  // a mismeasured photo
   TriangulationOptions plain, robust;
   robust.ransac = true;
-  const double plain_error = (Triangulate(s.cameras, observations, plain).x_in_world - s.points[30]).norm();
+  const double plain_error =
+      (Triangulate(s.cameras, observations, plain).x_in_world - s.points[30]).norm();
   const TriangulatedPoint r = Triangulate(s.cameras, observations, robust);
   EXPECT_EQ(std::count(r.inliers.begin(), r.inliers.end(), 1), 0);
   EXPECT_EQ(r.inliers.size(), observations.size() - 1);

@@ -152,8 +152,7 @@ TEST(ImageTest, PngRoundTripAndErrors) {
   EXPECT_THAT(test::ErrorOf([&] { WritePng(image, dir / "no/a.png"); }),
               HasSubstr("does not exist"));
   test::WriteText(dir / "bad.png", "not a png");
-  EXPECT_THAT(test::ErrorOf([&] { ReadPng(dir / "bad.png"); }),
-              HasSubstr("bad.png: not an image"));
+  EXPECT_THAT(test::ErrorOf([&] { ReadPng(dir / "bad.png"); }), HasSubstr("bad.png: not an image"));
 }
 
 }  // namespace

@@ -32,7 +32,8 @@ SyntheticCapture MakeSyntheticCapture(const Mesh& head, const SyntheticOptions& 
   std::vector<int32_t> pool = face->vertices;
   std::shuffle(pool.begin(), pool.end(), rng);
   for (int32_t v : pool) {
-    if (static_cast<int>(out.points.size()) >= (options.landmarks ? 68 : 0) + options.num_random_points)
+    if (static_cast<int>(out.points.size()) >=
+        (options.landmarks ? 68 : 0) + options.num_random_points)
       break;
     const bool landmark = std::any_of(head.landmarks.begin(), head.landmarks.end(),
                                       [&](const Landmark& l) { return l.vertex == v; });

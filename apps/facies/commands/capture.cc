@@ -9,9 +9,9 @@
 #include "facies/capture/capture_project.h"
 #include "facies/capture/face_fit.h"
 #include "facies/capture/texture.h"
-#include "facies/core/image.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/image.h"
 #include "facies/core/io/mesh_io.h"
 #include "facies/core/names.h"
 #include "facies/model/morphable_head.h"
@@ -43,8 +43,8 @@ void PrintCalibration(const CaptureProject& project, const CaptureSolution& solu
     const CalibrationSummary& s = solution.calibrations[c];
     const Intrinsics& k = solution.cameras[c].intrinsics;
     std::printf("photo '%s': %zu reference points, %s; f = %.1f x %.1f px, centre (%.1f, %.1f)\n",
-                project.photos[c].name.c_str(), s.residuals.size(), s.BriefReport().c_str(),
-                k.fx, k.fy, k.cx, k.cy);
+                project.photos[c].name.c_str(), s.residuals.size(), s.BriefReport().c_str(), k.fx,
+                k.fy, k.cx, k.cy);
     double worst = 0.0;
     for (double r : s.residuals) worst = std::max(worst, r);
     std::printf("  largest residual %.3f px\n", worst);
@@ -59,8 +59,8 @@ void PrintPoints(const CaptureSolution& solution) {
   for (const auto& [name, p] : solution.points) {
     if (p.behind || p.small_angle) {
       std::printf("  %s: %s%s (widest angle between rays %.1f degrees)\n", name.c_str(),
-                  p.behind ? "behind a camera " : "", p.small_angle ? "poorly determined depth" : "",
-                  p.angle_deg);
+                  p.behind ? "behind a camera " : "",
+                  p.small_angle ? "poorly determined depth" : "", p.angle_deg);
       ++flagged;
     }
   }
@@ -84,15 +84,17 @@ void RunCalibrate(const CaptureOptions& o) {
   ordered_json cameras = ordered_json::array();
   for (size_t c = 0; c < project.photos.size(); ++c) {
     const Camera& camera = solution.cameras[c];
-    cameras.push_back({{"photo", project.photos[c].name},
-                       {"K", Rows(camera.intrinsics.K())},
-                       {"R", Rows(camera.rotation)},
-                       {"t", {camera.translation.x(), camera.translation.y(), camera.translation.z()}},
-                       {"distortion", {camera.distortion.k1, camera.distortion.k2}},
-                       {"P", Rows(camera.Projection())},
-                       {"rms_px", solution.calibrations[c].final_rms}});
+    cameras.push_back(
+        {{"photo", project.photos[c].name},
+         {"K", Rows(camera.intrinsics.K())},
+         {"R", Rows(camera.rotation)},
+         {"t", {camera.translation.x(), camera.translation.y(), camera.translation.z()}},
+         {"distortion", {camera.distortion.k1, camera.distortion.k2}},
+         {"P", Rows(camera.Projection())},
+         {"rms_px", solution.calibrations[c].final_rms}});
   }
-  WriteFileAtomically(o.output, ordered_json{{"facies_cameras", 1}, {"cameras", cameras}}.dump(1) + "\n");
+  WriteFileAtomically(o.output,
+                      ordered_json{{"facies_cameras", 1}, {"cameras", cameras}}.dump(1) + "\n");
   std::printf("wrote %s\n", o.output.c_str());
 }
 
@@ -113,7 +115,8 @@ void RunTriangulate(const CaptureOptions& o) {
                     {"angle_deg", p.angle_deg},
                     {"flags", flags}};
   }
-  WriteFileAtomically(o.output, ordered_json{{"facies_points", 1}, {"points", points}}.dump(1) + "\n");
+  WriteFileAtomically(o.output,
+                      ordered_json{{"facies_points", 1}, {"points", points}}.dump(1) + "\n");
   std::printf("wrote %s\n", o.output.c_str());
 }
 
@@ -148,13 +151,15 @@ void RunReconstruct(const CaptureOptions& o) {
     landmarks.push_back({name, p.x_in_world});
   }
   if (landmarks.size() < 4) {
-    throw Error(o.project + ": a head needs at least 4 of the 68 landmarks (facies info "
+    throw Error(o.project +
+                ": a head needs at least 4 of the 68 landmarks (facies info "
                 "--landmarks) measured in two photos or more; found " +
                 std::to_string(landmarks.size()));
   }
   FaceFitSummary fit;
   Mesh head = FitPersonalHead(model, landmarks, {}, &fit);
-  std::printf("fitted the head to %zu landmarks: %s\n", landmarks.size(), fit.BriefReport().c_str());
+  std::printf("fitted the head to %zu landmarks: %s\n", landmarks.size(),
+              fit.BriefReport().c_str());
   const Rig rig = Rig::Build(DefaultRigSpec(), head);  // the default rig fits it
   // The skin's texture from the photos that have images, beside the mesh.
   std::vector<Image> images;
@@ -172,7 +177,8 @@ void RunReconstruct(const CaptureOptions& o) {
   if (!photos.empty()) {
     std::vector<int32_t> skin;
     for (const char* part : {"face", "head_and_neck"}) {
-      if (const Part* p = head.FindPart(part)) skin.insert(skin.end(), p->faces.begin(), p->faces.end());
+      if (const Part* p = head.FindPart(part))
+        skin.insert(skin.end(), p->faces.begin(), p->faces.end());
     }
     std::filesystem::path texture = o.output;
     texture.replace_extension(".png");
@@ -181,7 +187,8 @@ void RunReconstruct(const CaptureOptions& o) {
     WritePng(BakeTexture(head, photos, skin, {}, &summary), texture);
     std::vector<bool> textured(head.materials.size(), false);
     for (int32_t f : skin) {
-      if (!head.face_materials.empty() && head.face_materials[f] >= 0) textured[head.face_materials[f]] = true;
+      if (!head.face_materials.empty() && head.face_materials[f] >= 0)
+        textured[head.face_materials[f]] = true;
     }
     for (size_t m = 0; m < head.materials.size(); ++m) {
       if (!textured[m]) continue;
@@ -200,7 +207,8 @@ CLI::App* Add(CLI::App& app, const char* name, const char* help, void (*run)(con
               bool output_required) {
   auto o = std::make_shared<CaptureOptions>();
   CLI::App* command = app.add_subcommand(name, help);
-  command->add_option("project", o->project, "Capture project (.json, docs/formats.md)")->required();
+  command->add_option("project", o->project, "Capture project (.json, docs/formats.md)")
+      ->required();
   auto* out = command->add_option("-o,--output", o->output, "Output file");
   if (output_required) out->required();
   command->callback([o, run] { run(*o); });
@@ -210,8 +218,9 @@ CLI::App* Add(CLI::App& app, const char* name, const char* help, void (*run)(con
 }  // namespace
 
 void AddCaptureCommands(CLI::App& app) {
-  Add(app, "calibrate", "Calibrate each photo's camera from its reference points (DLT + refinement)",
-      RunCalibrate, false);
+  Add(app, "calibrate",
+      "Calibrate each photo's camera from its reference points (DLT + refinement)", RunCalibrate,
+      false);
   Add(app, "triangulate",
       "Calibrate, then triangulate every point seen in two photos or more (and bundle-adjust)",
       RunTriangulate, false);

@@ -21,9 +21,9 @@ void Progress::Update(int done) {
   if (terminal_) {
     constexpr int kWidth = 30;
     const int filled = total_ > 0 ? kWidth * done / total_ : kWidth;
-    std::fprintf(stderr, "\r%s [%.*s%*s] %d/%d %s, %.1f per second, %.1f s left ",
-                 what_.c_str(), filled, "##############################", kWidth - filled, "", done,
-                 total_, unit_.c_str(), rate, left);
+    std::fprintf(stderr, "\r%s [%.*s%*s] %d/%d %s, %.1f per second, %.1f s left ", what_.c_str(),
+                 filled, "##############################", kWidth - filled, "", done, total_,
+                 unit_.c_str(), rate, left);
     if (done == total_) std::fprintf(stderr, "\n");
     std::fflush(stderr);
     return;
@@ -31,8 +31,8 @@ void Progress::Update(int done) {
   const int tenth = total_ > 0 ? 10 * done / total_ : 10;
   if (tenth != last_tenth_) {
     last_tenth_ = tenth;
-    std::fprintf(stderr, "%s: %d%% (%d/%d %s, %.1f per second)\n", what_.c_str(), 10 * tenth,
-                 done, total_, unit_.c_str(), rate);
+    std::fprintf(stderr, "%s: %d%% (%d/%d %s, %.1f per second)\n", what_.c_str(), 10 * tenth, done,
+                 total_, unit_.c_str(), rate);
   }
 }
 

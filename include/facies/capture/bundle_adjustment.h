@@ -3,10 +3,9 @@
 // with Ceres' Schur-complement solver.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "facies/capture/camera.h"
 

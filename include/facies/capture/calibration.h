@@ -4,10 +4,9 @@
 // distortion.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "facies/capture/camera.h"
 
@@ -29,8 +28,8 @@ struct CalibrationOptions {
 };
 
 struct CalibrationSummary {
-  double dlt_rms = 0.0;    // pixels, after the DLT
-  double final_rms = 0.0;  // pixels, after refinement
+  double dlt_rms = 0.0;           // pixels, after the DLT
+  double final_rms = 0.0;         // pixels, after refinement
   std::vector<double> residuals;  // per point, pixels (final)
   int iterations = 0;
   double seconds = 0.0;

@@ -3,13 +3,12 @@
 // that turns it into calibrated cameras, 3D points and a personal head.
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <map>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "facies/capture/bundle_adjustment.h"
 #include "facies/capture/calibration.h"
@@ -21,8 +20,8 @@ inline constexpr int kCaptureProjectVersion = 1;
 
 struct CapturePhoto {
   std::string name;
-  std::string image;                               // the photo file (optional), relative to the project
-  std::map<std::string, Eigen::Vector2d> pixels;   // measured pixel of each named point
+  std::string image;  // the photo file (optional), relative to the project
+  std::map<std::string, Eigen::Vector2d> pixels;  // measured pixel of each named point
 };
 
 struct CaptureProject {

@@ -4,10 +4,9 @@
 // function, r, with an affine part) so that the head passes through every measured point.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "facies/core/mesh.h"
 #include "facies/model/morphable_head.h"
@@ -23,7 +22,7 @@ struct FaceFitOptions {
   // The prior on the identity weights: lambda * |w|^2 is added to the squared landmark
   // distances (cm^2 in the model's frame). Larger keeps the face nearer the average.
   double regularization = 0.003;
-  int iterations = 8;  // alternations of similarity and identity
+  int iterations = 8;   // alternations of similarity and identity
   bool correct = true;  // the radial basis correction through the measured points
   void Check() const;   // throws facies::Error naming the field
 };

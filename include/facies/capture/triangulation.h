@@ -3,10 +3,9 @@
 // minimum of its reprojection error; RANSAC over the views for outliers.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "facies/capture/camera.h"
 

@@ -7,10 +7,9 @@
 // the two photos must be exactly front and side; and every point must be visible in both.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace facies {
 
@@ -25,8 +24,8 @@ struct TwoPhotoResult {
   // In front-photo pixels: x to the subject's left, y up, z forward; origin at the points'
   // centroid. Multiply by a known distance's ratio for real units.
   std::vector<Eigen::Vector3d> points;
-  double side_scale = 1.0;   // side-photo pixels to front-photo pixels
-  double y_rms = 0.0;        // how well the two photos' heights agree, front pixels
+  double side_scale = 1.0;  // side-photo pixels to front-photo pixels
+  double y_rms = 0.0;       // how well the two photos' heights agree, front pixels
 };
 
 // Throws facies::Error for fewer than two points or points with no spread in height.

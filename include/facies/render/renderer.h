@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "facies/core/mesh.h"
 #include "facies/core/image.h"
+#include "facies/core/mesh.h"
 
 namespace facies {
 

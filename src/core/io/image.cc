@@ -28,7 +28,8 @@ Image ReadPng(const std::filesystem::path& path) {
       stbi_load_from_memory(reinterpret_cast<const unsigned char*>(bytes.data()),
                             static_cast<int>(bytes.size()), &width, &height, &channels, 3);
   if (pixels == nullptr)
-    throw Error(path.string() + ": not an image (PNG, JPEG, BMP, TGA) stb_image reads (" + stbi_failure_reason() + ")");
+    throw Error(path.string() + ": not an image (PNG, JPEG, BMP, TGA) stb_image reads (" +
+                stbi_failure_reason() + ")");
   Image image{width, height,
               std::vector<uint8_t>(pixels, pixels + static_cast<size_t>(width) * height * 3)};
   stbi_image_free(pixels);
