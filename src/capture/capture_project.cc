@@ -80,6 +80,7 @@ CaptureProject ParseCaptureProject(std::string_view text, std::string_view sourc
     flag("distortion", &project.calibration.distortion);
     flag("refine", &project.calibration.refine);
     flag("bundle_adjust", &project.bundle_adjust);
+    flag("ransac", &project.triangulation.ransac);
     try {
       project.calibration.Check();
     } catch (const Error& e) {
@@ -119,7 +120,7 @@ CaptureSolution SolveCapture(const CaptureProject& project) {
   }
   for (const auto& [name, observations] : seen) {
     if (observations.size() >= 2) {
-      out.points[name] = Triangulate(out.cameras, observations);
+      out.points[name] = Triangulate(out.cameras, observations, project.triangulation);
     } else {
       out.warnings.push_back("'" + name + "' is measured in only one photo ('" +
                              project.photos[observations[0].camera].name + "'): skipped");

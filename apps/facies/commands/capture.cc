@@ -1,6 +1,7 @@
 // facies calibrate | triangulate | reconstruct PROJECT.json: photogrammetry from a capture
 // project (docs/formats.md): cameras from reference points, 3D points from several photos,
 // and a personal, rigged head fitted to the measured landmarks.
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +10,7 @@
 #include "facies/capture/capture_project.h"
 #include "facies/capture/face_fit.h"
 #include "facies/capture/texture.h"
+#include "facies/capture/two_photo.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/image.h"
@@ -26,6 +28,7 @@ using nlohmann::ordered_json;
 struct CaptureOptions {
   std::string project;
   std::string output;
+  std::string two_photo;  // "FRONT,SIDE": the uncalibrated two-photo method instead
 };
 
 ordered_json Rows(const Eigen::MatrixXd& m) {
@@ -45,9 +48,17 @@ void PrintCalibration(const CaptureProject& project, const CaptureSolution& solu
     std::printf("photo '%s': %zu reference points, %s; f = %.1f x %.1f px, centre (%.1f, %.1f)\n",
                 project.photos[c].name.c_str(), s.residuals.size(), s.BriefReport().c_str(), k.fx,
                 k.fy, k.cx, k.cy);
-    double worst = 0.0;
-    for (double r : s.residuals) worst = std::max(worst, r);
-    std::printf("  largest residual %.3f px\n", worst);
+    // Each reference point's residual, largest first (a mismeasured point stands out).
+    std::vector<std::pair<double, std::string>> residuals;
+    size_t next = 0;  // the residuals come in the order the photo's points are listed
+    for (const auto& [name, pixel] : project.photos[c].pixels) {
+      if (project.reference_points.contains(name) && next < s.residuals.size())
+        residuals.emplace_back(s.residuals[next++], name);
+    }
+    std::sort(residuals.rbegin(), residuals.rend());
+    std::printf("  residuals (px):");
+    for (const auto& [r, name] : residuals) std::printf(" %s %.2f", name.c_str(), r);
+    std::printf("\n");
   }
 }
 
@@ -98,8 +109,52 @@ void RunCalibrate(const CaptureOptions& o) {
   std::printf("wrote %s\n", o.output.c_str());
 }
 
+// The two-photo method: x, y from the front photo and z, y from the side one, no cameras.
+void RunTwoPhoto(const CaptureOptions& o, const CaptureProject& project) {
+  const size_t comma = o.two_photo.find(',');
+  if (comma == std::string::npos) throw Error("--two-photo: expected FRONT,SIDE (photo names)");
+  const CapturePhoto* front = nullptr;
+  const CapturePhoto* side = nullptr;
+  std::vector<std::string> names;
+  for (const CapturePhoto& photo : project.photos) {
+    names.push_back(photo.name);
+    if (photo.name == o.two_photo.substr(0, comma)) front = &photo;
+    if (photo.name == o.two_photo.substr(comma + 1)) side = &photo;
+  }
+  if (front == nullptr)
+    throw Error(UnknownNameMessage("photo", o.two_photo.substr(0, comma), names));
+  if (side == nullptr)
+    throw Error(UnknownNameMessage("photo", o.two_photo.substr(comma + 1), names));
+  std::vector<TwoPhotoPoint> points;
+  for (const auto& [name, pixel] : front->pixels) {
+    const auto it = side->pixels.find(name);
+    if (it != side->pixels.end()) points.push_back({name, pixel, it->second});
+  }
+  const TwoPhotoResult result = TwoPhotoReconstruct(points);
+  std::printf(
+      "two-photo method: %zu points in both photos; side scale %.4f; heights agree to "
+      "%.2f px RMS (front-photo pixels; orthographic assumption, docs/capture.md)\n",
+      points.size(), result.side_scale, result.y_rms);
+  if (o.output.empty()) return;
+  CheckNotAnInput(o.output, {o.project});
+  ordered_json out = ordered_json::object();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d& x = result.points[i];
+    out[points[i].name] = {{"x", {x.x(), x.y(), x.z()}}};
+  }
+  WriteFileAtomically(
+      o.output,
+      ordered_json{{"facies_points", 1}, {"units", "front-photo pixels"}, {"points", out}}.dump(1) +
+          "\n");
+  std::printf("wrote %s\n", o.output.c_str());
+}
+
 void RunTriangulate(const CaptureOptions& o) {
   const CaptureProject project = ReadCaptureProject(o.project);
+  if (!o.two_photo.empty()) {
+    RunTwoPhoto(o, project);
+    return;
+  }
   const CaptureSolution solution = SolveCapture(project);
   PrintCalibration(project, solution);
   PrintPoints(solution);
@@ -211,6 +266,10 @@ CLI::App* Add(CLI::App& app, const char* name, const char* help, void (*run)(con
       ->required();
   auto* out = command->add_option("-o,--output", o->output, "Output file");
   if (output_required) out->required();
+  if (std::string(name) == "triangulate") {
+    command->add_option("--two-photo", o->two_photo,
+                        "FRONT,SIDE: the uncalibrated two-photo method on these two photos");
+  }
   command->callback([o, run] { run(*o); });
   return command;
 }

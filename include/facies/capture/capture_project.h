@@ -29,6 +29,7 @@ struct CaptureProject {
   std::map<std::string, Eigen::Vector3d> reference_points;  // known 3D positions
   std::vector<CapturePhoto> photos;
   CalibrationOptions calibration;
+  TriangulationOptions triangulation;  // "ransac": true drops views that disagree
   bool bundle_adjust = true;
 };
 
