@@ -1,0 +1,129 @@
+#include "facies/model/nurbs.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <map>
+#include <random>
+
+#include "support/test_meshes.h"
+
+namespace facies {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(NurbsTest, TheRationalSphereIsExact) {
+  const NurbsSurface sphere = NurbsSurface::Sphere(1.0);
+  sphere.Validate();
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 1000; ++k) {
+    const double a = u(rng), b = u(rng);
+    EXPECT_NEAR(sphere.Evaluate(a, b).norm(), 1.0, 1e-12) << a << ", " << b;
+    // The normal points out, along the position.
+    if (b > 0.01 && b < 0.99) {
+      EXPECT_NEAR(sphere.Normal(a, b).dot(sphere.Evaluate(a, b)), 1.0, 1e-9);
+    }
+  }
+  const NurbsSurface cylinder = NurbsSurface::Cylinder(2.0, 3.0);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d p = cylinder.Evaluate(u(rng), u(rng));
+    EXPECT_NEAR(p.head<2>().norm(), 2.0, 1e-12);
+    EXPECT_GE(p.z(), -1e-12);
+    EXPECT_LE(p.z(), 3.0 + 1e-12);
+  }
+}
+
+TEST(NurbsTest, DerivativesMatchFiniteDifferences) {
+  // A bicubic non-uniform rational patch with uneven weights.
+  NurbsSurface s;
+  s.degree_u = s.degree_v = 3;
+  s.count_u = s.count_v = 6;
+  s.knots_u = {0, 0, 0, 0, 0.3, 0.55, 1, 1, 1, 1};
+  s.knots_v = {0, 0, 0, 0, 0.4, 0.7, 1, 1, 1, 1};
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> r(-1.0, 1.0);
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      s.points.emplace_back(i + 0.3 * r(rng), j + 0.3 * r(rng), r(rng));
+      s.weights.push_back(1.0 + 0.5 * (r(rng) + 1.0));
+    }
+  }
+  s.Validate();
+  const double h = 1e-5;
+  for (int k = 0; k < 50; ++k) {
+    const double u = 0.05 + 0.9 * (r(rng) + 1) / 2, v = 0.05 + 0.9 * (r(rng) + 1) / 2;
+    const NurbsSurface::Derivatives d = s.Derive(u, v);
+    const Eigen::Vector3d su = (s.Evaluate(u + h, v) - s.Evaluate(u - h, v)) / (2 * h);
+    const Eigen::Vector3d sv = (s.Evaluate(u, v + h) - s.Evaluate(u, v - h)) / (2 * h);
+    const NurbsSurface::Derivatives up = s.Derive(u + h, v), um = s.Derive(u - h, v);
+    const NurbsSurface::Derivatives vp = s.Derive(u, v + h), vm = s.Derive(u, v - h);
+    EXPECT_LT((d.su - su).norm(), 1e-6 * (1 + su.norm()));
+    EXPECT_LT((d.sv - sv).norm(), 1e-6 * (1 + sv.norm()));
+    EXPECT_LT((d.suu - (up.su - um.su) / (2 * h)).norm(), 1e-4 * (1 + d.suu.norm()));
+    EXPECT_LT((d.suv - (vp.su - vm.su) / (2 * h)).norm(), 1e-4 * (1 + d.suv.norm()));
+    EXPECT_LT((d.svv - (vp.sv - vm.sv) / (2 * h)).norm(), 1e-4 * (1 + d.svv.norm()));
+  }
+}
+
+TEST(NurbsTest, KnotInsertionLeavesTheSurfaceUnchanged) {
+  NurbsSurface sphere = NurbsSurface::Sphere(1.5);
+  const NurbsSurface before = sphere;
+  sphere.InsertKnotU(0.4);
+  sphere.InsertKnotU(0.6, 2);
+  sphere.InsertKnotV(0.3);
+  EXPECT_EQ(sphere.count_u, before.count_u + 3);
+  EXPECT_EQ(sphere.count_v, before.count_v + 1);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int k = 0; k < 300; ++k) {
+    const double a = u(rng), b = u(rng);
+    EXPECT_LT((sphere.Evaluate(a, b) - before.Evaluate(a, b)).norm(), 1e-12);
+  }
+  EXPECT_THAT(test::ErrorOf([&] { sphere.InsertKnotU(1.5); }), HasSubstr("inside the domain"));
+  EXPECT_THAT(test::ErrorOf([&] { sphere.InsertKnotU(0.6); }), HasSubstr("multiplicity"));
+}
+
+TEST(NurbsTest, TessellatedClosedSurfacesAreWatertight) {
+  const Mesh sphere = Tessellate(NurbsSurface::Sphere(1.0), 32, 16);
+  // Every edge shared by exactly two faces, and V - E + F = 2.
+  std::map<std::pair<int, int>, int> edges;
+  for (int f = 0; f < sphere.NumFaces(); ++f) {
+    const auto face = sphere.Face(f);
+    for (size_t k = 0; k < face.size(); ++k) {
+      const int a = face[k], b = face[(k + 1) % face.size()];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  for (const auto& [edge, count] : edges) EXPECT_EQ(count, 2);
+  EXPECT_EQ(sphere.NumVertices() - static_cast<int>(edges.size()) + sphere.NumFaces(), 2);
+  for (int v = 0; v < sphere.NumVertices(); ++v)
+    EXPECT_NEAR(sphere.positions.row(v).norm(), 1.0f, 1e-6f);
+  // The cylinder keeps its two rims open and nothing else.
+  const Mesh cylinder = Tessellate(NurbsSurface::Cylinder(1.0, 2.0), 24, 4);
+  edges.clear();
+  for (int f = 0; f < cylinder.NumFaces(); ++f) {
+    const auto face = cylinder.Face(f);
+    for (size_t k = 0; k < face.size(); ++k) {
+      const int a = face[k], b = face[(k + 1) % face.size()];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  int boundary = 0;
+  for (const auto& [edge, count] : edges) boundary += count == 1;
+  EXPECT_EQ(boundary, 2 * 24);
+  EXPECT_EQ(cylinder.uv_layout(), UvLayout::kPerCorner);
+}
+
+TEST(NurbsTest, BadSurfacesAreRefused) {
+  NurbsSurface s = NurbsSurface::Sphere(1.0);
+  s.knots_u.pop_back();
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("knots_u: expected 12 knots"));
+  s = NurbsSurface::Sphere(1.0);
+  s.weights[3] = -1;
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("weights: must be positive"));
+}
+
+}  // namespace
+}  // namespace facies
