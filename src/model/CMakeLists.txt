@@ -2,6 +2,7 @@ facies_add_library(NAME model
   SOURCES
     ict_head.cc
     morphable_head.cc
+    implicit.cc
     nurbs.cc
   PUBLIC_DEPS facies::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
