@@ -3,6 +3,7 @@ facies_add_library(NAME model
     ict_head.cc
     morphable_head.cc
     implicit.cc
+    mesh_voxels.cc
     nurbs.cc
   PUBLIC_DEPS facies::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
