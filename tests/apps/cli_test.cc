@@ -68,6 +68,23 @@ TEST(CliTest, HeadWritesTheHeadAndNewIdentities) {
   EXPECT_EQ(seven.parts, head.parts);
 }
 
+TEST(CliTest, HeadTakesConformationParameters) {
+  test::TempDir dir;
+  CliRun run = Facies("head --list-params", dir);
+  EXPECT_EQ(run.code, 0);
+  EXPECT_THAT(run.out, HasSubstr("jaw_width"));
+  run = Facies("head --identity-seed 3 --param jaw_width=1.1,nose_length=0.9 -o shaped.glb", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("2 conformation parameters"));
+  run = Facies("head --param jaw_widht=1.1 -o bad.glb", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("did you mean 'jaw_width'"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.glb"));
+  run = Facies("head --param jaw_width=2 -o bad.glb", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("outside"));
+}
+
 TEST(CliTest, ConvertAndItsErrors) {
   test::TempDir dir;
   ASSERT_EQ(Facies("head -o h.obj", dir).code, 0);

@@ -5,8 +5,10 @@
 
 #include "commands/commands.h"
 #include "commands/common.h"
+#include "commands/rig_common.h"
 #include "facies/core/error.h"
 #include "facies/core/io/mesh_io.h"
+#include "facies/model/conformation.h"
 #include "facies/model/ict_head.h"
 #include "facies/model/morphable_head.h"
 
@@ -17,10 +19,24 @@ struct HeadOptions {
   std::optional<uint64_t> seed;
   std::vector<float> weights;
   float scale = 1.0f;
+  std::vector<std::string> params;
+  bool list_params = false;
   std::string output;
 };
 
 void RunHead(const HeadOptions& options) {
+  if (options.list_params) {
+    std::printf("%-16s %7s %7s %7s  %s\n", "parameter", "min", "neutral", "max", "what");
+    for (const ConformationParam& p : ConformationParams()) {
+      std::printf("%-16s %7.2f %7.2f %7.2f  %s\n", p.name.c_str(), p.min, p.neutral, p.max,
+                  p.description.c_str());
+    }
+    std::printf(
+        "(scales are factors; offsets are in face-scale units, the inter-ocular "
+        "distance)\n");
+    return;
+  }
+  if (options.output.empty()) throw CLI::RequiredError("--output");  // a usage error, exit 2
   MeshFormatForPath(options.output);  // refuse an unknown extension before any work
   Mesh mesh;
   std::string what = "the neutral built-in head";
@@ -41,6 +57,10 @@ void RunHead(const HeadOptions& options) {
     }
   } else {
     mesh = LoadBuiltinHead();
+  }
+  if (!options.params.empty()) {
+    mesh = ApplyConformation(mesh, ParseAssignments(options.params, "--param"));
+    what += " with " + std::to_string(options.params.size()) + " conformation parameters";
   }
   PrintNotes(WriteMesh(mesh, options.output));
   std::printf("wrote %s (%s: %s vertices, %s faces, %zu parts, %zu landmarks)\n",
@@ -66,8 +86,13 @@ void AddHeadCommand(CLI::App& app) {
                    "Standard deviation of the drawn weights (with --identity-seed)")
       ->check(CLI::Range(0.0f, 3.0f))
       ->needs(seed);
-  command->add_option("-o,--output", options->output, "Mesh to write (.obj, .ply, .gltf, .glb)")
-      ->required();
+  command
+      ->add_option("--param", options->params,
+                   "Conformation parameters (Parke): jaw_width=1.1,nose_length=0.9 (see "
+                   "--list-params); applied after the identity")
+      ->delimiter(',');
+  command->add_flag("--list-params", options->list_params, "List the conformation parameters");
+  command->add_option("-o,--output", options->output, "Mesh to write (.obj, .ply, .gltf, .glb)");
   command->callback([options] { RunHead(*options); });
 }
 
