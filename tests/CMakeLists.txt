@@ -22,6 +22,7 @@ facies_add_test(NAME cli
   SOURCES apps/cli_test.cc
   DEPS facies_cli_test_support facies::model)
 add_dependencies(cli_test facies)
+target_compile_definitions(cli_test PRIVATE FACIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # cmake --install, then find_package(facies) from another project (examples/01_load_head).
 add_test(NAME install.FindPackageConsumer

@@ -12,6 +12,7 @@ add_executable(facies
   commands/rig.cc
   commands/say.cc
   commands/sheet.cc
+  commands/surface.cc
   commands/video_job.cc
   commands/voices.cc
   commands/rig_common.cc)

@@ -15,6 +15,7 @@ constexpr void (*kVerbs[])(CLI::App&) = {
     facies::cli::AddPoseCommand,   facies::cli::AddRigCommand,      facies::cli::AddAnimateCommand,
     facies::cli::AddRenderCommand, facies::cli::AddSheetCommand,    facies::cli::AddSayCommand,
     facies::cli::AddVoicesCommand, facies::cli::AddCaptureCommands,
+    facies::cli::AddSurfaceCommands,
 };
 
 }  // namespace

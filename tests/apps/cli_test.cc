@@ -85,6 +85,31 @@ TEST(CliTest, HeadTakesConformationParameters) {
   EXPECT_THAT(run.err, HasSubstr("outside"));
 }
 
+TEST(CliTest, SurfacesAndVoxels) {
+  test::TempDir dir;
+  CliRun run =
+      Facies("surface '" FACIES_SOURCE_DIR "/examples/surfaces/snowman.json' -o snow.obj", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  run = Facies("surface '" FACIES_SOURCE_DIR "/examples/surfaces/sphere.json' -o sphere.ply", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  test::WriteText(dir / "bad.json", R"({"facies_implicit": 1, "grid": {"min": [-1, -1, -1],
+    "max": [1, 1, 1], "spacing": 0.1}, "shape": {"sphere": {"centre": [0, 0], "radius": 1}}})");
+  run = Facies("surface bad.json -o bad.obj", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("bad.json: shape.sphere.centre: expected [x, y, z]"));
+  test::WriteText(dir / "knots.json", R"({"facies_nurbs": 1, "degree": [1, 1], "count": [2, 2],
+    "knots_u": [0, 0, 1], "knots_v": [0, 0, 1, 1], "points": [[0,0,0],[1,0,0],[0,1,0],[1,1,0]]})");
+  run = Facies("surface knots.json -o k.obj", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("knots.json: knots_u: expected 4 knots"));
+  run = Facies("voxelize sphere.ply --size 32 -o sphere.nrrd", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(test::ReadBytes(dir / "sphere.nrrd"), StartsWith("NRRD0004\n"));
+  run = Facies("voxelize sphere.ply --size 32 -o again.obj", dir);
+  EXPECT_EQ(run.code, 0) << run.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.obj"));
+}
+
 TEST(CliTest, ConvertAndItsErrors) {
   test::TempDir dir;
   ASSERT_EQ(Facies("head -o h.obj", dir).code, 0);

@@ -18,5 +18,7 @@ void AddSayCommand(CLI::App& app);
 void AddVoicesCommand(CLI::App& app);
 // calibrate, triangulate, reconstruct
 void AddCaptureCommands(CLI::App& app);
+// surface, voxelize
+void AddSurfaceCommands(CLI::App& app);
 
 }  // namespace facies::cli

@@ -1,0 +1,83 @@
+// facies surface FILE.json -o OUT (a NURBS surface or an implicit scene, as a mesh) and
+// facies voxelize MESH --size N -o grid.nrrd|mesh (the distance to a mesh on a grid, or that
+// grid polygonised back into a mesh).
+#include <cstdio>
+
+#include "commands/commands.h"
+#include "commands/common.h"
+#include "facies/core/error.h"
+#include "facies/core/io/mesh_io.h"
+#include "facies/model/mesh_voxels.h"
+#include "facies/model/surface_io.h"
+
+namespace facies::cli {
+namespace {
+
+struct SurfaceOptions {
+  std::string input, output;
+  int size = 128;
+  bool unsigned_distance = false;
+};
+
+void RunSurface(const SurfaceOptions& o) {
+  MeshFormatForPath(o.output);
+  CheckNotAnInput(o.output, {o.input});
+  const Mesh mesh = ReadSurface(o.input);
+  PrintNotes(WriteMesh(mesh, o.output));
+  std::printf("wrote %s (%s vertices, %s faces)\n", o.output.c_str(),
+              WithThousands(mesh.NumVertices()).c_str(), WithThousands(mesh.NumFaces()).c_str());
+}
+
+void RunVoxelize(const SurfaceOptions& o) {
+  const bool nrrd = std::filesystem::path(o.output).extension() == ".nrrd";
+  if (!nrrd) MeshFormatForPath(o.output);  // or a mesh: the grid polygonised back
+  CheckNotAnInput(o.output, {o.input});
+  const Mesh mesh = LoadMeshOrBuiltin(o.input);
+  const Eigen::Vector3f extent =
+      mesh.positions.colwise().maxCoeff() - mesh.positions.colwise().minCoeff();
+  MeshVoxelOptions options;
+  options.spacing = extent.maxCoeff() / o.size;
+  options.signed_distance = !o.unsigned_distance;
+  const VoxelGrid grid = VoxelizeMesh(mesh, options);
+  if (nrrd) {
+    WriteNrrd(grid, o.output);
+    std::printf("wrote %s (%d x %d x %d samples every %.4g, %s distance)\n", o.output.c_str(),
+                grid.nx, grid.ny, grid.nz, grid.spacing,
+                options.signed_distance ? "signed" : "unsigned");
+    return;
+  }
+  PolygoniseOptions back;
+  // An unsigned distance has no inside: its surface is the shell half a sample around it.
+  if (!options.signed_distance) back.iso = 0.5 * grid.spacing;
+  const Mesh surface = Polygonise(grid, back);
+  PrintNotes(WriteMesh(surface, o.output));
+  std::printf("wrote %s (the %d x %d x %d grid polygonised: %s vertices)\n", o.output.c_str(),
+              grid.nx, grid.ny, grid.nz, WithThousands(surface.NumVertices()).c_str());
+}
+
+}  // namespace
+
+void AddSurfaceCommands(CLI::App& app) {
+  auto s = std::make_shared<SurfaceOptions>();
+  CLI::App* surface =
+      app.add_subcommand("surface", "Turn a NURBS surface or an implicit scene (JSON) into a mesh");
+  surface->add_option("input", s->input, "Surface file (docs/formats.md, \"Surfaces\")")
+      ->required();
+  surface->add_option("-o,--output", s->output, "Mesh to write")->required();
+  surface->callback([s] { RunSurface(*s); });
+
+  auto v = std::make_shared<SurfaceOptions>();
+  CLI::App* voxelize = app.add_subcommand(
+      "voxelize", "Sample the distance to a mesh on a grid (NRRD), or polygonise it back");
+  voxelize->add_option("input", v->input, "Mesh (default: the built-in head)");
+  voxelize->add_option("--size", v->size, "Samples along the mesh's longest side")
+      ->check(CLI::Range(4, 500))
+      ->capture_default_str();
+  voxelize->add_flag("--unsigned", v->unsigned_distance,
+                     "Unsigned distance (for meshes that are not closed, as the built-in head)");
+  voxelize->add_option("-o,--output", v->output, "grid.nrrd, or a mesh (.obj, .ply, .glb)")
+      ->required();
+  voxelize->callback([v] { RunVoxelize(*v); });
+}
+
+}  // namespace facies::cli

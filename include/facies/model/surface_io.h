@@ -1,0 +1,23 @@
+// The JSON formats of the modelling verbs (docs/formats.md, "Surfaces"): a NURBS surface, or
+// an implicit scene (a tree of primitives, CSG and blends, with the grid to sample it on);
+// and voxel grids as NRRD files.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "facies/core/mesh.h"
+#include "facies/model/implicit.h"
+
+namespace facies {
+
+// The mesh a surface file describes: a NURBS surface tessellated at its "tessellation", or an
+// implicit scene sampled on its "grid" and polygonised (refined onto the surface). Throws
+// facies::Error naming the file and field.
+Mesh SurfaceFromJson(std::string_view text, std::string_view source);
+Mesh ReadSurface(const std::filesystem::path& path);
+
+// A voxel grid as NRRD (float, raw, little-endian, with its spacing and origin), atomically.
+void WriteNrrd(const VoxelGrid& grid, const std::filesystem::path& path);
+
+}  // namespace facies

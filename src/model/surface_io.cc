@@ -1,0 +1,204 @@
+#include "facies/model/surface_io.h"
+
+#include <Eigen/Geometry>
+#include <cstring>
+#include <nlohmann/json.hpp>
+
+#include "facies/core/error.h"
+#include "facies/core/file.h"
+#include "facies/model/nurbs.h"
+
+namespace facies {
+namespace {
+
+using nlohmann::json;
+
+[[noreturn]] void Fail(const std::string& where, const std::string& what) {
+  throw Error(where + ": " + what);
+}
+
+double Number(const json& j, const char* field, const std::string& where) {
+  if (!j.contains(field) || !j[field].is_number()) Fail(where + "." + field, "expected a number");
+  return j[field].get<double>();
+}
+
+Eigen::Vector3d Vector(const json& j, const char* field, const std::string& where) {
+  const std::string at = where + "." + field;
+  if (!j.contains(field) || !j[field].is_array() || j[field].size() != 3)
+    Fail(at, "expected [x, y, z]");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[field][i].is_number()) Fail(at, "expected [x, y, z]");
+    v(i) = j[field][i].get<double>();
+  }
+  return v;
+}
+
+ImplicitField Shape(const json& j, const std::string& where) {
+  using namespace implicit;
+  if (!j.is_object() || j.size() != 1)
+    Fail(where, "expected one shape: {\"sphere\": {...}}, {\"union\": [...]}, ...");
+  const auto& [kind, body] = *j.items().begin();
+  const std::string at = where + "." + kind;
+  auto list = [&](size_t at_least) {
+    const json& shapes = body.is_array() ? body : body.value("shapes", json());
+    if (!shapes.is_array() || shapes.size() < at_least)
+      Fail(at, "expected " + std::to_string(at_least) + " or more shapes");
+    std::vector<ImplicitField> out;
+    for (size_t i = 0; i < shapes.size(); ++i)
+      out.push_back(Shape(shapes[i], at + "[" + std::to_string(i) + "]"));
+    return out;
+  };
+  if (kind == "sphere") return Sphere(Vector(body, "centre", at), Number(body, "radius", at));
+  if (kind == "ellipsoid") return Ellipsoid(Vector(body, "centre", at), Vector(body, "radii", at));
+  if (kind == "box") return Box(Vector(body, "centre", at), Vector(body, "half_sizes", at));
+  if (kind == "capsule")
+    return Capsule(Vector(body, "a", at), Vector(body, "b", at), Number(body, "radius", at));
+  if (kind == "cylinder")
+    return Cylinder(Vector(body, "point", at), Vector(body, "axis", at),
+                    Number(body, "radius", at));
+  if (kind == "torus")
+    return Torus(Vector(body, "centre", at), Number(body, "major", at), Number(body, "minor", at));
+  if (kind == "plane") return Plane(Vector(body, "normal", at), Number(body, "offset", at));
+  if (kind == "union" || kind == "intersection") {
+    std::vector<ImplicitField> shapes = list(2);
+    ImplicitField out = shapes[0];
+    for (size_t i = 1; i < shapes.size(); ++i)
+      out = kind == "union" ? Union(out, shapes[i]) : Intersection(out, shapes[i]);
+    return out;
+  }
+  if (kind == "difference") {
+    std::vector<ImplicitField> shapes = list(2);
+    ImplicitField out = shapes[0];
+    for (size_t i = 1; i < shapes.size(); ++i) out = Difference(out, shapes[i]);
+    return out;
+  }
+  if (kind == "smooth_union") {
+    std::vector<ImplicitField> shapes = list(2);
+    const double radius = Number(body, "radius", at);
+    ImplicitField out = shapes[0];
+    for (size_t i = 1; i < shapes.size(); ++i) out = SmoothUnion(out, shapes[i], radius);
+    return out;
+  }
+  if (kind == "transform") {
+    Eigen::Affine3d world_from_local = Eigen::Affine3d::Identity();
+    if (body.contains("translate")) world_from_local.translate(Vector(body, "translate", at));
+    if (body.contains("rotate_deg")) {
+      const Eigen::Vector3d r = Vector(body, "rotate_deg", at) * M_PI / 180.0;
+      world_from_local.rotate(Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+                              Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+                              Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()));
+    }
+    if (!body.contains("shape")) Fail(at, "shape: missing");
+    return Transform(Shape(body["shape"], at + ".shape"), world_from_local.matrix());
+  }
+  Fail(at,
+       "unknown shape (sphere, ellipsoid, box, capsule, cylinder, torus, plane, union, "
+       "intersection, difference, smooth_union, transform)");
+}
+
+std::vector<double> Numbers(const json& j, const char* field, const std::string& where) {
+  if (!j.contains(field) || !j[field].is_array()) Fail(where + "." + field, "expected numbers");
+  std::vector<double> out;
+  for (const json& v : j[field]) {
+    if (!v.is_number()) Fail(where + "." + field, "expected numbers");
+    out.push_back(v.get<double>());
+  }
+  return out;
+}
+
+Mesh Nurbs(const json& root, const std::string& source) {
+  NurbsSurface s;
+  if (root.contains("sphere")) {
+    s = NurbsSurface::Sphere(Number(root["sphere"], "radius", source + ": sphere"));
+  } else if (root.contains("cylinder")) {
+    const std::string at = source + ": cylinder";
+    s = NurbsSurface::Cylinder(Number(root["cylinder"], "radius", at),
+                               Number(root["cylinder"], "height", at));
+  } else {
+    const std::vector<double> degree = Numbers(root, "degree", source);
+    const std::vector<double> count = Numbers(root, "count", source);
+    if (degree.size() != 2 || count.size() != 2) Fail(source, "degree, count: expected [u, v]");
+    s.degree_u = static_cast<int>(degree[0]);
+    s.degree_v = static_cast<int>(degree[1]);
+    s.count_u = static_cast<int>(count[0]);
+    s.count_v = static_cast<int>(count[1]);
+    s.knots_u = Numbers(root, "knots_u", source);
+    s.knots_v = Numbers(root, "knots_v", source);
+    if (!root.contains("points") || !root["points"].is_array())
+      Fail(source + ": points", "expected [[x, y, z], ...]");
+    for (size_t i = 0; i < root["points"].size(); ++i) {
+      const json& p = root["points"][i];
+      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
+          !p[2].is_number())
+        Fail(source + ": points[" + std::to_string(i) + "]", "expected [x, y, z]");
+      s.points.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+    }
+    if (root.contains("weights")) s.weights = Numbers(root, "weights", source);
+  }
+  try {
+    s.Validate();
+  } catch (const Error& e) {
+    Fail(source, e.what());
+  }
+  int su = 48, sv = 24;
+  if (root.contains("tessellation")) {
+    const std::vector<double> t = Numbers(root, "tessellation", source);
+    if (t.size() != 2 || t[0] < 1 || t[1] < 1 || t[0] > 4096 || t[1] > 4096)
+      Fail(source + ": tessellation", "expected [segments_u, segments_v], 1..4096");
+    su = static_cast<int>(t[0]);
+    sv = static_cast<int>(t[1]);
+  }
+  return Tessellate(s, su, sv);
+}
+
+}  // namespace
+
+Mesh SurfaceFromJson(std::string_view text, std::string_view source_view) {
+  const std::string source(source_view);
+  const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  if (root.is_discarded()) Fail(source, "not valid JSON");
+  if (root.is_object() && root.contains("facies_nurbs")) return Nurbs(root, source);
+  if (!root.is_object() || !root.contains("facies_implicit"))
+    Fail(source, "expected {\"facies_nurbs\": 1, ...} or {\"facies_implicit\": 1, ...}");
+  if (!root.contains("shape")) Fail(source, "shape: missing");
+  const ImplicitField field = Shape(root["shape"], source + ": shape");
+  if (!root.contains("grid") || !root["grid"].is_object())
+    Fail(source, "grid: expected {min, max, spacing}");
+  const json& grid = root["grid"];
+  const std::string at = source + ": grid";
+  VoxelGrid samples;
+  try {
+    samples = SampleField(field, Vector(grid, "min", at), Vector(grid, "max", at),
+                          Number(grid, "spacing", at));
+  } catch (const Error& e) {
+    Fail(at, e.what());
+  }
+  PolygoniseOptions options;
+  options.refine = &field;
+  Mesh mesh = Polygonise(samples, options);
+  if (mesh.NumFaces() == 0) Fail(source, "the shape has no surface inside the grid");
+  return mesh;
+}
+
+Mesh ReadSurface(const std::filesystem::path& path) {
+  return SurfaceFromJson(ReadFileToString(path), path.string());
+}
+
+void WriteNrrd(const VoxelGrid& grid, const std::filesystem::path& path) {
+  char header[512];
+  std::snprintf(header, sizeof header,
+                "NRRD0004\n# written by facies: the distance to the surface, negative inside\n"
+                "type: float\ndimension: 3\nsizes: %d %d %d\nspace: right-anterior-superior\n"
+                "space directions: (%.9g,0,0) (0,%.9g,0) (0,0,%.9g)\nspace origin: "
+                "(%.9g,%.9g,%.9g)\nencoding: raw\nendian: little\n\n",
+                grid.nx, grid.ny, grid.nz, grid.spacing, grid.spacing, grid.spacing,
+                grid.origin.x(), grid.origin.y(), grid.origin.z());
+  std::string bytes = header;
+  const size_t at = bytes.size();
+  bytes.resize(at + grid.values.size() * sizeof(float));
+  std::memcpy(bytes.data() + at, grid.values.data(), grid.values.size() * sizeof(float));
+  WriteFileAtomically(path, bytes);
+}
+
+}  // namespace facies
