@@ -13,7 +13,7 @@ facies_add_test(NAME core
   DEPS facies_test_support facies::core)
 facies_add_test(NAME model
   SOURCES model/ict_head_test.cc model/morphable_head_test.cc model/nurbs_test.cc model/implicit_test.cc
-    model/mesh_voxels_test.cc model/conformation_test.cc
+    model/mesh_voxels_test.cc model/conformation_test.cc model/nurbs_fit_test.cc
   DEPS facies_test_support facies::model)
 add_library(facies_cli_test_support STATIC support/cli.cc)
 target_link_libraries(facies_cli_test_support PUBLIC facies_test_support PRIVATE facies_flags)

@@ -6,6 +6,7 @@ facies_add_library(NAME model
     implicit.cc
     mesh_voxels.cc
     nurbs.cc
+    nurbs_fit.cc
     surface_io.cc
   PUBLIC_DEPS facies::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

@@ -1,13 +1,15 @@
-// facies surface FILE.json -o OUT (a NURBS surface or an implicit scene, as a mesh) and
-// facies voxelize MESH --size N -o grid.nrrd|mesh (the distance to a mesh on a grid, or that
-// grid polygonised back into a mesh).
+// facies surface FILE.json -o OUT, facies fit-nurbs [MESH] --part face -o face.json (a NURBS
+// surface or an implicit scene, as a mesh) and facies voxelize MESH --size N -o grid.nrrd|mesh (the
+// distance to a mesh on a grid, or that grid polygonised back into a mesh).
 #include <cstdio>
 
 #include "commands/commands.h"
 #include "commands/common.h"
 #include "facies/core/error.h"
+#include "facies/core/file.h"
 #include "facies/core/io/mesh_io.h"
 #include "facies/model/mesh_voxels.h"
+#include "facies/model/nurbs_fit.h"
 #include "facies/model/surface_io.h"
 
 namespace facies::cli {
@@ -17,7 +19,26 @@ struct SurfaceOptions {
   std::string input, output;
   int size = 128;
   bool unsigned_distance = false;
+  std::string part = "face";
+  std::string count = "16x16";
+  double smoothness = 1e-3;
 };
+
+void RunFitNurbs(const SurfaceOptions& o) {
+  if (std::filesystem::path(o.output).extension() != ".json")
+    throw Error(o.output + ": a fitted surface is written as JSON (docs/formats.md, \"Surfaces\")");
+  CheckNotAnInput(o.output, {o.input});
+  NurbsFitOptions options;
+  if (std::sscanf(o.count.c_str(), "%dx%d", &options.count_u, &options.count_v) != 2)
+    throw Error("--count: expected UxV, got '" + o.count + "'");
+  options.smoothness = o.smoothness;
+  const Mesh mesh = LoadMeshOrBuiltin(o.input);
+  NurbsFitSummary summary;
+  const NurbsSurface surface = FitNurbs(mesh, o.part, options, &summary);
+  WriteFileAtomically(o.output, NurbsToJson(surface, 4 * options.count_u, 4 * options.count_v));
+  std::printf("wrote %s (%dx%d bicubic control points; %s)\n", o.output.c_str(), options.count_u,
+              options.count_v, summary.BriefReport().c_str());
+}
 
 void RunSurface(const SurfaceOptions& o) {
   MeshFormatForPath(o.output);
@@ -78,6 +99,18 @@ void AddSurfaceCommands(CLI::App& app) {
   voxelize->add_option("-o,--output", v->output, "grid.nrrd, or a mesh (.obj, .ply, .glb)")
       ->required();
   voxelize->callback([v] { RunVoxelize(*v); });
+
+  auto f = std::make_shared<SurfaceOptions>();
+  CLI::App* fit = app.add_subcommand(
+      "fit-nurbs", "Fit a bicubic B-spline surface to a mesh part through its UV layout");
+  fit->add_option("input", f->input, "Mesh with UVs (default: the built-in head)");
+  fit->add_option("--part", f->part, "Mesh part ('' for all)")->capture_default_str();
+  fit->add_option("--count", f->count, "Control points UxV")->capture_default_str();
+  fit->add_option("--smoothness", f->smoothness, "Weight of the control net's bending")
+      ->check(CLI::Range(0.0, 1e6))
+      ->capture_default_str();
+  fit->add_option("-o,--output", f->output, "Surface file (.json)")->required();
+  fit->callback([f] { RunFitNurbs(*f); });
 }
 
 }  // namespace facies::cli

@@ -1,0 +1,166 @@
+#include "facies/model/nurbs_fit.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "facies/core/error.h"
+
+namespace facies {
+namespace {
+
+std::vector<double> ClampedUniform(int count, int degree, double lo, double hi) {
+  std::vector<double> knots;
+  for (int i = 0; i <= degree; ++i) knots.push_back(lo);
+  const int inner = count - degree - 1;
+  for (int i = 1; i <= inner; ++i) knots.push_back(lo + (hi - lo) * i / (inner + 1));
+  for (int i = 0; i <= degree; ++i) knots.push_back(hi);
+  return knots;
+}
+
+// The B-spline basis functions N_i(t), all `count` of them (Cox-de Boor, for the fit's rows).
+std::vector<double> Basis(const std::vector<double>& knots, int degree, int count, double t) {
+  const int n = static_cast<int>(knots.size()) - 1;
+  std::vector<double> b(n, 0.0);
+  const double top = knots.back();
+  for (int i = 0; i < n; ++i) {
+    if ((t >= knots[i] && t < knots[i + 1]) || (t == top && knots[i] < top && knots[i + 1] == top))
+      b[i] = 1.0;
+  }
+  for (int p = 1; p <= degree; ++p) {
+    for (int i = 0; i + p < n; ++i) {
+      double v = 0.0;
+      if (knots[i + p] > knots[i]) v += (t - knots[i]) / (knots[i + p] - knots[i]) * b[i];
+      if (knots[i + p + 1] > knots[i + 1])
+        v += (knots[i + p + 1] - t) / (knots[i + p + 1] - knots[i + 1]) * b[i + 1];
+      b[i] = v;
+    }
+  }
+  b.resize(count);
+  return b;
+}
+
+}  // namespace
+
+void NurbsFitOptions::Check() const {
+  if (degree < 1 || degree > 5) throw Error("degree: expected 1..5");
+  if (count_u <= degree || count_v <= degree || count_u > 64 || count_v > 64)
+    throw Error("count: more than the degree and at most 64 control points each way");
+  if (!(smoothness >= 0)) throw Error("smoothness: must not be negative");
+}
+
+std::string NurbsFitSummary::BriefReport() const {
+  char text[160];
+  std::snprintf(text, sizeof text,
+                "fitted %d vertices: RMS distance %.4g, largest %.4g (mesh units)", vertices, rms,
+                max);
+  return text;
+}
+
+NurbsSurface FitNurbs(const Mesh& mesh, const std::string& part, const NurbsFitOptions& options,
+                      NurbsFitSummary* summary) {
+  options.Check();
+  if (mesh.uv_layout() == UvLayout::kNone) throw Error("fitting a surface: the mesh has no UVs");
+  std::vector<int32_t> vertices;
+  if (part.empty()) {
+    for (int v = 0; v < mesh.NumVertices(); ++v) vertices.push_back(v);
+  } else {
+    vertices = mesh.GetPart(part).vertices;
+  }
+  // One UV per vertex: the first corner that uses it.
+  std::vector<Vec2f> uv(mesh.NumVertices(), Vec2f(NAN, NAN));
+  for (int c = 0; c < mesh.NumCorners(); ++c) {
+    const int v = mesh.corner_vertices[c];
+    if (std::isnan(uv[v].x())) uv[v] = mesh.CornerUv(c);
+  }
+  std::vector<int32_t> used;
+  for (int32_t v : vertices) {
+    if (!std::isnan(uv[v].x())) used.push_back(v);
+  }
+  const int m = options.count_u * options.count_v;
+  if (static_cast<int>(used.size()) < m)
+    throw Error("fitting a surface: " + std::to_string(used.size()) + " vertices for " +
+                std::to_string(m) + " control points; use fewer control points");
+  double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+  for (int32_t v : used) {
+    u0 = std::min(u0, double(uv[v].x())), u1 = std::max(u1, double(uv[v].x()));
+    v0 = std::min(v0, double(uv[v].y())), v1 = std::max(v1, double(uv[v].y()));
+  }
+  NurbsSurface s;
+  s.degree_u = s.degree_v = options.degree;
+  s.count_u = options.count_u;
+  s.count_v = options.count_v;
+  s.knots_u = ClampedUniform(s.count_u, s.degree_u, u0, u1);
+  s.knots_v = ClampedUniform(s.count_v, s.degree_v, v0, v1);
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
+  for (int32_t v : used) {
+    const std::vector<double> bu = Basis(s.knots_u, s.degree_u, s.count_u, uv[v].x());
+    const std::vector<double> bv = Basis(s.knots_v, s.degree_v, s.count_v, uv[v].y());
+    std::vector<std::pair<int, double>> row;
+    for (int i = 0; i < s.count_u; ++i) {
+      if (bu[i] == 0.0) continue;
+      for (int j = 0; j < s.count_v; ++j) {
+        if (bv[j] != 0.0) row.emplace_back(i * s.count_v + j, bu[i] * bv[j]);
+      }
+    }
+    const Eigen::Vector3d x = mesh.positions.row(v).cast<double>().transpose();
+    for (const auto& [a, wa] : row) {
+      rhs.row(a) += wa * x.transpose();
+      for (const auto& [b, wb] : row) normal(a, b) += wa * wb;
+    }
+  }
+  // Smoothness: the control net's second differences in u and in v, scaled by the data's
+  // weight per control point so that the option means the same for any mesh size.
+  const double lambda = options.smoothness * static_cast<double>(used.size()) / m;
+  auto penalise = [&](int a, int b, int c) {  // (P_a - 2 P_b + P_c)^2
+    const int idx[3] = {a, b, c};
+    const double w[3] = {1.0, -2.0, 1.0};
+    for (int x = 0; x < 3; ++x) {
+      for (int y = 0; y < 3; ++y) normal(idx[x], idx[y]) += lambda * w[x] * w[y];
+    }
+  };
+  for (int i = 0; i < s.count_u; ++i) {
+    for (int j = 0; j < s.count_v; ++j) {
+      if (i + 2 < s.count_u)
+        penalise(i * s.count_v + j, (i + 1) * s.count_v + j, (i + 2) * s.count_v + j);
+      if (j + 2 < s.count_v)
+        penalise(i * s.count_v + j, i * s.count_v + j + 1, i * s.count_v + j + 2);
+    }
+  }
+  normal += 1e-12 * normal.trace() / m *
+            Eigen::MatrixXd::Identity(m, m);  // control points no vertex reaches
+  const Eigen::MatrixXd p = normal.ldlt().solve(rhs);
+  for (int k = 0; k < m; ++k) s.points.emplace_back(p(k, 0), p(k, 1), p(k, 2));
+  if (summary != nullptr) {
+    double sum = 0.0, worst = 0.0;
+    for (int32_t v : used) {
+      const double d =
+          (s.Evaluate(uv[v].x(), uv[v].y()) - mesh.positions.row(v).cast<double>().transpose())
+              .norm();
+      sum += d * d;
+      worst = std::max(worst, d);
+    }
+    summary->vertices = static_cast<int>(used.size());
+    summary->rms = std::sqrt(sum / used.size());
+    summary->max = worst;
+  }
+  return s;
+}
+
+std::string NurbsToJson(const NurbsSurface& s, int segments_u, int segments_v) {
+  nlohmann::ordered_json root = {{"facies_nurbs", 1},
+                                 {"degree", {s.degree_u, s.degree_v}},
+                                 {"count", {s.count_u, s.count_v}},
+                                 {"knots_u", s.knots_u},
+                                 {"knots_v", s.knots_v}};
+  nlohmann::ordered_json points = nlohmann::ordered_json::array();
+  for (const Eigen::Vector3d& p : s.points) points.push_back({p.x(), p.y(), p.z()});
+  root["points"] = points;
+  if (!s.weights.empty()) root["weights"] = s.weights;
+  root["tessellation"] = {segments_u, segments_v};
+  return root.dump(1) + "\n";
+}
+
+}  // namespace facies
