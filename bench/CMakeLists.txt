@@ -6,3 +6,4 @@ facies_add_benchmark(NAME speech SOURCES speech/speech_bench.cc DEPS facies::spe
 target_compile_definitions(speech_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
 add_dependencies(speech_bench facies)
 facies_add_benchmark(NAME triangulate SOURCES capture/triangulate_bench.cc DEPS facies::capture)
+facies_add_benchmark(NAME model SOURCES model/model_bench.cc DEPS facies::model)

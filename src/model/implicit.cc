@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <span>
 #include <unordered_map>
 
 #include "facies/core/error.h"
@@ -172,23 +173,33 @@ Mesh Polygonise(const VoxelGrid& grid, const PolygoniseOptions& options) {
     for (int j = 0; j + 1 < grid.ny; ++j) {
       for (int i = 0; i + 1 < grid.nx; ++i) {
         uint64_t corner[8];
-        for (int c = 0; c < 8; ++c)
+        int inside = 0;
+        for (int c = 0; c < 8; ++c) {
           corner[c] = index(i + kCorner[c][0], j + kCorner[c][1], k + kCorner[c][2]);
+          inside += grid.values[corner[c]] < options.iso;
+        }
+        if (inside == 0 || inside == 8) continue;  // most cubes: the surface is elsewhere
         for (const auto& tet : kTetrahedra) {
           // Inside: below the iso value (a sample exactly at it counts as outside, so that no
           // vertex sits on a sample and every triangle has area).
-          std::vector<uint64_t> in, out;
+          uint64_t in_ids[4], out_ids[4];
+          size_t ins = 0, outs = 0;
           for (int c : tet) {
-            (grid.values[corner[c]] < options.iso ? in : out).push_back(corner[c]);
+            if (grid.values[corner[c]] < options.iso) {
+              in_ids[ins++] = corner[c];
+            } else {
+              out_ids[outs++] = corner[c];
+            }
           }
-          if (in.empty() || out.empty()) continue;
+          if (ins == 0 || outs == 0) continue;
+          const std::span<const uint64_t> in(in_ids, ins), out(out_ids, outs);
           Eigen::Vector3d centre_in = Eigen::Vector3d::Zero(), centre_out = centre_in;
           for (uint64_t v : in) centre_in += point(v) / in.size();
           for (uint64_t v : out) centre_out += point(v) / out.size();
           const Eigen::Vector3d outward = centre_out - centre_in;
           if (in.size() == 1 || out.size() == 1) {
             const uint64_t apex = in.size() == 1 ? in[0] : out[0];
-            const std::vector<uint64_t>& rest = in.size() == 1 ? out : in;
+            const std::span<const uint64_t> rest = in.size() == 1 ? out : in;
             emit(crossing(apex, rest[0]), crossing(apex, rest[1]), crossing(apex, rest[2]),
                  outward);
           } else {

@@ -167,7 +167,23 @@ NurbsSurface::Derivatives NurbsSurface::Derive(double u, double v) const {
   return d;
 }
 
-Eigen::Vector3d NurbsSurface::Evaluate(double u, double v) const { return Derive(u, v).s; }
+Eigen::Vector3d NurbsSurface::Evaluate(double u, double v) const {
+  // The basis functions alone (no derivatives), then the weighted mean of the points.
+  const int su = FindSpan(count_u, degree_u, u, knots_u);
+  const int sv = FindSpan(count_v, degree_v, v, knots_v);
+  const auto nu = BasisDerivatives(su, u, degree_u, 0, knots_u);
+  const auto nv = BasisDerivatives(sv, v, degree_v, 0, knots_v);
+  Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+  for (int i = 0; i <= degree_u; ++i) {
+    for (int j = 0; j <= degree_v; ++j) {
+      const int index = (su - degree_u + i) * count_v + (sv - degree_v + j);
+      const double w = (weights.empty() ? 1.0 : weights[index]) * nu[0][i] * nv[0][j];
+      sum.head<3>() += w * points[index];
+      sum(3) += w;
+    }
+  }
+  return sum.head<3>() / sum(3);
+}
 
 Eigen::Vector3d NurbsSurface::Normal(double u, double v) const {
   const Derivatives d = Derive(u, v);
