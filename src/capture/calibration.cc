@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "facies/core/error.h"
+#include "projection.h"
 
 namespace facies {
 namespace {
@@ -91,16 +92,9 @@ struct Reprojection {
   template <typename T>
   bool operator()(const T* k, const T* pose, const T* d, T* residual) const {
     const T point[3] = {T(x.x()), T(x.y()), T(x.z())};
-    T p[3];
-    ceres::AngleAxisRotatePoint(pose, point, p);
-    p[0] += pose[3];
-    p[1] += pose[4];
-    p[2] += pose[5];
-    const T u = p[0] / p[2], v = p[1] / p[2];
-    const T r2 = u * u + v * v;
-    const T f = T(1) + d[0] * r2 + d[1] * r2 * r2;
-    residual[0] = k[0] * f * u + k[4] * f * v + k[2] - T(pixel.x());
-    residual[1] = k[1] * f * v + k[3] - T(pixel.y());
+    internal::PixelOfPose(k, k[4], pose, d, point, residual);
+    residual[0] -= T(pixel.x());
+    residual[1] -= T(pixel.y());
     return true;
   }
 };

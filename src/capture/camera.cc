@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "facies/core/error.h"
+#include "projection.h"
 
 namespace facies {
 
@@ -25,11 +26,11 @@ Eigen::Vector3d Camera::ToCamera(const Eigen::Vector3d& x_in_world) const {
 
 Eigen::Vector2d Camera::Project(const Eigen::Vector3d& x_in_world) const {
   const Eigen::Vector3d p = ToCamera(x_in_world);
-  const double x = p.x() / p.z(), y = p.y() / p.z();
-  const double r2 = x * x + y * y;
-  const double d = 1.0 + distortion.k1 * r2 + distortion.k2 * r2 * r2;
-  const Intrinsics& k = intrinsics;
-  return {k.fx * d * x + k.skew * d * y + k.cx, k.fy * d * y + k.cy};
+  const double k[4] = {intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy};
+  const double d[2] = {distortion.k1, distortion.k2};
+  Eigen::Vector2d pixel;
+  internal::PixelOf(p.data(), k, intrinsics.skew, d, pixel.data());
+  return pixel;
 }
 
 Eigen::Vector3d Camera::Centre() const { return -rotation.transpose() * translation; }

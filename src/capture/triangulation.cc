@@ -11,6 +11,7 @@
 
 #include "facies/core/check.h"
 #include "facies/core/error.h"
+#include "projection.h"
 
 namespace facies {
 namespace {
@@ -65,12 +66,12 @@ struct PointReprojection {
     const Eigen::Matrix<T, 3, 1> p =
         camera.rotation.cast<T>() * Eigen::Map<const Eigen::Matrix<T, 3, 1>>(x) +
         camera.translation.cast<T>();
-    const T u = p.x() / p.z(), v = p.y() / p.z();
-    const T r2 = u * u + v * v;
-    const T f = T(1) + T(camera.distortion.k1) * r2 + T(camera.distortion.k2) * r2 * r2;
-    const Intrinsics& k = camera.intrinsics;
-    residual[0] = T(k.fx) * f * u + T(k.skew) * f * v + T(k.cx) - T(pixel.x());
-    residual[1] = T(k.fy) * f * v + T(k.cy) - T(pixel.y());
+    const Intrinsics& i = camera.intrinsics;
+    const T k[4] = {T(i.fx), T(i.fy), T(i.cx), T(i.cy)};
+    const T d[2] = {T(camera.distortion.k1), T(camera.distortion.k2)};
+    internal::PixelOf(p.data(), k, T(i.skew), d, residual);
+    residual[0] -= T(pixel.x());
+    residual[1] -= T(pixel.y());
     return true;
   }
 };
