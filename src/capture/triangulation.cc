@@ -173,52 +173,10 @@ TriangulatedPoint Triangulate(const std::vector<Camera>& cameras,
 
 namespace {
 
-// The solve for one point from its A^T A entries: the inhomogeneous least squares, or the
-// homogeneous one by inverse iteration from it.
-Eigen::Vector3d SolveNormal(double s00, double s01, double s02, double s03, double s11, double s12,
-                            double s13, double s22, double s23, double s33,
-                            TriangulationMethod method) {
-  // The inhomogeneous least squares M x = -(s03, s13, s23), M symmetric, by Cramer's rule
-  // (the cofactors of a symmetric 3x3).
-  const double c00 = s11 * s22 - s12 * s12, c01 = s02 * s12 - s01 * s22,
-               c02 = s01 * s12 - s02 * s11, c11 = s00 * s22 - s02 * s02,
-               c12 = s01 * s02 - s00 * s12, c22 = s00 * s11 - s01 * s01;
-  const double det = s00 * c00 + s01 * c01 + s02 * c02;
-  const double r0 = -s03, r1 = -s13, r2 = -s23;
-  Eigen::Vector3d x =
-      Eigen::Vector3d(c00 * r0 + c01 * r1 + c02 * r2, c01 * r0 + c11 * r1 + c12 * r2,
-                      c02 * r0 + c12 * r1 + c22 * r2) /
-      det;
-  if (method == TriangulationMethod::kSvd) {
-    // The homogeneous solution, A's least right singular vector = A^T A's least
-    // eigenvector, by inverse iteration from the inhomogeneous one (it starts next to it:
-    // two steps reach machine precision for any point that is not at infinity).
-    // A^T A = L D L^T (it is positive definite), written out for the 4x4.
-    const double d0 = s00, l10 = s01 / d0, l20 = s02 / d0, l30 = s03 / d0;
-    const double d1 = s11 - l10 * l10 * d0;
-    const double l21 = (s12 - l20 * l10 * d0) / d1, l31 = (s13 - l30 * l10 * d0) / d1;
-    const double d2 = s22 - l20 * l20 * d0 - l21 * l21 * d1;
-    const double l32 = (s23 - l30 * l20 * d0 - l31 * l21 * d1) / d2;
-    const double d3 = s33 - l30 * l30 * d0 - l31 * l31 * d1 - l32 * l32 * d2;
-    Eigen::Vector4d h(x.x(), x.y(), x.z(), 1.0);
-    // A^T A singular to rounding (two views that agree exactly): the inhomogeneous
-    // solution is already the exact one.
-    const bool singular = !(d3 > 1e-15 * (s00 + s11 + s22 + s33));
-    for (int it = 0; it < (singular ? 0 : 2); ++it) {
-      h /= h.norm();
-      // Forward (L), diagonal (D), backward (L^T) substitution.
-      const double y0 = h(0), y1 = h(1) - l10 * y0, y2 = h(2) - l20 * y0 - l21 * y1,
-                   y3 = h(3) - l30 * y0 - l31 * y1 - l32 * y2;
-      const double z3 = y3 / d3, z2 = y2 / d2 - l32 * z3, z1 = y1 / d1 - l21 * z2 - l31 * z3,
-                   z0 = y0 / d0 - l10 * z1 - l20 * z2 - l30 * z3;
-      h = Eigen::Vector4d(z0, z1, z2, z3);
-    }
-    x = h.head<3>() / h(3);
-  }
-  return x;
-}
-
-// The same solve for four points at once, one per lane (for the batch's SIMD path).
+// The solve for four points from their A^T A entries, one per lane: the inhomogeneous least
+// squares M x = -(s03, s13, s23) by Cramer's rule, and for kSvd the homogeneous solution, A's
+// least right singular vector = A^T A's least eigenvector, by two steps of inverse iteration
+// from the inhomogeneous one through A^T A = L D L^T.
 void SolveNormal4(const Eigen::Array4d& s00, const Eigen::Array4d& s01, const Eigen::Array4d& s02,
                   const Eigen::Array4d& s03, const Eigen::Array4d& s11, const Eigen::Array4d& s12,
                   const Eigen::Array4d& s13, const Eigen::Array4d& s22, const Eigen::Array4d& s23,
@@ -274,13 +232,11 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void TriangulateLine
       for (int c = 0; c < 4; ++c) p[v][4 * r + c] = projections[v](r, c);
     }
   }
-  // Four points at a time, one per SIMD lane (Eigen's fixed-size arrays), then each point's
-  // solve on its own.
+  // Four points at a time, one per SIMD lane (Eigen's fixed-size arrays): the four rows of
+  // pixels from `xy` on.
   using Lanes = Eigen::Array<double, 4, 1>;
-  size_t i = 0;
-  for (; i + 4 <= num_points; i += 4) {
-    const double* xy = pixels + 2 * views * i;
-    const size_t stride = 2 * views;
+  const size_t stride = 2 * views;
+  auto four = [&](const double* xy, Eigen::Vector3d* out) {
     Lanes t00 = Lanes::Zero(), t01 = t00, t02 = t00, t03 = t00, t11 = t00, t12 = t00, t13 = t00,
           t22 = t00, t23 = t00, t33 = t00;
     for (size_t v = 0; v < views; ++v) {
@@ -292,6 +248,8 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void TriangulateLine
                   a3 = x0 * m[11] - m[3];
       const Lanes b0 = y0 * m[8] - m[4], b1 = y0 * m[9] - m[5], b2 = y0 * m[10] - m[6],
                   b3 = y0 * m[11] - m[7];
+      // Both rows of the view scaled to unit length in their first three entries, with one
+      // division for the two.
       const Lanes na = a0 * a0 + a1 * a1 + a2 * a2, nb = b0 * b0 + b1 * b1 + b2 * b2;
       const Lanes inverse = (na * nb).inverse();
       const Lanes wa = nb * inverse, wb = na * inverse;
@@ -302,30 +260,20 @@ __attribute__((target_clones("arch=x86-64-v3", "default"))) void TriangulateLine
       t13 += ua1 * a3 + ub1 * b3, t22 += ua2 * a2 + ub2 * b2, t23 += ua2 * a3 + ub2 * b3;
       t33 += ua3 * a3 + ub3 * b3;
     }
-    SolveNormal4(t00, t01, t02, t03, t11, t12, t13, t22, t23, t33, method, points + i);
-  }
-  for (; i < num_points; ++i) {
-    const double* xy = pixels + 2 * views * i;
-    // The 10 distinct entries of the symmetric A^T A of the rows scaled to unit length in
-    // their first three components.
-    double s00 = 0, s01 = 0, s02 = 0, s03 = 0, s11 = 0, s12 = 0, s13 = 0, s22 = 0, s23 = 0, s33 = 0;
-    for (size_t v = 0; v < views; ++v) {
-      const double* m = p[v].data();
-      const double x0 = xy[2 * v], y0 = xy[2 * v + 1];
-      const double a0 = x0 * m[8] - m[0], a1 = x0 * m[9] - m[1], a2 = x0 * m[10] - m[2],
-                   a3 = x0 * m[11] - m[3];
-      const double b0 = y0 * m[8] - m[4], b1 = y0 * m[9] - m[5], b2 = y0 * m[10] - m[6],
-                   b3 = y0 * m[11] - m[7];
-      const double na = a0 * a0 + a1 * a1 + a2 * a2, nb = b0 * b0 + b1 * b1 + b2 * b2;
-      const double inverse = 1.0 / (na * nb);  // one division for the view's two rows
-      const double wa = nb * inverse, wb = na * inverse;
-      s00 += wa * a0 * a0 + wb * b0 * b0, s01 += wa * a0 * a1 + wb * b0 * b1;
-      s02 += wa * a0 * a2 + wb * b0 * b2, s03 += wa * a0 * a3 + wb * b0 * b3;
-      s11 += wa * a1 * a1 + wb * b1 * b1, s12 += wa * a1 * a2 + wb * b1 * b2;
-      s13 += wa * a1 * a3 + wb * b1 * b3, s22 += wa * a2 * a2 + wb * b2 * b2;
-      s23 += wa * a2 * a3 + wb * b2 * b3, s33 += wa * a3 * a3 + wb * b3 * b3;
+    SolveNormal4(t00, t01, t02, t03, t11, t12, t13, t22, t23, t33, method, out);
+  };
+  size_t i = 0;
+  for (; i + 4 <= num_points; i += 4) four(pixels + stride * i, points + i);
+  if (i < num_points) {
+    // The last one to three points, copied with the last repeated into the spare lanes.
+    std::vector<double> rows(4 * stride);
+    for (size_t k = 0; k < 4; ++k) {
+      const double* from = pixels + stride * std::min(i + k, num_points - 1);
+      std::copy(from, from + stride, rows.begin() + stride * k);
     }
-    points[i] = SolveNormal(s00, s01, s02, s03, s11, s12, s13, s22, s23, s33, method);
+    Eigen::Vector3d out[4];
+    four(rows.data(), out);
+    std::copy(out, out + (num_points - i), points + i);
   }
 }
 
