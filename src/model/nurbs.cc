@@ -6,13 +6,12 @@
 #include <map>
 #include <string>
 
+#include "bspline_basis.h"
 #include "facies/core/error.h"
 
 namespace facies {
-namespace {
+namespace internal {
 
-// The knot span index of t (The NURBS Book, A2.1): knots[span] <= t < knots[span + 1], with
-// the domain's end mapped into the last non-empty span.
 int FindSpan(int count, int degree, double t, const std::vector<double>& knots) {
   if (t >= knots[count]) return count - 1;
   if (t <= knots[degree]) return degree;
@@ -29,8 +28,6 @@ int FindSpan(int count, int degree, double t, const std::vector<double>& knots) 
   return mid;
 }
 
-// The non-zero basis functions and their derivatives up to `n` at t (A2.3): ders[k][j] is the
-// k-th derivative of N_{span - degree + j}.
 std::vector<std::vector<double>> BasisDerivatives(int span, double t, int degree, int n,
                                                   const std::vector<double>& knots) {
   std::vector<std::vector<double>> ndu(degree + 1, std::vector<double>(degree + 1, 0.0));
@@ -82,6 +79,13 @@ std::vector<std::vector<double>> BasisDerivatives(int span, double t, int degree
   }
   return ders;
 }
+
+}  // namespace internal
+
+namespace {
+
+using internal::BasisDerivatives;
+using internal::FindSpan;
 
 // One knot inserted into a curve of homogeneous points (Boehm; A5.1 with r = 1).
 void InsertIntoCurve(int degree, std::vector<double>* knots, std::vector<Eigen::Vector4d>* pw,

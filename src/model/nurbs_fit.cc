@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "bspline_basis.h"
 #include "facies/core/error.h"
 
 namespace facies {
@@ -17,28 +18,6 @@ std::vector<double> ClampedUniform(int count, int degree, double lo, double hi) 
   for (int i = 1; i <= inner; ++i) knots.push_back(lo + (hi - lo) * i / (inner + 1));
   for (int i = 0; i <= degree; ++i) knots.push_back(hi);
   return knots;
-}
-
-// The B-spline basis functions N_i(t), all `count` of them (Cox-de Boor, for the fit's rows).
-std::vector<double> Basis(const std::vector<double>& knots, int degree, int count, double t) {
-  const int n = static_cast<int>(knots.size()) - 1;
-  std::vector<double> b(n, 0.0);
-  const double top = knots.back();
-  for (int i = 0; i < n; ++i) {
-    if ((t >= knots[i] && t < knots[i + 1]) || (t == top && knots[i] < top && knots[i + 1] == top))
-      b[i] = 1.0;
-  }
-  for (int p = 1; p <= degree; ++p) {
-    for (int i = 0; i + p < n; ++i) {
-      double v = 0.0;
-      if (knots[i + p] > knots[i]) v += (t - knots[i]) / (knots[i + p] - knots[i]) * b[i];
-      if (knots[i + p + 1] > knots[i + 1])
-        v += (knots[i + p + 1] - t) / (knots[i + p + 1] - knots[i + 1]) * b[i + 1];
-      b[i] = v;
-    }
-  }
-  b.resize(count);
-  return b;
 }
 
 }  // namespace
@@ -96,13 +75,15 @@ NurbsSurface FitNurbs(const Mesh& mesh, const std::string& part, const NurbsFitO
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(m, m);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
   for (int32_t v : used) {
-    const std::vector<double> bu = Basis(s.knots_u, s.degree_u, s.count_u, uv[v].x());
-    const std::vector<double> bv = Basis(s.knots_v, s.degree_v, s.count_v, uv[v].y());
+    // The (degree + 1)^2 control points whose basis functions are non-zero at the UV.
+    const int su = internal::FindSpan(s.count_u, s.degree_u, uv[v].x(), s.knots_u);
+    const int sv = internal::FindSpan(s.count_v, s.degree_v, uv[v].y(), s.knots_v);
+    const auto bu = internal::BasisDerivatives(su, uv[v].x(), s.degree_u, 0, s.knots_u)[0];
+    const auto bv = internal::BasisDerivatives(sv, uv[v].y(), s.degree_v, 0, s.knots_v)[0];
     std::vector<std::pair<int, double>> row;
-    for (int i = 0; i < s.count_u; ++i) {
-      if (bu[i] == 0.0) continue;
-      for (int j = 0; j < s.count_v; ++j) {
-        if (bv[j] != 0.0) row.emplace_back(i * s.count_v + j, bu[i] * bv[j]);
+    for (int i = 0; i <= s.degree_u; ++i) {
+      for (int j = 0; j <= s.degree_v; ++j) {
+        row.emplace_back((su - s.degree_u + i) * s.count_v + (sv - s.degree_v + j), bu[i] * bv[j]);
       }
     }
     const Eigen::Vector3d x = mesh.positions.row(v).cast<double>().transpose();
