@@ -3,8 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
-
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -13,29 +11,7 @@ namespace {
 using ::testing::HasSubstr;
 using namespace facies::implicit;
 
-struct Topology {
-  int euler = 0;
-  int boundary_edges = 0;
-  int non_manifold_edges = 0;
-};
-
-Topology Inspect(const Mesh& mesh) {
-  std::map<std::pair<int, int>, int> edges;
-  for (int f = 0; f < mesh.NumFaces(); ++f) {
-    const auto face = mesh.Face(f);
-    for (size_t k = 0; k < face.size(); ++k) {
-      const int a = face[k], b = face[(k + 1) % face.size()];
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  Topology t;
-  for (const auto& [edge, count] : edges) {
-    t.boundary_edges += count == 1;
-    t.non_manifold_edges += count > 2;
-  }
-  t.euler = mesh.NumVertices() - static_cast<int>(edges.size()) + mesh.NumFaces();
-  return t;
-}
+using test::Topology;
 
 Mesh Surface(const ImplicitField& field, double extent, double spacing, bool refine = true) {
   const VoxelGrid grid = SampleField(field, Eigen::Vector3d::Constant(-extent),
@@ -48,7 +24,7 @@ Mesh Surface(const ImplicitField& field, double extent, double spacing, bool ref
 TEST(ImplicitTest, APolygonisedSphereIsAClosedManifoldOnTheSurface) {
   const ImplicitField sphere = Sphere(Eigen::Vector3d(0.01, -0.02, 0.03), 1.0);
   const Mesh mesh = Surface(sphere, 1.3, 0.05);
-  const Topology t = Inspect(mesh);
+  const test::EdgeTopology t = Topology(mesh);
   EXPECT_EQ(t.euler, 2);
   EXPECT_EQ(t.boundary_edges, 0);
   EXPECT_EQ(t.non_manifold_edges, 0);
@@ -68,19 +44,19 @@ TEST(ImplicitTest, APolygonisedSphereIsAClosedManifoldOnTheSurface) {
 
 TEST(ImplicitTest, CsgAndBlendsHaveTheExpectedGenus) {
   const ImplicitField a = Sphere({-0.4, 0, 0}, 0.7), b = Sphere({0.4, 0, 0}, 0.7);
-  EXPECT_EQ(Inspect(Surface(Union(a, b), 1.3, 0.05)).euler, 2);         // one blob, genus 0
-  EXPECT_EQ(Inspect(Surface(Intersection(a, b), 1.3, 0.05)).euler, 2);  // a lens
+  EXPECT_EQ(Topology(Surface(Union(a, b), 1.3, 0.05)).euler, 2);         // one blob, genus 0
+  EXPECT_EQ(Topology(Surface(Intersection(a, b), 1.3, 0.05)).euler, 2);  // a lens
   // Two spheres apart: two components (Euler characteristic 4); smoothly blended across the
   // gap: one.
   const ImplicitField far_a = Sphere({-0.6, 0, 0}, 0.5), far_b = Sphere({0.6, 0, 0}, 0.5);
-  EXPECT_EQ(Inspect(Surface(Union(far_a, far_b), 1.3, 0.05)).euler, 4);
-  EXPECT_EQ(Inspect(Surface(SmoothUnion(far_a, far_b, 0.4), 1.3, 0.05)).euler, 2);
+  EXPECT_EQ(Topology(Surface(Union(far_a, far_b), 1.3, 0.05)).euler, 4);
+  EXPECT_EQ(Topology(Surface(SmoothUnion(far_a, far_b, 0.4), 1.3, 0.05)).euler, 2);
   // A torus, and a box with a hole drilled through: genus 1.
-  EXPECT_EQ(Inspect(Surface(Torus(Eigen::Vector3d::Zero(), 0.8, 0.3), 1.3, 0.05)).euler, 0);
+  EXPECT_EQ(Topology(Surface(Torus(Eigen::Vector3d::Zero(), 0.8, 0.3), 1.3, 0.05)).euler, 0);
   const ImplicitField drilled =
       Difference(Box(Eigen::Vector3d::Zero(), {0.8, 0.8, 0.5}),
                  Cylinder(Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitZ(), 0.3));
-  const Topology t = Inspect(Surface(drilled, 1.2, 0.05, /*refine=*/false));
+  const test::EdgeTopology t = Topology(Surface(drilled, 1.2, 0.05, /*refine=*/false));
   EXPECT_EQ(t.euler, 0);
   EXPECT_EQ(t.boundary_edges, 0);
   EXPECT_EQ(t.non_manifold_edges, 0);

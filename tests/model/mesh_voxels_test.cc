@@ -3,8 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
-
 #include "facies/model/nurbs.h"
 #include "support/test_meshes.h"
 
@@ -12,20 +10,6 @@ namespace facies {
 namespace {
 
 using ::testing::HasSubstr;
-
-int EulerCharacteristic(const Mesh& mesh, int* boundary) {
-  std::map<std::pair<int, int>, int> edges;
-  for (int f = 0; f < mesh.NumFaces(); ++f) {
-    const auto face = mesh.Face(f);
-    for (size_t k = 0; k < face.size(); ++k) {
-      const int a = face[k], b = face[(k + 1) % face.size()];
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  *boundary = 0;
-  for (const auto& [edge, count] : edges) *boundary += count != 2;
-  return mesh.NumVertices() - static_cast<int>(edges.size()) + mesh.NumFaces();
-}
 
 TEST(MeshVoxelsTest, AClosedMeshGetsASignedDistance) {
   const Mesh sphere = Tessellate(NurbsSurface::Sphere(1.0), 64, 32);
@@ -39,9 +23,9 @@ TEST(MeshVoxelsTest, AClosedMeshGetsASignedDistance) {
   EXPECT_FLOAT_EQ(grid.At(centre_i, centre_j, centre_k), -3 * 0.05f);
   EXPECT_GT(grid.At(0, 0, 0), 0.0f);
   const Mesh back = Polygonise(grid);
-  int boundary = 0;
-  EXPECT_EQ(EulerCharacteristic(back, &boundary), 2);
-  EXPECT_EQ(boundary, 0);
+  const test::EdgeTopology t = test::Topology(back);
+  EXPECT_EQ(t.euler, 2);
+  EXPECT_EQ(t.boundary_edges + t.non_manifold_edges, 0);  // every edge in exactly two faces
   for (int v = 0; v < back.NumVertices(); ++v)
     EXPECT_NEAR(back.positions.row(v).norm(), 1.0f, 0.5f * options.spacing);
 }

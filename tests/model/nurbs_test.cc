@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
 #include <random>
 
 #include "support/test_meshes.h"
@@ -88,31 +87,15 @@ TEST(NurbsTest, KnotInsertionLeavesTheSurfaceUnchanged) {
 TEST(NurbsTest, TessellatedClosedSurfacesAreWatertight) {
   const Mesh sphere = Tessellate(NurbsSurface::Sphere(1.0), 32, 16);
   // Every edge shared by exactly two faces, and V - E + F = 2.
-  std::map<std::pair<int, int>, int> edges;
-  for (int f = 0; f < sphere.NumFaces(); ++f) {
-    const auto face = sphere.Face(f);
-    for (size_t k = 0; k < face.size(); ++k) {
-      const int a = face[k], b = face[(k + 1) % face.size()];
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  for (const auto& [edge, count] : edges) EXPECT_EQ(count, 2);
-  EXPECT_EQ(sphere.NumVertices() - static_cast<int>(edges.size()) + sphere.NumFaces(), 2);
+  const test::EdgeTopology closed = test::Topology(sphere);
+  EXPECT_EQ(closed.boundary_edges, 0);
+  EXPECT_EQ(closed.non_manifold_edges, 0);
+  EXPECT_EQ(closed.euler, 2);
   for (int v = 0; v < sphere.NumVertices(); ++v)
     EXPECT_NEAR(sphere.positions.row(v).norm(), 1.0f, 1e-6f);
   // The cylinder keeps its two rims open and nothing else.
   const Mesh cylinder = Tessellate(NurbsSurface::Cylinder(1.0, 2.0), 24, 4);
-  edges.clear();
-  for (int f = 0; f < cylinder.NumFaces(); ++f) {
-    const auto face = cylinder.Face(f);
-    for (size_t k = 0; k < face.size(); ++k) {
-      const int a = face[k], b = face[(k + 1) % face.size()];
-      ++edges[{std::min(a, b), std::max(a, b)}];
-    }
-  }
-  int boundary = 0;
-  for (const auto& [edge, count] : edges) boundary += count == 1;
-  EXPECT_EQ(boundary, 2 * 24);
+  EXPECT_EQ(test::Topology(cylinder).boundary_edges, 2 * 24);
   EXPECT_EQ(cylinder.uv_layout(), UvLayout::kPerCorner);
 }
 

@@ -2,7 +2,9 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -70,6 +72,24 @@ int TempDir::CountEntries() const {
   int count = 0;
   for ([[maybe_unused]] const auto& entry : fs::directory_iterator(path_)) ++count;
   return count;
+}
+
+EdgeTopology Topology(const Mesh& mesh) {
+  std::map<std::pair<int, int>, int> edges;
+  for (int f = 0; f < mesh.NumFaces(); ++f) {
+    const auto face = mesh.Face(f);
+    for (size_t k = 0; k < face.size(); ++k) {
+      const int a = face[k], b = face[(k + 1) % face.size()];
+      ++edges[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  EdgeTopology t;
+  for (const auto& [edge, count] : edges) {
+    t.boundary_edges += count == 1;
+    t.non_manifold_edges += count > 2;
+  }
+  t.euler = mesh.NumVertices() - static_cast<int>(edges.size()) + mesh.NumFaces();
+  return t;
 }
 
 void WriteText(const fs::path& path, const std::string& text) {

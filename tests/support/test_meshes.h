@@ -30,6 +30,15 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// How a mesh's polygon edges are shared: by one face (boundary), by more than two
+// (non-manifold), and its Euler characteristic V - E + F.
+struct EdgeTopology {
+  int euler = 0;
+  int boundary_edges = 0;
+  int non_manifold_edges = 0;
+};
+EdgeTopology Topology(const Mesh& mesh);
+
 void WriteText(const std::filesystem::path& path, const std::string& text);
 std::string ReadBytes(const std::filesystem::path& path);
 
