@@ -142,11 +142,9 @@ CaptureSolution SolveCapture(const CaptureProject& project) {
     }
     for (size_t c = 0; c < project.photos.size(); ++c) {
       for (const auto& [name, pixel] : project.photos[c].pixels) {
+        // Only reference points and triangulated points are indexed.
         const auto it = index.find(name);
-        if (it == index.end()) continue;
-        const auto p = out.points.find(name);
-        if (p != out.points.end() || project.reference_points.contains(name))
-          observations.push_back({static_cast<int>(c), it->second, pixel});
+        if (it != index.end()) observations.push_back({static_cast<int>(c), it->second, pixel});
       }
     }
     out.bundle = BundleAdjust(observations, &out.cameras, &positions, options);
