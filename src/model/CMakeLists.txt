@@ -4,6 +4,7 @@ facies_add_library(NAME model
     morphable_head.cc
     conformation.cc
     implicit.cc
+    marching_cubes.cc
     mesh_voxels.cc
     nurbs.cc
     nurbs_fit.cc

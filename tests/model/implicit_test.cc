@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
+#include <random>
+
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -76,6 +79,89 @@ TEST(ImplicitTest, PrimitivesAreSignedDistances) {
                             Eigen::Vector3d::Ones(), 0.0);
               }),
               HasSubstr("positive spacing"));
+}
+
+// A grid of n^3 samples with the given values inside and +1 on its border.
+VoxelGrid RandomGrid(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> value(-1.0f, 1.0f);
+  VoxelGrid grid;
+  grid.nx = grid.ny = grid.nz = n;
+  grid.values.resize(static_cast<size_t>(n) * n * n);
+  for (int k = 0; k < n; ++k) {
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const bool border = std::min({i, j, k}) == 0 || std::max({i, j, k}) == n - 1;
+        grid.values[(static_cast<size_t>(k) * n + j) * n + i] = border ? 1.0f : value(rng);
+      }
+    }
+  }
+  return grid;
+}
+
+// Noise has every ambiguous face and cube there is; the asymptotic decider must keep the
+// surface closed, manifold and consistently oriented (each edge once in each direction).
+TEST(ImplicitTest, NoiseGivesClosedOrientedManifolds) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const Mesh mesh = Polygonise(RandomGrid(14, seed));
+    ASSERT_GT(mesh.NumFaces(), 100);
+    const test::EdgeTopology t = Topology(mesh);
+    EXPECT_EQ(t.boundary_edges, 0) << "seed " << seed;
+    EXPECT_EQ(t.non_manifold_edges, 0) << "seed " << seed;
+    EXPECT_EQ(t.euler % 2, 0) << "seed " << seed;
+    std::map<std::pair<int, int>, int> directed;
+    for (int f = 0; f < mesh.NumFaces(); ++f) {
+      const auto face = mesh.Face(f);
+      for (int c = 0; c < 3; ++c) ++directed[{face[c], face[(c + 1) % 3]}];
+    }
+    for (const auto& [edge, count] : directed) {
+      ASSERT_EQ(count, 1) << "seed " << seed;
+      ASSERT_EQ(directed.count({edge.second, edge.first}), 1u) << "seed " << seed;
+    }
+  }
+}
+
+// One cube whose bottom face has its inside corners (0 and 3) on a diagonal: the bilinear
+// saddle decides whether they are joined (one patch) or cut off apart (two triangles).
+TEST(ImplicitTest, TheAsymptoticDeciderJoinsCornersWhenTheSaddleIsInside) {
+  auto cube = [](float others) {
+    VoxelGrid grid;
+    grid.nx = grid.ny = grid.nz = 2;
+    grid.values = {-1.0f, others, others, -1.0f, 1.0f, 1.0f, 1.0f, 1.0f};
+    return Polygonise(grid);
+  };
+  const Mesh joined = cube(0.5f);  // saddle (1 - 0.25) / -3 < 0: inside
+  const Mesh apart = cube(2.0f);   // saddle (1 - 4) / -6 > 0: outside
+  EXPECT_EQ(apart.NumFaces(), 2);
+  EXPECT_EQ(Topology(apart).euler, 2);   // two disks
+  EXPECT_EQ(Topology(joined).euler, 1);  // one disk
+  EXPECT_GE(joined.NumFaces(), 4);
+}
+
+TEST(ImplicitTest, NormalsComeFromTheGradient) {
+  const ImplicitField sphere = Sphere(Eigen::Vector3d::Zero(), 1.0);
+  const VoxelGrid grid =
+      SampleField(sphere, Eigen::Vector3d::Constant(-1.3), Eigen::Vector3d::Constant(1.3), 0.1);
+  std::vector<Eigen::Vector3f> normals;
+  PolygoniseOptions options;
+  options.normals = &normals;
+  const Mesh coarse = Polygonise(grid, options);  // the grid's own gradient
+  ASSERT_EQ(normals.size(), static_cast<size_t>(coarse.NumVertices()));
+  double worst = 1.0;
+  for (int v = 0; v < coarse.NumVertices(); ++v) {
+    worst = std::min(worst, static_cast<double>(
+                                normals[v].dot(coarse.positions.row(v).normalized().transpose())));
+  }
+  EXPECT_GT(worst, 0.995);
+  options.refine = &sphere;
+  const Mesh refined = Polygonise(grid, options);
+  for (int v = 0; v < refined.NumVertices(); ++v) {
+    ASSERT_GT(normals[v].dot(refined.positions.row(v).normalized().transpose()), 1.0 - 1e-5);
+  }
+  VoxelGrid flat;
+  flat.nx = 1, flat.ny = flat.nz = 4;
+  flat.values.assign(16, 0.0f);
+  EXPECT_THAT(test::ErrorOf([&] { Polygonise(flat); }), HasSubstr("2 samples"));
 }
 
 }  // namespace

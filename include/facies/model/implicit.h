@@ -58,12 +58,16 @@ struct PolygoniseOptions {
   // (the grid's linear interpolation is only first-order exact).
   const ImplicitField* refine = nullptr;
   int refine_steps = 8;
+  // If set, receives a unit normal per vertex: the field's gradient (with `refine`), else the
+  // grid's.
+  std::vector<Eigen::Vector3f>* normals = nullptr;
 };
 
-// The iso-surface of the grid as a triangle mesh. Each cube is split into six tetrahedra
-// around its main diagonal (the same split in every cube, so neighbours share faces), which
-// leaves no ambiguous cases: the surface is watertight and manifold where it does not touch
-// the grid's border. Vertices on one grid edge are shared; triangles face the positive side.
+// The iso-surface of the grid as a triangle mesh, by marching cubes with the asymptotic
+// decider on ambiguous faces (src/model/marching_cubes.cc): watertight and manifold where it
+// does not touch the grid's border. Samples below the iso value are inside (one exactly at it
+// is outside, so no vertex sits on a sample); vertices on one grid edge are shared; triangles
+// face the positive side. Throws facies::Error for a grid under 2 samples in some direction.
 Mesh Polygonise(const VoxelGrid& grid, const PolygoniseOptions& options = {});
 
 }  // namespace facies
