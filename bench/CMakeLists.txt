@@ -7,3 +7,10 @@ target_compile_definitions(speech_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:f
 add_dependencies(speech_bench facies)
 facies_add_benchmark(NAME triangulate SOURCES capture/triangulate_bench.cc DEPS facies::capture)
 facies_add_benchmark(NAME model SOURCES model/model_bench.cc DEPS facies::model)
+# OpenCASCADE, where installed, is the outside baseline for NURBS evaluation (bench only).
+find_package(OpenCASCADE CONFIG QUIET COMPONENTS FoundationClasses ModelingData)
+if(OpenCASCADE_FOUND)
+  target_link_libraries(model_bench PRIVATE TKernel TKMath TKG3d TKGeomBase)
+  target_include_directories(model_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
+  target_compile_definitions(model_bench PRIVATE FACIES_HAVE_OCCT)
+endif()

@@ -1,10 +1,21 @@
-// NURBS evaluation (points per second on a bicubic 32 x 32 control net), points alone against
-// points with first and second derivatives (the baseline), and polygonising a 256^3 grid
-// against sampling the field into it. OpenCASCADE's Geom_BSplineSurface and VTK's
-// vtkFlyingEdges3D would be the outside baselines; neither is installed (docs/performance.md).
+// NURBS evaluation (points per second on a bicubic 32 x 32 rational control net): on a
+// 1024 x 1024 grid of (u, v) against OpenCASCADE's cached evaluation of the same surface
+// (GeomAdaptor_Surface, where OpenCASCADE is installed: the outside baseline), and at random
+// points with and without derivatives. Polygonising a 256^3 grid against sampling the field
+// into it; VTK's vtkFlyingEdges3D would be the outside baseline there, and is not installed
+// (docs/performance.md).
 #include <benchmark/benchmark.h>
 
 #include <random>
+#ifdef FACIES_HAVE_OCCT
+#include <GeomAdaptor_Surface.hxx>
+#include <Geom_BSplineSurface.hxx>
+#include <TColStd_Array1OfInteger.hxx>
+#include <TColStd_Array1OfReal.hxx>
+#include <TColStd_Array2OfReal.hxx>
+#include <TColgp_Array2OfPnt.hxx>
+#include <map>
+#endif
 
 #include "facies/model/implicit.h"
 #include "facies/model/nurbs.h"
@@ -40,6 +51,73 @@ std::vector<std::pair<double, double>> Parameters(int n) {
   for (auto& p : out) p = {u(rng), u(rng)};
   return out;
 }
+
+std::vector<double> Steps(int n) {
+  std::vector<double> t(n);
+  for (int i = 0; i < n; ++i) t[i] = static_cast<double>(i) / (n - 1);
+  return t;
+}
+
+void BM_NurbsGrid(benchmark::State& state) {
+  const NurbsSurface s = Bicubic32();
+  const std::vector<double> us = Steps(1024), vs = Steps(1024);
+  for (auto _ : state) benchmark::DoNotOptimize(s.EvaluateGrid(us, vs));
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(us.size() * vs.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_NurbsGrid)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+#ifdef FACIES_HAVE_OCCT
+// The same surface as an OpenCASCADE B-spline: knots as distinct values and multiplicities.
+Handle(Geom_BSplineSurface) ToOcct(const NurbsSurface& s) {
+  TColgp_Array2OfPnt poles(1, s.count_u, 1, s.count_v);
+  TColStd_Array2OfReal weights(1, s.count_u, 1, s.count_v);
+  for (int i = 0; i < s.count_u; ++i) {
+    for (int j = 0; j < s.count_v; ++j) {
+      const Eigen::Vector3d& p = s.points[i * s.count_v + j];
+      poles.SetValue(i + 1, j + 1, gp_Pnt(p.x(), p.y(), p.z()));
+      weights.SetValue(i + 1, j + 1, s.weights[i * s.count_v + j]);
+    }
+  }
+  auto distinct = [](const std::vector<double>& knots) {
+    std::map<double, int> m;
+    for (double k : knots) ++m[k];
+    TColStd_Array1OfReal values(1, static_cast<int>(m.size()));
+    TColStd_Array1OfInteger mults(1, static_cast<int>(m.size()));
+    int n = 1;
+    for (const auto& [k, count] : m) values.SetValue(n, k), mults.SetValue(n++, count);
+    return std::make_pair(values, mults);
+  };
+  const auto [uk, um] = distinct(s.knots_u);
+  const auto [vk, vm] = distinct(s.knots_v);
+  return new Geom_BSplineSurface(poles, weights, uk, vk, um, vm, s.degree_u, s.degree_v);
+}
+
+void BM_NurbsGridOpenCascade(benchmark::State& state) {
+  const NurbsSurface s = Bicubic32();
+  const GeomAdaptor_Surface surface(ToOcct(s));
+  const std::vector<double> us = Steps(1024), vs = Steps(1024);
+  // Checked against facies' own evaluation, so both compute the same surface.
+  const std::vector<Eigen::Vector3d> ours = s.EvaluateGrid(us, vs);
+  double worst = 0.0;
+  std::vector<Eigen::Vector3d> out(us.size() * vs.size());
+  for (auto _ : state) {
+    for (size_t a = 0; a < us.size(); ++a) {
+      for (size_t b = 0; b < vs.size(); ++b) {
+        gp_Pnt p;
+        surface.D0(us[a], vs[b], p);
+        out[a * vs.size() + b] = Eigen::Vector3d(p.X(), p.Y(), p.Z());
+      }
+    }
+    benchmark::DoNotOptimize(out.data());
+  }
+  for (size_t n = 0; n < out.size(); ++n) worst = std::max(worst, (out[n] - ours[n]).norm());
+  if (worst > 1e-9) state.SkipWithError("OpenCASCADE evaluates another surface");
+  state.counters["points_per_s"] = benchmark::Counter(
+      static_cast<double>(us.size() * vs.size()) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_NurbsGridOpenCascade)->Unit(benchmark::kMillisecond)->UseRealTime();
+#endif
 
 void BM_NurbsEvaluate(benchmark::State& state) {
   const NurbsSurface s = Bicubic32();

@@ -189,6 +189,44 @@ Eigen::Vector3d NurbsSurface::Evaluate(double u, double v) const {
   return sum.head<3>() / sum(3);
 }
 
+std::vector<Eigen::Vector3d> NurbsSurface::EvaluateGrid(const std::vector<double>& us,
+                                                        const std::vector<double>& vs) const {
+  const int p = degree_u, q = degree_v;
+  // The homogeneous control points (w x, w y, w z, w).
+  std::vector<Eigen::Vector4d> pw(points.size());
+  for (size_t n = 0; n < points.size(); ++n) {
+    const double w = weights.empty() ? 1.0 : weights[n];
+    pw[n] << w * points[n], w;
+  }
+  std::vector<int> first_v(vs.size());
+  std::vector<double> basis_v(vs.size() * (q + 1));
+  for (size_t b = 0; b < vs.size(); ++b) {
+    const int span = FindSpan(count_v, q, vs[b], knots_v);
+    first_v[b] = span - q;
+    const auto n = BasisDerivatives(span, vs[b], q, 0, knots_v);
+    std::copy(n[0].begin(), n[0].end(), basis_v.begin() + b * (q + 1));
+  }
+  std::vector<Eigen::Vector3d> out(us.size() * vs.size());
+  std::vector<Eigen::Vector4d> row(count_v);  // the net contracted along u at us[a]
+  for (size_t a = 0; a < us.size(); ++a) {
+    const int span = FindSpan(count_u, p, us[a], knots_u);
+    const auto nu = BasisDerivatives(span, us[a], p, 0, knots_u);
+    for (int j = 0; j < count_v; ++j) {
+      Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+      for (int i = 0; i <= p; ++i) sum += nu[0][i] * pw[(span - p + i) * count_v + j];
+      row[j] = sum;
+    }
+    for (size_t b = 0; b < vs.size(); ++b) {
+      const double* n = &basis_v[b * (q + 1)];
+      const Eigen::Vector4d* r = &row[first_v[b]];
+      Eigen::Vector4d sum = n[0] * r[0];
+      for (int l = 1; l <= q; ++l) sum += n[l] * r[l];
+      out[a * vs.size() + b] = sum.head<3>() / sum(3);
+    }
+  }
+  return out;
+}
+
 Eigen::Vector3d NurbsSurface::Normal(double u, double v) const {
   const Derivatives d = Derive(u, v);
   const Eigen::Vector3d n = d.su.cross(d.sv);
@@ -323,16 +361,14 @@ Mesh Tessellate(const NurbsSurface& surface, int segments_u, int segments_v) {
   surface.Validate();
   if (segments_u < 1 || segments_v < 1) throw Error("tessellation: at least one segment each way");
   const int nu = segments_u + 1, nv = segments_v + 1;
-  std::vector<Eigen::Vector3d> samples(static_cast<size_t>(nu) * nv);
+  std::vector<double> us(nu), vs(nv);
+  for (int i = 0; i < nu; ++i)
+    us[i] = surface.MinU() + (surface.MaxU() - surface.MinU()) * i / segments_u;
+  for (int j = 0; j < nv; ++j)
+    vs[j] = surface.MinV() + (surface.MaxV() - surface.MinV()) * j / segments_v;
+  const std::vector<Eigen::Vector3d> samples = surface.EvaluateGrid(us, vs);
   double extent = 0.0;
-  for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      const double u = surface.MinU() + (surface.MaxU() - surface.MinU()) * i / segments_u;
-      const double v = surface.MinV() + (surface.MaxV() - surface.MinV()) * j / segments_v;
-      samples[i * nv + j] = surface.Evaluate(u, v);
-      extent = std::max(extent, samples[i * nv + j].cwiseAbs().maxCoeff());
-    }
-  }
+  for (const Eigen::Vector3d& s : samples) extent = std::max(extent, s.cwiseAbs().maxCoeff());
   // Weld samples that coincide (to 1e-9 of the surface's extent) by rounding to a grid.
   const double cell = 1e-9 * std::max(extent, 1e-300);
   std::map<std::array<long long, 3>, int> index_of;

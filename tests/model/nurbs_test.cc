@@ -66,6 +66,22 @@ TEST(NurbsTest, DerivativesMatchFiniteDifferences) {
   }
 }
 
+TEST(NurbsTest, GridEvaluationMatchesPointEvaluation) {
+  NurbsSurface s = NurbsSurface::Sphere(2.0);
+  s.InsertKnotU(0.37);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> r(0.0, 1.0);
+  std::vector<double> us = {0.0, 1.0, 0.25}, vs = {1.0, 0.5, 0.0};  // ends and knots too
+  for (int k = 0; k < 40; ++k) us.push_back(r(rng)), vs.push_back(r(rng));
+  const std::vector<Eigen::Vector3d> grid = s.EvaluateGrid(us, vs);
+  ASSERT_EQ(grid.size(), us.size() * vs.size());
+  for (size_t a = 0; a < us.size(); ++a) {
+    for (size_t b = 0; b < vs.size(); ++b) {
+      ASSERT_LT((grid[a * vs.size() + b] - s.Evaluate(us[a], vs[b])).norm(), 1e-12);
+    }
+  }
+}
+
 TEST(NurbsTest, KnotInsertionLeavesTheSurfaceUnchanged) {
   NurbsSurface sphere = NurbsSurface::Sphere(1.5);
   const NurbsSurface before = sphere;

@@ -26,6 +26,11 @@ struct NurbsSurface {
   double MaxV() const { return knots_v[count_v]; }
 
   Eigen::Vector3d Evaluate(double u, double v) const;
+  // The surface at every (us[a], vs[b]), as points[a * vs.size() + b]. The basis functions
+  // are found once per parameter and the control net is contracted along u once per row, so
+  // a point costs degree_v + 1 homogeneous multiply-adds (what a tessellation wants).
+  std::vector<Eigen::Vector3d> EvaluateGrid(const std::vector<double>& us,
+                                            const std::vector<double>& vs) const;
   // S and its partial derivatives up to second order.
   struct Derivatives {
     Eigen::Vector3d s, su, sv, suu, suv, svv;
