@@ -14,11 +14,11 @@ constexpr float kDegrees = static_cast<float>(M_PI / 180.0);
 
 // The allowed-part mask of a muscle: 1 on its parts (every vertex when the mesh has none of
 // them), times its region, 0 where nothing may move.
-std::vector<float> MuscleMask(const MuscleSpec& muscle, const Mesh& mesh,
-                              const FaceRegions& regions) {
+std::vector<float> MuscleMask(const std::vector<std::string>& parts, MuscleRegion region,
+                              const Mesh& mesh, const FaceRegions& regions) {
   std::vector<float> mask(mesh.NumVertices(), 0.0f);
   bool any_part = false;
-  for (const std::string& name : muscle.parts) {
+  for (const std::string& name : parts) {
     if (const Part* part = mesh.FindPart(name)) {
       any_part = true;
       for (int32_t v : part->vertices) mask[v] = 1.0f;
@@ -26,11 +26,17 @@ std::vector<float> MuscleMask(const MuscleSpec& muscle, const Mesh& mesh,
   }
   if (!any_part) mask.assign(mesh.NumVertices(), 1.0f);
   for (int v = 0; v < mesh.NumVertices(); ++v) {
-    if (muscle.region == MuscleRegion::kUpperLip) mask[v] *= regions.upper_lip[v];
-    if (muscle.region == MuscleRegion::kLowerLip) mask[v] *= regions.lower_lip[v];
+    if (region == MuscleRegion::kUpperLip) mask[v] *= regions.upper_lip[v];
+    if (region == MuscleRegion::kLowerLip) mask[v] *= regions.lower_lip[v];
     if (regions.fixed[v]) mask[v] = 0.0f;
   }
   return mask;
+}
+
+// 1 inside the ellipsoid of `radii` around `centre`, fading by a smoothstep to 0 at `falloff`
+// times the radii.
+float Ellipsoid(const Vec3f& p, const Vec3f& centre, const Vec3f& radii, float falloff) {
+  return 1.0f - SmoothStep(1.0f, falloff, (p - centre).cwiseQuotient(radii).norm());
 }
 
 }  // namespace
@@ -74,7 +80,7 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   for (const MuscleSpec& muscle : spec.muscles) {
     const std::string where = name + ": muscle '" + muscle.name + "'";
     rig.params_.push_back({muscle.name, muscle.min, muscle.max});
-    const std::vector<float> mask = MuscleMask(muscle, mesh, rig.regions_);
+    const std::vector<float> mask = MuscleMask(muscle.parts, muscle.region, mesh, rig.regions_);
     Influence influence;
     LinearMuscleGeometry linear;
     SphincterGeometry sphincter;
@@ -151,6 +157,45 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
       rig.jaw_vertices_.push_back(v);
       rig.jaw_weights_.push_back(rig.regions_.jaw[v]);
     }
+  }
+  // Direct parameters: each a fixed displacement field, scaled by its value.
+  rig.first_direct_param_ = static_cast<int>(rig.params_.size());
+  for (const DirectSpec& d : spec.direct) {
+    const std::string where = name + ": direct parameter '" + d.name + "'";
+    if (rig.FindParam(d.name) >= 0)
+      throw Error(where + ": the rig already has a parameter so named");
+    rig.params_.push_back({d.name, d.min, d.max});
+    const std::vector<float> mask = MuscleMask(d.parts, d.region, mesh, rig.regions_);
+    // The region and its mirror image (for symmetric parameters), each with its motion.
+    struct Side {
+      Vec3f centre, pivot, translate, scale;
+    };
+    std::vector<Side> sides = {{rig.Resolve(d.centre, where + ": centre"),
+                                rig.Resolve(d.pivot, where + ": pivot"), d.translate, d.scale}};
+    if (d.symmetric) {
+      sides.push_back({rig.Resolve(MirrorPoint(d.centre), where + ": centre (mirrored)"),
+                       rig.Resolve(MirrorPoint(d.pivot), where + ": pivot (mirrored)"),
+                       Vec3f(-d.translate.x(), d.translate.y(), d.translate.z()), d.scale});
+    }
+    const Vec3f radii = rig.face_scale_ * d.radii;
+    Influence influence;
+    for (int v = 0; v < n; ++v) {
+      if (mask[v] == 0.0f) continue;
+      const Vec3f p = mesh.positions.row(v);
+      Vec3f move = Vec3f::Zero();
+      for (const Side& side : sides) {
+        const float w = Ellipsoid(p, side.centre, radii, d.falloff);
+        if (w > 0.0f) {
+          move +=
+              w * (rig.face_scale_ * side.translate + (p - side.pivot).cwiseProduct(side.scale));
+        }
+      }
+      if (move.squaredNorm() == 0.0f) continue;
+      influence.vertices.push_back(v);
+      influence.displacement.push_back(mask[v] * move);
+      influence.mask.push_back(mask[v]);
+    }
+    rig.direct_.push_back(std::move(influence));
   }
   return rig;
 }
@@ -263,6 +308,17 @@ void Rig::ApplyMuscles(const RigParams& params, int begin, int end, Positions* p
   }
 }
 
+void Rig::ApplyDirect(const RigParams& params, int begin, int end, Positions* positions) const {
+  for (size_t d = 0; d < direct_.size(); ++d) {
+    const float k = params.values[first_direct_param_ + d];
+    if (k == 0.0f) continue;
+    const Influence& influence = direct_[d];
+    const auto [first, last] = InRange(influence.vertices, begin, end);
+    for (size_t i = first; i < last; ++i)
+      positions->row(influence.vertices[i]) += k * influence.displacement[i].transpose();
+  }
+}
+
 void Rig::ApplyJaw(const RigParams& params, int begin, int end, Positions* positions) const {
   const size_t first_param = influences_.size();
   const float open = params.values[first_param], forward = params.values[first_param + 1];
@@ -318,6 +374,7 @@ void Rig::ApplyHead(const RigParams& params, int begin, int end, Positions* posi
 void Rig::DeformRange(const RigParams& params, int begin, int end, Positions* positions) const {
   positions->middleRows(begin, end - begin) = rest_.positions.middleRows(begin, end - begin);
   ApplyMuscles(params, begin, end, positions);
+  ApplyDirect(params, begin, end, positions);
   ApplyJaw(params, begin, end, positions);
   ApplyEyes(params, begin, end, positions);
   ApplyHead(params, begin, end, positions);

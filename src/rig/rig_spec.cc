@@ -67,6 +67,23 @@ class Fields {
   std::string context_;
 };
 
+std::vector<std::string> PartNames(const Fields& f) {
+  const json& parts = f.Get("parts");
+  if (!parts.is_array()) throw Error(f.Where("parts") + ": expected an array of part names");
+  std::vector<std::string> out;
+  for (const json& part : parts) {
+    if (!part.is_string()) throw Error(f.Where("parts") + ": expected an array of part names");
+    out.push_back(part.get<std::string>());
+  }
+  return out;
+}
+
+MuscleRegion Region(const Fields& f) {
+  return EnumFromString(f.String("region"),
+                        {MuscleRegion::kFace, MuscleRegion::kUpperLip, MuscleRegion::kLowerLip},
+                        f.Where("region"));
+}
+
 MuscleSpec ParseMuscle(const json& object, const std::string& context) {
   const Fields f(object, context);
   MuscleSpec m;
@@ -74,22 +91,8 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
   const Fields named(object, context + " (muscle '" + m.name + "')");
   m.type = EnumFromString(named.String("type"), {MuscleType::kLinear, MuscleType::kSphincter},
                           named.Where("type"));
-  if (named.Has("region")) {
-    m.region =
-        EnumFromString(named.String("region"),
-                       {MuscleRegion::kFace, MuscleRegion::kUpperLip, MuscleRegion::kLowerLip},
-                       named.Where("region"));
-  }
-  if (named.Has("parts")) {
-    const json& parts = named.Get("parts");
-    if (!parts.is_array()) throw Error(named.Where("parts") + ": expected an array of part names");
-    m.parts.clear();
-    for (const json& part : parts) {
-      if (!part.is_string())
-        throw Error(named.Where("parts") + ": expected an array of part names");
-      m.parts.push_back(part.get<std::string>());
-    }
-  }
+  if (named.Has("region")) m.region = Region(named);
+  if (named.Has("parts")) m.parts = PartNames(named);
   m.min = named.Number("min", 0.0f);
   m.max = named.Number("max", 1.0f);
   if (!(m.min < m.max)) throw Error(named.Where("min") + ": must be below max");
@@ -134,6 +137,32 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
   return m;
 }
 
+DirectSpec ParseDirect(const json& object, const std::string& context) {
+  const Fields f(object, context);
+  DirectSpec d;
+  d.name = f.String("name");
+  const Fields named(object, context + " (parameter '" + d.name + "')");
+  if (named.Has("region")) d.region = Region(named);
+  if (named.Has("parts")) d.parts = PartNames(named);
+  d.min = named.Number("min", -1.0f);
+  d.max = named.Number("max", 1.0f);
+  if (!(d.min < d.max)) throw Error(named.Where("min") + ": must be below max");
+  d.centre = named.Point("centre");
+  d.pivot = named.Has("pivot") ? named.Point("pivot") : d.centre;
+  d.radii = named.Vector("radii");
+  if (!(d.radii.minCoeff() > 0.0f)) throw Error(named.Where("radii") + ": must be positive");
+  d.falloff = named.Number("falloff", 2.0f);
+  if (!(d.falloff > 1.0f)) throw Error(named.Where("falloff") + ": must be greater than 1");
+  d.translate = named.Vector("translate", Vec3f::Zero());
+  d.scale = named.Vector("scale", Vec3f::Zero());
+  if (!d.translate.allFinite() || !d.scale.allFinite() ||
+      (d.translate.isZero() && d.scale.isZero())) {
+    throw Error(named.Where("translate") + ": a direct parameter needs a translate or a scale");
+  }
+  d.symmetric = object.value("symmetric", false);
+  return d;
+}
+
 std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Fields& root,
                                                               const char* field) {
   std::vector<std::pair<std::string, ParamConfig>> out;
@@ -155,21 +184,24 @@ std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Fields& root
   return out;
 }
 
-RigPoint Mirror(const RigPoint& point) {
-  const std::string name = MirrorName(point.landmark);
-  return {name.empty() ? point.landmark : name,
-          Vec3f(-point.offset.x(), point.offset.y(), point.offset.z())};
-}
-
 MuscleSpec Mirror(const MuscleSpec& m) {
   MuscleSpec out = m;
   out.name = MirrorName(m.name);
-  out.bone = Mirror(m.bone);
-  out.skin = Mirror(m.skin);
-  out.centre = Mirror(m.centre);
+  out.bone = MirrorPoint(m.bone);
+  out.skin = MirrorPoint(m.skin);
+  out.centre = MirrorPoint(m.centre);
   // A mirror flips handedness: flipping u keeps u x v pointing the same way out of the face.
   out.axis_u = Vec3f(m.axis_u.x(), -m.axis_u.y(), -m.axis_u.z());
   out.axis_v = Vec3f(-m.axis_v.x(), m.axis_v.y(), m.axis_v.z());
+  return out;
+}
+
+DirectSpec Mirror(const DirectSpec& d) {
+  DirectSpec out = d;
+  out.name = MirrorName(d.name);
+  out.centre = MirrorPoint(d.centre);
+  out.pivot = MirrorPoint(d.pivot);
+  out.translate.x() = -d.translate.x();
   return out;
 }
 
@@ -204,6 +236,12 @@ std::string MirrorName(std::string_view name) {
     }
   }
   return {};
+}
+
+RigPoint MirrorPoint(const RigPoint& point) {
+  const std::string name = MirrorName(point.landmark);
+  return {name.empty() ? point.landmark : name,
+          Vec3f(-point.offset.x(), point.offset.y(), point.offset.z())};
 }
 
 RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
@@ -261,6 +299,21 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
     spec.muscles.push_back(muscle);
     if (mirror) spec.muscles.push_back(Mirror(muscle));
   }
+  if (f.Has("direct")) {
+    const json& direct = f.Get("direct");
+    if (!direct.is_array()) throw Error(f.Where("direct") + ": expected an array");
+    for (size_t i = 0; i < direct.size(); ++i) {
+      const std::string context = src + ": direct[" + std::to_string(i) + "]";
+      DirectSpec d = ParseDirect(direct[i], context);
+      const bool mirror = direct[i].value("mirror", false);
+      if (mirror && MirrorName(d.name).empty()) {
+        throw Error(context + " (parameter '" + d.name +
+                    "'): mirror: the name has no 'left' or 'right'");
+      }
+      spec.direct.push_back(d);
+      if (mirror) spec.direct.push_back(Mirror(d));
+    }
+  }
   spec.action_units = ParseConfigs(f, "action_units");
   spec.arkit = ParseConfigs(f, "arkit");
   spec.visemes = ParseConfigs(f, "visemes");
@@ -283,6 +336,13 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
     for (size_t j = 0; j < i; ++j) {
       if (spec.muscles[i].name == spec.muscles[j].name) {
         throw Error(src + ": muscle '" + spec.muscles[i].name + "' is defined twice");
+      }
+    }
+  }
+  for (size_t i = 0; i < spec.direct.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (spec.direct[i].name == spec.direct[j].name) {
+        throw Error(src + ": direct parameter '" + spec.direct[i].name + "' is defined twice");
       }
     }
   }

@@ -62,6 +62,30 @@ TEST(TimelineSamplerTest, ExpressionsAndGroups) {
   EXPECT_EQ(Param(params, "frontalis_inner_left"), 0.0f);  // AU1 is a brow unit: outside "mouth"
 }
 
+// Parke's direct parameters are rig parameters: tracks animate them like any other, with
+// negative values where their range has them.
+TEST(TimelineSamplerTest, DirectParametersAreTracks) {
+  Timeline timeline;
+  timeline.duration = 1.0;
+  timeline.layers = {{"direct",
+                      LayerMode::kAdditive,
+                      1.0f,
+                      {"direct"},
+                      {{"brow_arch_left", {K(0, 0.0f), K(1, 1.0f)}},
+                       {"mouth_corner_right", {K(0, -1.0f)}},
+                       {"jaw_open", {K(0, 0.5f)}}},
+                      {}}};
+  RigParams params;
+  const TimelineSampler sampler(timeline, DefaultRig());
+  sampler.Sample(0.5, &params);
+  EXPECT_NEAR(Param(params, "brow_arch_left"), 0.5f, 1e-6f);
+  EXPECT_EQ(Param(params, "mouth_corner_right"), -1.0f);
+  EXPECT_EQ(Param(params, "jaw_open"), 0.0f);  // outside the "direct" group
+  Positions posed;
+  DefaultRig().Deform(params, &posed);
+  EXPECT_GT((posed - DefaultRig().rest().positions).cwiseAbs().maxCoeff(), 0.1f);
+}
+
 TEST(TimelineSamplerTest, UnknownNamesListCloseMatches) {
   Timeline timeline;
   timeline.duration = 1.0;

@@ -85,5 +85,50 @@ TEST(RigSpecTest, ErrorsNameTheMuscleAndField) {
               HasSubstr("bad.json: not valid JSON"));
 }
 
+json WithDirect() {
+  json rig = MinimalRig();
+  rig["direct"] = json::parse(R"([
+    {"name": "brow_arch_left", "mirror": true, "centre": {"landmark": "left_brow_center"},
+     "radii": [0.1, 0.1, 0.2], "falloff": 2.5, "translate": [0.01, 0.08, 0]},
+    {"name": "mouth_width", "centre": {"landmark": "upper_lip_inner_center"},
+     "radii": [0.3, 0.2, 0.3], "scale": [0.1, 0, 0], "symmetric": true, "region": "upper_lip"}
+  ])");
+  return rig;
+}
+
+TEST(RigSpecTest, DirectParametersParseAndMirror) {
+  const RigSpec spec = ParseRigSpec(WithDirect().dump(), "r.json");
+  ASSERT_EQ(spec.direct.size(), 3u);
+  EXPECT_EQ(spec.direct[1].name, "brow_arch_right");
+  EXPECT_EQ(spec.direct[1].centre.landmark, "right_brow_center");
+  EXPECT_EQ(spec.direct[1].translate, Vec3f(-0.01f, 0.08f, 0.0f));
+  EXPECT_EQ(spec.direct[0].min, -1.0f);
+  EXPECT_EQ(spec.direct[2].pivot.landmark, "upper_lip_inner_center");  // defaults to the centre
+  EXPECT_TRUE(spec.direct[2].symmetric);
+  EXPECT_EQ(spec.direct[2].region, MuscleRegion::kUpperLip);
+  EXPECT_EQ(spec.direct[2].falloff, 2.0f);
+}
+
+TEST(RigSpecTest, DirectParameterErrorsNameTheParameterAndField) {
+  auto with = [](const char* field, const json& value) {
+    json rig = WithDirect();
+    rig["direct"][0][field] = value;
+    return ErrorOf(rig);
+  };
+  EXPECT_EQ(with("falloff", 1.0),
+            "r.json: direct[0] (parameter 'brow_arch_left'): falloff: must be greater than 1");
+  EXPECT_THAT(with("radii", json::array({0.1, -0.1, 0.2})), HasSubstr("radii: must be positive"));
+  EXPECT_THAT(with("radii", "wide"), HasSubstr("radii: expected [x, y, z]"));
+  EXPECT_THAT(with("translate", json::array({0, 0, 0})), HasSubstr("needs a translate or a scale"));
+  EXPECT_THAT(with("min", 2.0), HasSubstr("min: must be below max"));
+  EXPECT_THAT(with("name", "brow_arch"), HasSubstr("mirror: the name has no 'left' or 'right'"));
+  json twice = WithDirect();
+  twice["direct"][1]["name"] = "brow_arch_right";
+  EXPECT_THAT(ErrorOf(twice), HasSubstr("direct parameter 'brow_arch_right' is defined twice"));
+  json missing = WithDirect();
+  missing["direct"][1].erase("centre");
+  EXPECT_EQ(ErrorOf(missing), "r.json: direct[1] (parameter 'mouth_width'): centre: missing");
+}
+
 }  // namespace
 }  // namespace facies

@@ -333,6 +333,81 @@ TEST_F(RigTest, ParamsAreCheckedByName) {
   EXPECT_EQ(rig_->FindParam("nope"), -1);
 }
 
+// Parke's direct parameters: each moves its own feature the way its name says, and nothing
+// outside its region (the ellipsoid's fall-off, or its mirror image for a symmetric one).
+TEST_F(RigTest, DirectParametersMoveTheirFeatureAndNothingElse) {
+  ASSERT_FALSE(spec_->direct.empty());
+  const float s = rig_->face_scale();
+  for (const DirectSpec& d : spec_->direct) {
+    std::vector<Vec3f> centres = {
+        rig_->rest().positions.row(rig_->rest().GetLandmark(d.centre.landmark).vertex) +
+        s * d.centre.offset.transpose()};
+    if (d.symmetric) {
+      const RigPoint m = MirrorPoint(d.centre);
+      centres.push_back(rig_->rest().positions.row(rig_->rest().GetLandmark(m.landmark).vertex) +
+                        s * m.offset.transpose());
+    }
+    for (float value : {d.min, d.max}) {
+      const Positions moved = Displacement(With({{d.name.c_str(), value}}));
+      int count = 0;
+      for (int v = 0; v < moved.rows(); ++v) {
+        if (moved.row(v).squaredNorm() == 0.0f) continue;
+        ++count;
+        float nearest = 1e9f;
+        for (const Vec3f& c : centres) {
+          const Vec3f p = rig_->rest().positions.row(v);
+          nearest = std::min(nearest, (p - c).cwiseQuotient(s * d.radii).norm());
+        }
+        ASSERT_LE(nearest, d.falloff + 1e-4f) << d.name << " vertex " << v;
+      }
+      EXPECT_GT(count, 20) << d.name;
+    }
+  }
+  using L = IctLandmark;
+  const Positions& rest = rig_->rest().positions;
+  auto moved = [&](std::initializer_list<std::pair<const char*, float>> values) {
+    Positions posed;
+    rig_->Deform(With(values), &posed);
+    return posed;
+  };
+  // The arch lifts the middle of the brow more than its ends, on its side only.
+  const Positions arch = moved({{"brow_arch_left", 1.0f}});
+  const float lift = At(L::kLeftBrowCenter, arch).y() - At(L::kLeftBrowCenter, rest).y();
+  EXPECT_GT(lift, 0.05f * s);
+  EXPECT_LT(At(L::kLeftBrowInner, arch).y() - At(L::kLeftBrowInner, rest).y(), 0.5f * lift);
+  EXPECT_LT(At(L::kLeftBrowOuter, arch).y() - At(L::kLeftBrowOuter, rest).y(), 0.5f * lift);
+  EXPECT_EQ(At(L::kRightBrowCenter, arch), At(L::kRightBrowCenter, rest));
+  // Separation moves the inner brows apart (positive) or together (negative), symmetrically.
+  auto brow_gap = [&](const Positions& p) {
+    return At(L::kLeftBrowInner, p).x() - At(L::kRightBrowInner, p).x();
+  };
+  EXPECT_GT(brow_gap(moved({{"brow_separation", 1.0f}})), brow_gap(rest) + 0.05f * s);
+  EXPECT_LT(brow_gap(moved({{"brow_separation", -1.0f}})), brow_gap(rest) - 0.05f * s);
+  auto mouth_width = [&](const Positions& p) {
+    return At(L::kLeftMouthCorner, p).x() - At(L::kRightMouthCorner, p).x();
+  };
+  EXPECT_GT(mouth_width(moved({{"mouth_width", 1.0f}})), 1.1f * mouth_width(rest));
+  EXPECT_LT(mouth_width(moved({{"mouth_width", -1.0f}})), 0.9f * mouth_width(rest));
+  // The upper lip rises and the lower lip stays.
+  const Positions raised = moved({{"upper_lip_raise", 1.0f}});
+  EXPECT_GT(At(L::kUpperLipOuterCenter, raised).y() - At(L::kUpperLipOuterCenter, rest).y(),
+            0.04f * s);
+  EXPECT_EQ(At(L::kLowerLipOuterCenter, raised), At(L::kLowerLipOuterCenter, rest));
+  // A corner up or down, the other corner where it was.
+  for (float value : {1.0f, -1.0f}) {
+    const Positions corner = moved({{"mouth_corner_left", value}});
+    EXPECT_GT(value * (At(L::kLeftMouthCorner, corner).y() - At(L::kLeftMouthCorner, rest).y()),
+              0.03f * s);
+    EXPECT_EQ(At(L::kRightMouthCorner, corner), At(L::kRightMouthCorner, rest));
+  }
+  // They come after the head's parameters, and refuse a name the rig already has.
+  EXPECT_GT(rig_->FindParam("brow_arch_left"), rig_->FindParam("head_roll"));
+  RigSpec clash = *spec_;
+  clash.direct[0].name = "jaw_open";
+  EXPECT_THAT(test::ErrorOf([&] { Rig::Build(clash, *head_); }),
+              HasSubstr("direct parameter 'jaw_open': the rig already has a parameter so named"));
+}
+
 TEST_F(RigTest, UnknownLandmarkNamesTheMuscle) {
   RigSpec bad = *spec_;
   bad.muscles[3].skin.landmark = "third_eye";

@@ -29,7 +29,9 @@ void RunRigInfo(const RigInfoOptions& options) {
   std::printf("parameters  %zu\n", rig.params().size());
   for (size_t i = 0; i < rig.params().size(); ++i) {
     const RigParam& param = rig.params()[i];
+    const bool direct = i + spec.direct.size() >= rig.params().size();  // they come last
     const std::string type = i < spec.muscles.size() ? ToString(spec.muscles[i].type)
+                             : direct                ? "direct"
                                                      : param.name.substr(0, param.name.find('_'));
     const size_t moved =
         i < spec.muscles.size() ? rig.influence(static_cast<int>(i)).vertices.size() : 0;
@@ -98,8 +100,8 @@ void AddRigCommand(CLI::App& app) {
   CLI::App* rig = app.add_subcommand("rig", "Rigs: info, blendshapes, fit");
   rig->require_subcommand(1);
   auto options = std::make_shared<RigInfoOptions>();
-  CLI::App* info =
-      rig->add_subcommand("info", "List a rig's muscles and jaw parameters with their ranges");
+  CLI::App* info = rig->add_subcommand(
+      "info", "List a rig's parameters (muscles, jaw, eyes, head, direct) with their ranges");
   info->add_option("mesh", options->mesh, "Mesh to fit the rig to (default: the built-in head)");
   info->add_option("--rig", options->rig, "Rig file (default: the built-in head's rig)");
   info->callback([options] { RunRigInfo(*options); });

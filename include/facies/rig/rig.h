@@ -36,7 +36,8 @@ struct RigParam {
 // eyelid_squint_<side> (0..1), eye_yaw_<side> (-1..1, toward the subject's left) and
 // eye_pitch_<side> (-1..1, up); last the head: head_yaw (-1..1, 30 degrees toward the
 // subject's left), head_pitch (-1..1, 20 degrees up) and head_roll (-1..1, 15 degrees toward
-// the subject's left shoulder), a rigid turn about the neck that fades down the neck.
+// the subject's left shoulder), a rigid turn about the neck that fades down the neck; after
+// them the spec's direct parameters (RigSpec::direct), in file order.
 inline constexpr std::string_view kJawOpen = "jaw_open";
 inline constexpr std::string_view kJawForward = "jaw_forward";
 inline constexpr std::string_view kJawSide = "jaw_side";
@@ -61,9 +62,10 @@ class Rig {
   // Throws facies::Error naming the first parameter outside its range (or a wrong count).
   void CheckParams(const RigParams& params) const;
 
-  // The posed positions, #V by 3: muscles (combined as the spec says), then the tongue and
-  // jaw, then the lids and eyes. Allocates nothing when `positions` already has that size.
-  // With a pool, vertex ranges are deformed in parallel (the result is the same).
+  // The posed positions, #V by 3: muscles (combined as the spec says), the direct
+  // parameters, then the tongue and jaw, then the lids and eyes. Allocates nothing when `positions`
+  // already has that size. With a pool, vertex ranges are deformed in parallel (the result is the
+  // same).
   void Deform(const RigParams& params, Positions* positions, ThreadPool* pool = nullptr) const;
   // Deform() into a copy of the rest mesh.
   Mesh Pose(const RigParams& params) const;
@@ -95,6 +97,7 @@ class Rig {
   // Each stage over the vertices in [begin, end) only.
   void DeformRange(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const;
+  void ApplyDirect(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyJaw(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyEyes(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyHead(const RigParams& params, int begin, int end, Positions* positions) const;
@@ -105,6 +108,8 @@ class Rig {
   FaceRegions regions_;
   std::vector<RigParam> params_;
   std::vector<Influence> influences_;  // one per muscle
+  std::vector<Influence> direct_;      // one per direct parameter
+  int first_direct_param_ = 0;
   // Fitted geometry per muscle (mesh units), for sequential mode.
   std::vector<LinearMuscleGeometry> linear_;
   std::vector<SphincterGeometry> sphincter_;

@@ -58,6 +58,25 @@ struct MuscleSpec {
   float protrusion = 0.0f;  // face-scale units along axis_u x axis_v
 };
 
+// A direct expression parameter (Parke's direct parametrization, the alternative to muscles):
+// it moves one region of the face straight away, by a translation and a scaling about a pivot
+// in proportion to its value. The region weighs 1 inside the ellipsoid of `radii` around
+// `centre` and fades by a smoothstep to 0 at `falloff` times the radii, within its parts and
+// skin region like a muscle's.
+struct DirectSpec {
+  std::string name;
+  float min = -1.0f, max = 1.0f;
+  MuscleRegion region = MuscleRegion::kFace;
+  std::vector<std::string> parts = {"face"};
+  RigPoint centre;
+  Vec3f radii = Vec3f::Constant(0.2f);  // face-scale units
+  float falloff = 2.0f;                 // > 1
+  Vec3f translate = Vec3f::Zero();      // face-scale units at value 1
+  RigPoint pivot;                       // of the scaling (the centre when not given)
+  Vec3f scale = Vec3f::Zero();          // relative change along x, y, z at value 1
+  bool symmetric = false;  // also moves the mirror image of the region (mirrored), as one parameter
+};
+
 // The jaw: a rotation about the temporomandibular axis through the two pivots, plus forward
 // and sideways slides; per-vertex weights come from the face regions.
 struct JawSpec {
@@ -80,6 +99,9 @@ struct RigSpec {
   CombineMode combine = CombineMode::kIndependent;
   std::vector<MuscleSpec> muscles;
   JawSpec jaw;
+  // Direct expression parameters (brow arch, mouth width, ...), after the head's in the
+  // rig's parameter list.
+  std::vector<DirectSpec> direct;
   // FACS action units by number ("12") and ARKit blendshapes by name ("jawOpen"), each as
   // rig parameters at full intensity (expressions.h uses them).
   std::vector<std::pair<std::string, ParamConfig>> action_units;
@@ -92,9 +114,9 @@ struct RigSpec {
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;
 };
 
-// Parses a rig file. Muscles marked "mirror": true also give their right twin (x flipped,
-// "left" and "right" swapped in names and landmarks). Throws facies::Error naming the file,
-// the muscle and the field: a missing field, Rf <= Rs, a zero-length muscle, a zone angle
+// Parses a rig file. Muscles and direct parameters marked "mirror": true also give their right
+// twin (x flipped, "left" and "right" swapped in names and landmarks). Throws facies::Error naming
+// the file, the muscle and the field: a missing field, Rf <= Rs, a zero-length muscle, a zone angle
 // outside (0, 90] degrees, an unknown type or region.
 RigSpec ParseRigSpec(std::string_view json_text, std::string_view source);
 RigSpec ReadRigSpec(const std::filesystem::path& path);
@@ -103,5 +125,7 @@ RigSpec DefaultRigSpec();
 
 // The mirror image of a name or landmark: "left" and "right" swapped ("" when it has neither).
 std::string MirrorName(std::string_view name);
+// A point's mirror image: the mirrored landmark (the same one on the midline), x flipped.
+RigPoint MirrorPoint(const RigPoint& point);
 
 }  // namespace facies
