@@ -6,6 +6,8 @@ facies_add_library(NAME model
     implicit.cc
     marching_cubes.cc
     mesh_voxels.cc
+    mesh_distance.cc
+    closest_point.cc
     nurbs.cc
     nurbs_fit.cc
     surface_io.cc

@@ -167,7 +167,8 @@ Mesh BuildHeadFromKit(const std::filesystem::path& kit_dir) {
   // occlusion meshes darken the eye's corners softly, the blend meshes and the tear film are
   // clear. Opaque, they hide the eyes in every glTF viewer.
   for (Material& material : mesh.materials) {
-    if (material.name == "M_EyeOcclusion") material.diffuse = Vec3f::Zero(), material.opacity = 0.35f;
+    if (material.name == "M_EyeOcclusion")
+      material.diffuse = Vec3f::Zero(), material.opacity = 0.35f;
     if (material.name == "M_EyeBlend") material.opacity = 0.0f;
     if (material.name == "M_LacrimalFluid") material.opacity = 0.1f;
     // Lash cards without their alpha texture read as a black band; half see-through is closer.

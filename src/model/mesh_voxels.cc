@@ -4,36 +4,14 @@
 #include <cmath>
 #include <limits>
 
+#include "closest_point.h"
 #include "facies/core/error.h"
 #include "facies/core/triangulation.h"
+#include "facies/model/mesh_distance.h"
 
 namespace facies {
-namespace {
 
-// The closest point of triangle abc to p (Ericson, "Real-Time Collision Detection", 5.1.5).
-Eigen::Vector3d ClosestOnTriangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                  const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
-  const double denominator = 1.0 / (va + vb + vc);
-  return a + ab * (vb * denominator) + ac * (vc * denominator);
-}
-
-}  // namespace
+using internal::ClosestOnTriangle;
 
 void MeshVoxelOptions::Check() const {
   if (!(spacing > 0)) throw Error("spacing: must be positive");
@@ -134,6 +112,33 @@ VoxelGrid VoxelizeMesh(const Mesh& mesh, const MeshVoxelOptions& options) {
     }
   }
   return grid;
+}
+
+Mesh MeshFromVoxels(const VoxelGrid& grid, const VoxelsToMeshOptions& options) {
+  if (!options.signed_distance && !(options.shell > 0))
+    throw Error("voxels to mesh: the shell must be positive");
+  PolygoniseOptions polygonise;
+  const double iso = options.signed_distance ? 0.0 : options.shell * grid.spacing;
+  polygonise.iso = iso;
+  Mesh mesh = Polygonise(grid, polygonise);
+  if (options.refine_to == nullptr) return mesh;
+  // The level set of the distance to a mesh at `iso`: from a point's closest point c, the point
+  // iso along the way to it (a signed surface: c itself). A few rounds settle the points where
+  // another part of the mesh is nearer.
+  const MeshDistance distance(*options.refine_to, grid.spacing);
+  const double reach = 3.0 * grid.spacing;
+  for (int v = 0; v < mesh.NumVertices(); ++v) {
+    Eigen::Vector3d p = mesh.positions.row(v).cast<double>().transpose();
+    for (int round = 0; round < 4; ++round) {
+      const std::optional<Eigen::Vector3d> c = distance.Closest(p, reach);
+      if (!c) break;
+      const double d = (p - *c).norm();
+      if (std::abs(d - iso) < 1e-9 * grid.spacing || d == 0.0) break;
+      p = *c + (iso == 0.0 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(iso / d * (p - *c)));
+    }
+    mesh.positions.row(v) = p.cast<float>().transpose();
+  }
+  return mesh;
 }
 
 }  // namespace facies

@@ -67,10 +67,12 @@ void RunVoxelize(const SurfaceOptions& o) {
                 options.signed_distance ? "signed" : "unsigned");
     return;
   }
-  PolygoniseOptions back;
-  // An unsigned distance has no inside: its surface is the shell half a sample around it.
-  if (!options.signed_distance) back.iso = 0.5 * grid.spacing;
-  const Mesh surface = Polygonise(grid, back);
+  // An unsigned distance has no inside: its surface is the shell 0.9 samples around the mesh.
+  // The vertices are put back at the exact distance from the mesh.
+  VoxelsToMeshOptions back;
+  back.signed_distance = options.signed_distance;
+  back.refine_to = &mesh;
+  const Mesh surface = MeshFromVoxels(grid, back);
   PrintNotes(WriteMesh(surface, o.output));
   std::printf("wrote %s (the %d x %d x %d grid polygonised: %s vertices)\n", o.output.c_str(),
               grid.nx, grid.ny, grid.nz, WithThousands(surface.NumVertices()).c_str());

@@ -21,4 +21,17 @@ struct MeshVoxelOptions {
 // grid over 512^3 samples.
 VoxelGrid VoxelizeMesh(const Mesh& mesh, const MeshVoxelOptions& options = {});
 
+struct VoxelsToMeshOptions {
+  bool signed_distance = true;  // as the grid was made
+  // An unsigned grid has no inside: its surface is the shell this many samples around the
+  // mesh (both sides of it). Under sqrt(3) / 2 a thin part can fall between the samples.
+  double shell = 0.9;
+  // The mesh that was voxelised: each vertex is then put at the exact distance from it (its
+  // surface, or the shell's), which the grid's linear interpolation only approximates.
+  const Mesh* refine_to = nullptr;
+};
+
+// The way back: the grid polygonised (a signed grid's zero set, an unsigned one's shell).
+Mesh MeshFromVoxels(const VoxelGrid& grid, const VoxelsToMeshOptions& options = {});
+
 }  // namespace facies
