@@ -10,6 +10,8 @@ facies_add_library(NAME model
     closest_point.cc
     nurbs.cc
     nurbs_fit.cc
+    adaptive_tessellation.cc
+    welded_mesh.cc
     surface_io.cc
   PUBLIC_DEPS facies::core
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

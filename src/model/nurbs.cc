@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <map>
 #include <string>
 
 #include "bspline_basis.h"
 #include "facies/core/error.h"
+#include "welded_mesh.h"
 
 namespace facies {
 namespace internal {
@@ -367,48 +367,19 @@ Mesh Tessellate(const NurbsSurface& surface, int segments_u, int segments_v) {
   for (int j = 0; j < nv; ++j)
     vs[j] = surface.MinV() + (surface.MaxV() - surface.MinV()) * j / segments_v;
   const std::vector<Eigen::Vector3d> samples = surface.EvaluateGrid(us, vs);
-  double extent = 0.0;
-  for (const Eigen::Vector3d& s : samples) extent = std::max(extent, s.cwiseAbs().maxCoeff());
-  // Weld samples that coincide (to 1e-9 of the surface's extent) by rounding to a grid.
-  const double cell = 1e-9 * std::max(extent, 1e-300);
-  std::map<std::array<long long, 3>, int> index_of;
-  std::vector<int> vertex(samples.size());
-  Mesh mesh;
-  std::vector<Eigen::Vector3f> positions;
-  for (size_t k = 0; k < samples.size(); ++k) {
-    const std::array<long long, 3> key = {std::llround(samples[k].x() / cell),
-                                          std::llround(samples[k].y() / cell),
-                                          std::llround(samples[k].z() / cell)};
-    const auto [it, added] = index_of.emplace(key, static_cast<int>(positions.size()));
-    if (added) positions.push_back(samples[k].cast<float>());
-    vertex[k] = it->second;
-  }
-  mesh.positions.resize(static_cast<Eigen::Index>(positions.size()), 3);
-  for (size_t k = 0; k < positions.size(); ++k) mesh.positions.row(k) = positions[k].transpose();
+  std::vector<Vec2f> uvs;
   for (int i = 0; i < nu; ++i) {
-    for (int j = 0; j < nv; ++j) {
-      mesh.uvs.conservativeResize(mesh.uvs.rows() + 1, 2);
-      mesh.uvs.row(mesh.uvs.rows() - 1) =
-          Vec2f(static_cast<float>(i) / segments_u, 1.0f - static_cast<float>(j) / segments_v);
-    }
+    for (int j = 0; j < nv; ++j)
+      uvs.emplace_back(static_cast<float>(i) / segments_u,
+                       1.0f - static_cast<float>(j) / segments_v);
   }
+  // Counter-clockwise in (u, v): counter-clockwise seen from the side su x sv points to.
+  std::vector<std::vector<int>> faces;
   for (int i = 0; i < segments_u; ++i) {
-    for (int j = 0; j < segments_v; ++j) {
-      // Counter-clockwise in (u, v): counter-clockwise seen from the side su x sv points to.
-      const int corners[4] = {i * nv + j, (i + 1) * nv + j, (i + 1) * nv + j + 1, i * nv + j + 1};
-      std::vector<int32_t> face, uv;
-      for (int c : corners) {
-        if (std::find(face.begin(), face.end(), vertex[c]) != face.end()) continue;
-        face.push_back(vertex[c]);
-        uv.push_back(c);
-      }
-      if (face.size() < 3) continue;
-      mesh.AddFace(face);
-      mesh.corner_uvs.insert(mesh.corner_uvs.end(), uv.begin(), uv.end());
-    }
+    for (int j = 0; j < segments_v; ++j)
+      faces.push_back({i * nv + j, (i + 1) * nv + j, (i + 1) * nv + j + 1, i * nv + j + 1});
   }
-  mesh.Validate("tessellation");
-  return mesh;
+  return internal::WeldedMesh(samples, uvs, faces);
 }
 
 }  // namespace facies

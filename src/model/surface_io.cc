@@ -6,6 +6,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/model/adaptive_tessellation.h"
 #include "facies/model/nurbs.h"
 
 namespace facies {
@@ -141,11 +142,22 @@ Mesh Nurbs(const json& root, const std::string& source) {
   } catch (const Error& e) {
     Fail(source, e.what());
   }
+  if (root.contains("tessellation") && root["tessellation"].is_object()) {
+    // {"tolerance": t}: adaptive, the mesh within t of the surface.
+    const json& t = root["tessellation"];
+    if (!t.contains("tolerance") || !t["tolerance"].is_number() ||
+        !(t["tolerance"].get<double>() > 0))
+      Fail(source + ": tessellation.tolerance", "expected a positive distance");
+    AdaptiveTessellationOptions options;
+    options.tolerance = t["tolerance"].get<double>();
+    return TessellateAdaptive(ParametricOf(s), options);
+  }
   int su = 48, sv = 24;
   if (root.contains("tessellation")) {
     const std::vector<double> t = Numbers(root, "tessellation", source);
     if (t.size() != 2 || t[0] < 1 || t[1] < 1 || t[0] > 4096 || t[1] > 4096)
-      Fail(source + ": tessellation", "expected [segments_u, segments_v], 1..4096");
+      Fail(source + ": tessellation",
+           "expected [segments_u, segments_v], 1..4096, or {\"tolerance\": distance}");
     su = static_cast<int>(t[0]);
     sv = static_cast<int>(t[1]);
   }

@@ -3,8 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <map>
 #include <random>
 
+#include "facies/model/adaptive_tessellation.h"
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -113,6 +115,75 @@ TEST(NurbsTest, TessellatedClosedSurfacesAreWatertight) {
   const Mesh cylinder = Tessellate(NurbsSurface::Cylinder(1.0, 2.0), 24, 4);
   EXPECT_EQ(test::Topology(cylinder).boundary_edges, 2 * 24);
   EXPECT_EQ(cylinder.uv_layout(), UvLayout::kPerCorner);
+}
+
+// A bicubic patch, flat (z = 0, and x = u, y = v exactly: control points at the Greville
+// abscissae) for u < 0.6, with a bump beyond.
+NurbsSurface HalfBumped() {
+  NurbsSurface s;
+  s.count_u = s.count_v = 8;
+  s.knots_u = s.knots_v = {0, 0, 0, 0, 0.2, 0.4, 0.6, 0.8, 1, 1, 1, 1};
+  auto greville = [&](int i) {
+    return (s.knots_u[i + 1] + s.knots_u[i + 2] + s.knots_u[i + 3]) / 3;
+  };
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 8; ++j) {
+      const double z = i >= 6 && j >= 2 && j <= 5 ? 0.3 : 0.0;
+      s.points.emplace_back(greville(i), greville(j), z);
+    }
+  }
+  return s;
+}
+
+TEST(NurbsTest, AdaptiveTessellationFollowsTheCurvature) {
+  AdaptiveTessellationOptions options;
+  options.tolerance = 1e-3;
+  const Mesh sphere = TessellateAdaptive(ParametricOf(NurbsSurface::Sphere(1.0)), options);
+  const test::EdgeTopology closed = test::Topology(sphere);
+  EXPECT_EQ(closed.boundary_edges, 0);
+  EXPECT_EQ(closed.non_manifold_edges, 0);
+  EXPECT_EQ(closed.euler, 2);
+  double chord = 0.0;
+  for (int f = 0; f < sphere.NumFaces(); ++f) {
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    for (int32_t v : sphere.Face(f)) centre += sphere.positions.row(v).transpose();
+    chord = std::max(chord, 1.0 - centre.norm() / sphere.FaceSize(f));
+  }
+  EXPECT_LT(chord, 2 * options.tolerance);
+  for (int v = 0; v < sphere.NumVertices(); ++v)
+    EXPECT_NEAR(sphere.positions.row(v).norm(), 1.0f, 1e-6f);
+
+  // The flat part keeps the cells of the first split; the bump gets many; the only open edges are
+  // the patch's border (the finer cells meet the coarser without cracks).
+  const Mesh patch = TessellateAdaptive(ParametricOf(HalfBumped()), options);
+  int flat = 0, bumped = 0;
+  for (int v = 0; v < patch.NumVertices(); ++v) {
+    const float x = patch.positions(v, 0);
+    flat += x < 0.55f;
+    bumped += x > 0.65f;
+  }
+  EXPECT_GT(bumped, 10 * flat);
+  EXPECT_LE(flat, 66);  // the 0.1 grid of the first split (11 x 6), nothing finer
+  const Mesh edges = patch;
+  std::map<std::pair<int, int>, int> uses;
+  for (int f = 0; f < edges.NumFaces(); ++f) {
+    const auto face = edges.Face(f);
+    for (size_t c = 0; c < face.size(); ++c) {
+      const int a = face[c], b = face[(c + 1) % face.size()];
+      ++uses[{std::min(a, b), std::max(a, b)}];
+    }
+  }
+  auto on_border = [&](int v) {
+    const float x = edges.positions(v, 0), y = edges.positions(v, 1);
+    return std::min({x, y, 1.0f - x, 1.0f - y}) < 1e-6f;
+  };
+  for (const auto& [edge, count] : uses) {
+    ASSERT_LE(count, 2);
+    if (count == 1) ASSERT_TRUE(on_border(edge.first) && on_border(edge.second));
+  }
+  options.tolerance = 0.0;
+  EXPECT_THAT(test::ErrorOf([&] { TessellateAdaptive(ParametricOf(HalfBumped()), options); }),
+              HasSubstr("tolerance"));
 }
 
 TEST(NurbsTest, BadSurfacesAreRefused) {
