@@ -11,6 +11,7 @@ facies_add_library(NAME model
     nurbs.cc
     nurbs_fit.cc
     adaptive_tessellation.cc
+    hierarchical_surface.cc
     welded_mesh.cc
     surface_io.cc
   PUBLIC_DEPS facies::core

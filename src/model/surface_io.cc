@@ -1,12 +1,15 @@
 #include "facies/model/surface_io.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <nlohmann/json.hpp>
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/model/adaptive_tessellation.h"
+#include "facies/model/hierarchical_surface.h"
 #include "facies/model/nurbs.h"
 
 namespace facies {
@@ -142,6 +145,38 @@ Mesh Nurbs(const json& root, const std::string& source) {
   } catch (const Error& e) {
     Fail(source, e.what());
   }
+  // Hierarchical overlays (Forsey-Bartels), if any.
+  HierarchicalSurface h{s, {}};
+  if (root.contains("overlays")) {
+    if (!root["overlays"].is_array()) Fail(source + ": overlays", "expected an array");
+    for (size_t i = 0; i < root["overlays"].size(); ++i) {
+      const std::string at = source + ": overlays[" + std::to_string(i) + "]";
+      const json& o = root["overlays"][i];
+      if (!o.is_object()) Fail(at, "expected an object");
+      const std::vector<double> rect = Numbers(o, "rect", at), count = Numbers(o, "count", at);
+      if (rect.size() != 4) Fail(at + ".rect", "expected [u0, u1, v0, v1]");
+      if (count.size() != 2 || count[0] != std::floor(count[0]) || count[1] != std::floor(count[1]))
+        Fail(at + ".count", "expected [count_u, count_v]");
+      SurfaceOverlay overlay;
+      overlay.u0 = rect[0], overlay.u1 = rect[1], overlay.v0 = rect[2], overlay.v1 = rect[3];
+      overlay.count_u = static_cast<int>(std::clamp(count[0], -1.0, 1e6));
+      overlay.count_v = static_cast<int>(std::clamp(count[1], -1.0, 1e6));
+      if (!o.contains("offsets") || !o["offsets"].is_array())
+        Fail(at + ".offsets", "expected [[x, y, z], ...]");
+      for (const json& d : o["offsets"]) {
+        if (!d.is_array() || d.size() != 3 || !d[0].is_number() || !d[1].is_number() ||
+            !d[2].is_number())
+          Fail(at + ".offsets", "expected [[x, y, z], ...]");
+        overlay.offsets.emplace_back(d[0].get<double>(), d[1].get<double>(), d[2].get<double>());
+      }
+      try {
+        overlay.Validate();
+      } catch (const Error& e) {
+        Fail(at, e.what());
+      }
+      h.overlays.push_back(std::move(overlay));
+    }
+  }
   if (root.contains("tessellation") && root["tessellation"].is_object()) {
     // {"tolerance": t}: adaptive, the mesh within t of the surface.
     const json& t = root["tessellation"];
@@ -150,7 +185,7 @@ Mesh Nurbs(const json& root, const std::string& source) {
       Fail(source + ": tessellation.tolerance", "expected a positive distance");
     AdaptiveTessellationOptions options;
     options.tolerance = t["tolerance"].get<double>();
-    return TessellateAdaptive(ParametricOf(s), options);
+    return TessellateAdaptive(ParametricOf(h), options);
   }
   int su = 48, sv = 24;
   if (root.contains("tessellation")) {
@@ -161,7 +196,7 @@ Mesh Nurbs(const json& root, const std::string& source) {
     su = static_cast<int>(t[0]);
     sv = static_cast<int>(t[1]);
   }
-  return Tessellate(s, su, sv);
+  return Tessellate(h, su, sv);
 }
 
 }  // namespace

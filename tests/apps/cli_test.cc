@@ -108,6 +108,22 @@ TEST(CliTest, SurfacesAndVoxels) {
   run = Facies("voxelize sphere.ply --size 32 -o again.obj", dir);
   EXPECT_EQ(run.code, 0) << run.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.obj"));
+  // A hierarchical fit reads back, tessellated adaptively too.
+  run = Facies("fit-nurbs --count 8x8 --refine 0.5 -o face.json", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("overlays"));
+  std::string text = test::ReadBytes(dir / "face.json");
+  run = Facies("surface face.json -o face.obj", dir);
+  EXPECT_EQ(run.code, 0) << run.err;
+  text.replace(text.find("\"tessellation\""), 14, "\"tessellation\": {\"tolerance\": 0.05}, \"x\"");
+  test::WriteText(dir / "adaptive.json", text);
+  run = Facies("surface adaptive.json -o adaptive.obj", dir);
+  EXPECT_EQ(run.code, 0) << run.err;
+  text.replace(text.find("\"rect\""), 6, "\"rectangle\"");
+  test::WriteText(dir / "broken.json", text);
+  run = Facies("surface broken.json -o broken.obj", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("broken.json: overlays[0].rect: expected numbers"));
 }
 
 TEST(CliTest, ConvertAndItsErrors) {

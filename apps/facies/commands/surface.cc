@@ -8,6 +8,7 @@
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/mesh_io.h"
+#include "facies/model/hierarchical_surface.h"
 #include "facies/model/mesh_voxels.h"
 #include "facies/model/nurbs_fit.h"
 #include "facies/model/surface_io.h"
@@ -22,6 +23,7 @@ struct SurfaceOptions {
   std::string part = "face";
   std::string count = "16x16";
   double smoothness = 1e-3;
+  double refine = 0.0;  // fit-nurbs --refine: 0 for none
 };
 
 void RunFitNurbs(const SurfaceOptions& o) {
@@ -35,6 +37,17 @@ void RunFitNurbs(const SurfaceOptions& o) {
   const Mesh mesh = LoadMeshOrBuiltin(o.input);
   NurbsFitSummary summary;
   const NurbsSurface surface = FitNurbs(mesh, o.part, options, &summary);
+  if (o.refine > 0) {
+    RefineOptions refine;
+    refine.tolerance = o.refine;
+    RefineSummary refined;
+    const HierarchicalSurface h = RefineFit(surface, mesh, o.part, refine, &refined);
+    WriteFileAtomically(o.output, HierarchicalToJson(h, 4 * options.count_u, 4 * options.count_v));
+    std::printf("wrote %s (%dx%d bicubic control points + %d overlays of %d offsets; %s)\n",
+                o.output.c_str(), options.count_u, options.count_v, refined.overlays,
+                refined.offsets, refined.after.BriefReport().c_str());
+    return;
+  }
   WriteFileAtomically(o.output, NurbsToJson(surface, 4 * options.count_u, 4 * options.count_v));
   std::printf("wrote %s (%dx%d bicubic control points; %s)\n", o.output.c_str(), options.count_u,
               options.count_v, summary.BriefReport().c_str());
@@ -111,6 +124,10 @@ void AddSurfaceCommands(CLI::App& app) {
   fit->add_option("--smoothness", f->smoothness, "Weight of the control net's bending")
       ->check(CLI::Range(0.0, 1e6))
       ->capture_default_str();
+  fit->add_option("--refine", f->refine,
+                  "Add hierarchical overlays (Forsey-Bartels) where a vertex is farther than this "
+                  "from the fit (mesh units)")
+      ->check(CLI::PositiveNumber);
   fit->add_option("-o,--output", f->output, "Surface file (.json)")->required();
   fit->callback([f] { RunFitNurbs(*f); });
 }
