@@ -205,6 +205,34 @@ DirectSpec Mirror(const DirectSpec& d) {
   return out;
 }
 
+// An array of muscles or direct parameters, each followed by its right twin when marked
+// "mirror"; a name given twice is refused.
+template <typename Spec, typename Parse>
+std::vector<Spec> ParseMirrored(const Fields& root, const char* field, const std::string& src,
+                                const std::string& kind, const std::string& noun, Parse parse) {
+  const json& array = root.Get(field);
+  if (!array.is_array()) throw Error(root.Where(field) + ": expected an array");
+  std::vector<Spec> out;
+  for (size_t i = 0; i < array.size(); ++i) {
+    const std::string context = src + ": " + field + "[" + std::to_string(i) + "]";
+    Spec spec = parse(array[i], context);
+    const bool mirror = array[i].value("mirror", false);
+    if (mirror && MirrorName(spec.name).empty()) {
+      throw Error(context + " (" + kind + " '" + spec.name +
+                  "'): mirror: the name has no 'left' or 'right'");
+    }
+    out.push_back(spec);
+    if (mirror) out.push_back(Mirror(spec));
+  }
+  for (size_t i = 0; i < out.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (out[i].name == out[j].name)
+        throw Error(src + ": " + noun + " '" + out[i].name + "' is defined twice");
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 const char* ToString(MuscleType value) {
@@ -286,33 +314,10 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
   if (!(spec.jaw.max_open_deg > 0 && spec.jaw.max_open_deg <= 45)) {
     throw Error(jaw.Where("max_open_deg") + ": expected 0 to 45 degrees");
   }
-  const json& muscles = f.Get("muscles");
-  if (!muscles.is_array()) throw Error(f.Where("muscles") + ": expected an array");
-  for (size_t i = 0; i < muscles.size(); ++i) {
-    const std::string context = src + ": muscles[" + std::to_string(i) + "]";
-    MuscleSpec muscle = ParseMuscle(muscles[i], context);
-    const bool mirror = muscles[i].value("mirror", false);
-    if (mirror && MirrorName(muscle.name).empty()) {
-      throw Error(context + " (muscle '" + muscle.name +
-                  "'): mirror: the name has no 'left' or 'right'");
-    }
-    spec.muscles.push_back(muscle);
-    if (mirror) spec.muscles.push_back(Mirror(muscle));
-  }
+  spec.muscles = ParseMirrored<MuscleSpec>(f, "muscles", src, "muscle", "muscle", ParseMuscle);
   if (f.Has("direct")) {
-    const json& direct = f.Get("direct");
-    if (!direct.is_array()) throw Error(f.Where("direct") + ": expected an array");
-    for (size_t i = 0; i < direct.size(); ++i) {
-      const std::string context = src + ": direct[" + std::to_string(i) + "]";
-      DirectSpec d = ParseDirect(direct[i], context);
-      const bool mirror = direct[i].value("mirror", false);
-      if (mirror && MirrorName(d.name).empty()) {
-        throw Error(context + " (parameter '" + d.name +
-                    "'): mirror: the name has no 'left' or 'right'");
-      }
-      spec.direct.push_back(d);
-      if (mirror) spec.direct.push_back(Mirror(d));
-    }
+    spec.direct =
+        ParseMirrored<DirectSpec>(f, "direct", src, "parameter", "direct parameter", ParseDirect);
   }
   spec.action_units = ParseConfigs(f, "action_units");
   spec.arkit = ParseConfigs(f, "arkit");
@@ -330,20 +335,6 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
         params.push_back(member.get<std::string>());
       }
       spec.groups.emplace_back(name, std::move(params));
-    }
-  }
-  for (size_t i = 0; i < spec.muscles.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) {
-      if (spec.muscles[i].name == spec.muscles[j].name) {
-        throw Error(src + ": muscle '" + spec.muscles[i].name + "' is defined twice");
-      }
-    }
-  }
-  for (size_t i = 0; i < spec.direct.size(); ++i) {
-    for (size_t j = 0; j < i; ++j) {
-      if (spec.direct[i].name == spec.direct[j].name) {
-        throw Error(src + ": direct parameter '" + spec.direct[i].name + "' is defined twice");
-      }
     }
   }
   return spec;

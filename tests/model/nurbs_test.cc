@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <map>
 #include <random>
 
 #include "facies/model/adaptive_tessellation.h"
@@ -164,23 +163,13 @@ TEST(NurbsTest, AdaptiveTessellationFollowsTheCurvature) {
   }
   EXPECT_GT(bumped, 10 * flat);
   EXPECT_LE(flat, 66);  // the 0.1 grid of the first split (11 x 6), nothing finer
-  const Mesh edges = patch;
-  std::map<std::pair<int, int>, int> uses;
-  for (int f = 0; f < edges.NumFaces(); ++f) {
-    const auto face = edges.Face(f);
-    for (size_t c = 0; c < face.size(); ++c) {
-      const int a = face[c], b = face[(c + 1) % face.size()];
-      ++uses[{std::min(a, b), std::max(a, b)}];
-    }
-  }
   auto on_border = [&](int v) {
-    const float x = edges.positions(v, 0), y = edges.positions(v, 1);
+    const float x = patch.positions(v, 0), y = patch.positions(v, 1);
     return std::min({x, y, 1.0f - x, 1.0f - y}) < 1e-6f;
   };
-  for (const auto& [edge, count] : uses) {
-    ASSERT_LE(count, 2);
-    if (count == 1) ASSERT_TRUE(on_border(edge.first) && on_border(edge.second));
-  }
+  const test::EdgeTopology t = test::Topology(patch);
+  EXPECT_EQ(t.non_manifold_edges, 0);
+  for (const auto& [a, b] : t.boundary) ASSERT_TRUE(on_border(a) && on_border(b));
   options.tolerance = 0.0;
   EXPECT_THAT(test::ErrorOf([&] { TessellateAdaptive(ParametricOf(HalfBumped()), options); }),
               HasSubstr("tolerance"));

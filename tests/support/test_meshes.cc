@@ -86,6 +86,7 @@ EdgeTopology Topology(const Mesh& mesh) {
   EdgeTopology t;
   for (const auto& [edge, count] : edges) {
     t.boundary_edges += count == 1;
+    if (count == 1) t.boundary.push_back(edge);
     t.non_manifold_edges += count > 2;
   }
   t.euler = mesh.NumVertices() - static_cast<int>(edges.size()) + mesh.NumFaces();

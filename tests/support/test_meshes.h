@@ -3,6 +3,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "facies/core/mesh.h"
 
@@ -36,6 +38,7 @@ struct EdgeTopology {
   int euler = 0;
   int boundary_edges = 0;
   int non_manifold_edges = 0;
+  std::vector<std::pair<int, int>> boundary;  // the edges in one face only (vertex pairs)
 };
 EdgeTopology Topology(const Mesh& mesh);
 
