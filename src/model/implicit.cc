@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 #include "facies/core/error.h"
 
@@ -96,6 +98,17 @@ Eigen::Vector3d ImplicitGradient(const ImplicitField& field, const Eigen::Vector
   return g;
 }
 
+void CheckGridSize(int nx, int ny, int nz, const std::string& what) {
+  const double samples = static_cast<double>(nx) * ny * nz;
+  if (samples <= 512.0 * 512 * 512) return;
+  char text[200];
+  std::snprintf(text, sizeof text,
+                "%s: %d x %d x %d samples would need %.1f GiB; at most 512^3 (0.5 GiB): use a "
+                "larger spacing",
+                what.c_str(), nx, ny, nz, samples * sizeof(float) / (1024.0 * 1024 * 1024));
+  throw Error(text);
+}
+
 VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
                       const Eigen::Vector3d& max, double spacing) {
   if (!(spacing > 0) || !((max - min).minCoeff() > 0))
@@ -107,14 +120,19 @@ VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
   grid.nx = static_cast<int>(std::ceil(size.x())) + 1;
   grid.ny = static_cast<int>(std::ceil(size.y())) + 1;
   grid.nz = static_cast<int>(std::ceil(size.z())) + 1;
-  if (static_cast<double>(grid.nx) * grid.ny * grid.nz > 512.0 * 512 * 512)
-    throw Error("voxel grid: over 512^3 samples; use a larger spacing");
+  CheckGridSize(grid.nx, grid.ny, grid.nz, "voxel grid");
   grid.values.resize(static_cast<size_t>(grid.nx) * grid.ny * grid.nz);
   for (int k = 0; k < grid.nz; ++k) {
     for (int j = 0; j < grid.ny; ++j) {
       for (int i = 0; i < grid.nx; ++i) {
+        const Eigen::Vector3d p = min + spacing * Eigen::Vector3d(i, j, k);
+        const double value = field(p);
+        if (std::isnan(value)) {
+          throw Error("voxel grid: the field is NaN at (" + std::to_string(p.x()) + ", " +
+                      std::to_string(p.y()) + ", " + std::to_string(p.z()) + ")");
+        }
         grid.values[(static_cast<size_t>(k) * grid.ny + j) * grid.nx + i] =
-            static_cast<float>(field(min + spacing * Eigen::Vector3d(i, j, k)));
+            static_cast<float>(value);
       }
     }
   }

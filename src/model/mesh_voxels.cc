@@ -33,8 +33,7 @@ VoxelGrid VoxelizeMesh(const Mesh& mesh, const MeshVoxelOptions& options) {
   grid.nx = static_cast<int>(std::ceil(size.x())) + 2 * options.padding + 1;
   grid.ny = static_cast<int>(std::ceil(size.y())) + 2 * options.padding + 1;
   grid.nz = static_cast<int>(std::ceil(size.z())) + 2 * options.padding + 1;
-  if (static_cast<double>(grid.nx) * grid.ny * grid.nz > 512.0 * 512 * 512)
-    throw Error("voxelising: over 512^3 samples; use a larger spacing");
+  CheckGridSize(grid.nx, grid.ny, grid.nz, "voxelising");
   const float far = static_cast<float>(options.band * h);
   grid.values.assign(static_cast<size_t>(grid.nx) * grid.ny * grid.nz, far);
   auto sample = [&](int i, int j, int k) {

@@ -124,6 +124,10 @@ void NurbsSurface::Validate() const {
   }
   if (static_cast<int>(points.size()) != count_u * count_v)
     throw Error("points: expected " + std::to_string(count_u * count_v) + " control points");
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite())
+      throw Error("points[" + std::to_string(i) + "]: not a finite point");
+  }
   if (!weights.empty()) {
     if (weights.size() != points.size()) throw Error("weights: one per control point");
     for (double w : weights) {

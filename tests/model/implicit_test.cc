@@ -79,6 +79,17 @@ TEST(ImplicitTest, PrimitivesAreSignedDistances) {
                             Eigen::Vector3d::Ones(), 0.0);
               }),
               HasSubstr("positive spacing"));
+  // Too large is refused before anything is allocated, with what it would take.
+  EXPECT_THAT(test::ErrorOf([] {
+                SampleField(Sphere(Eigen::Vector3d::Zero(), 1), Eigen::Vector3d::Zero(),
+                            Eigen::Vector3d::Ones(), 1e-3);
+              }),
+              HasSubstr("voxel grid: 1001 x 1001 x 1001 samples would need 3.7 GiB"));
+  EXPECT_THAT(test::ErrorOf([] {
+                SampleField(Sphere(Eigen::Vector3d::Zero(), NAN), Eigen::Vector3d::Zero(),
+                            Eigen::Vector3d::Ones(), 0.5);
+              }),
+              HasSubstr("the field is NaN at (0.000000, 0.000000, 0.000000)"));
 }
 
 // A grid of n^3 samples with the given values inside and +1 on its border.

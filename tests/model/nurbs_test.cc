@@ -182,6 +182,21 @@ TEST(NurbsTest, BadSurfacesAreRefused) {
   s = NurbsSurface::Sphere(1.0);
   s.weights[3] = -1;
   EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("weights: must be positive"));
+  s = NurbsSurface::Sphere(1.0);
+  s.weights[2] = NAN;
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("weights: must be positive"));
+  s = NurbsSurface::Sphere(1.0);
+  s.points[7].y() = NAN;
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("points[7]: not a finite point"));
+  s = NurbsSurface::Sphere(1.0);
+  s.knots_v[4] = NAN;
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("knots_v: not non-decreasing"));
+  s = NurbsSurface::Sphere(1.0);
+  s.knots_u[5] = 0.1;  // below the knot before it
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("knots_u: not non-decreasing"));
+  s = NurbsSurface::Sphere(1.0);
+  s.points.pop_back();
+  EXPECT_THAT(test::ErrorOf([&] { s.Validate(); }), HasSubstr("points: expected 45"));
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <string>
 
 #include "facies/core/mesh.h"
 
@@ -39,6 +40,10 @@ ImplicitField SmoothUnion(ImplicitField a, ImplicitField b, double radius);
 Eigen::Vector3d ImplicitGradient(const ImplicitField& field, const Eigen::Vector3d& p,
                                  double h = 1e-6);
 
+// Throws facies::Error ("<what>: N x N x N samples would need X GiB ...") for a grid over 512^3
+// samples.
+void CheckGridSize(int nx, int ny, int nz, const std::string& what);
+
 // Samples of a field on a regular grid: value (i, j, k) at origin + spacing * (i, j, k).
 struct VoxelGrid {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -47,8 +52,8 @@ struct VoxelGrid {
   std::vector<float> values;  // x fastest
   float At(int i, int j, int k) const { return values[(static_cast<size_t>(k) * ny + j) * nx + i]; }
 };
-// The field sampled over [min, max] every `spacing`. Throws facies::Error for an empty box or
-// a grid over 512^3 samples.
+// The field sampled over [min, max] every `spacing`. Throws facies::Error for an empty box, a
+// grid over 512^3 samples (before allocating, with the memory it would need) or a NaN sample.
 VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
                       const Eigen::Vector3d& max, double spacing);
 
