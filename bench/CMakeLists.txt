@@ -14,3 +14,15 @@ if(OpenCASCADE_FOUND)
   target_include_directories(model_bench SYSTEM PRIVATE ${OpenCASCADE_INCLUDE_DIR})
   target_compile_definitions(model_bench PRIVATE FACIES_HAVE_OCCT)
 endif()
+# VTK, where installed, is the outside baseline for marching cubes (bench only; scripts/deps
+# does not install it: libvtk9-dev brings some 200 packages).
+find_package(VTK QUIET COMPONENTS CommonCore CommonDataModel FiltersCore)
+if(VTK_FOUND)
+  target_sources(model_bench PRIVATE model/vtk_baseline.cc)
+  # VTK 9.1's headers are not valid C++20: that one file is C++17 (GCC takes the last -std).
+  set_source_files_properties(model/vtk_baseline.cc PROPERTIES COMPILE_OPTIONS "-std=c++17")
+  target_link_libraries(model_bench PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore)
+  target_compile_definitions(model_bench PRIVATE FACIES_HAVE_VTK)
+  vtk_module_autoinit(TARGETS model_bench MODULES VTK::CommonCore VTK::CommonDataModel
+                      VTK::FiltersCore)
+endif()

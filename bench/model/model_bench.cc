@@ -1,9 +1,9 @@
 // NURBS evaluation (points per second on a bicubic 32 x 32 rational control net): on a
 // 1024 x 1024 grid of (u, v) against OpenCASCADE's cached evaluation of the same surface
 // (GeomAdaptor_Surface, where OpenCASCADE is installed: the outside baseline), and at random
-// points with and without derivatives. Polygonising a 256^3 grid against sampling the field
-// into it; VTK's vtkFlyingEdges3D would be the outside baseline there, and is not installed
-// (docs/performance.md).
+// points with and without derivatives. Polygonising a 256^3 grid by marching cubes, against
+// VTK's vtkFlyingEdges3D and vtkMarchingCubes on the same grid on one thread (where VTK is
+// installed: the outside baselines) and against sampling the field into it.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -15,6 +15,9 @@
 #include <TColStd_Array2OfReal.hxx>
 #include <TColgp_Array2OfPnt.hxx>
 #include <map>
+#endif
+#ifdef FACIES_HAVE_VTK
+#include "vtk_baseline.h"
 #endif
 
 #include "facies/model/implicit.h"
@@ -167,6 +170,28 @@ void BM_Polygonise256(benchmark::State& state) {
   state.counters["triangles"] = static_cast<double>(triangles);
 }
 BENCHMARK(BM_Polygonise256)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+#ifdef FACIES_HAVE_VTK
+void VtkContour(benchmark::State& state, bool flying_edges) {
+  const VoxelGrid& grid = Grid256();
+  const double origin[3] = {grid.origin.x(), grid.origin.y(), grid.origin.z()};
+  const bench::VtkGridPtr image =
+      bench::MakeVtkGrid(grid.values.data(), grid.nx, grid.ny, grid.nz, grid.spacing, origin);
+  size_t triangles = 0;
+  for (auto _ : state) triangles = bench::VtkContour(*image, flying_edges);
+  state.counters["triangles"] = static_cast<double>(triangles);
+}
+void BM_Polygonise256VtkFlyingEdges(benchmark::State& state) { VtkContour(state, true); }
+BENCHMARK(BM_Polygonise256VtkFlyingEdges)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+void BM_Polygonise256VtkMarchingCubes(benchmark::State& state) { VtkContour(state, false); }
+BENCHMARK(BM_Polygonise256VtkMarchingCubes)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+#endif
 
 }  // namespace
 
