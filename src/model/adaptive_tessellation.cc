@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -60,6 +61,8 @@ Mesh TessellateAdaptive(const ParametricSurface& surface,
   const int64_t unit = int64_t{1} << D;
   const int64_t width = unit * static_cast<int64_t>(bu.size() - 1);
   const int64_t height = unit * static_cast<int64_t>(bv.size() - 1);
+  if (4 * std::max(width, height) >= (int64_t{1} << 31))
+    throw Error("tessellation: too many knot spans for max_depth " + std::to_string(D));
   // The parameter at a lattice coordinate (a fraction of a unit too: centres, quarter points).
   auto param = [&](const std::vector<double>& breaks, double value) {
     const int64_t cell = std::min<int64_t>(static_cast<int64_t>(value) >> D,
