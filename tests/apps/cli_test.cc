@@ -92,6 +92,8 @@ TEST(CliTest, SurfacesAndVoxels) {
   ASSERT_EQ(run.code, 0) << run.err;
   run = Facies("surface '" FACIES_SOURCE_DIR "/examples/surfaces/sphere.json' -o sphere.ply", dir);
   ASSERT_EQ(run.code, 0) << run.err;
+  run = Facies("surface '" FACIES_SOURCE_DIR "/examples/surfaces/bump.json' -o bump.obj", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
   test::WriteText(dir / "bad.json", R"({"facies_implicit": 1, "grid": {"min": [-1, -1, -1],
     "max": [1, 1, 1], "spacing": 0.1}, "shape": {"sphere": {"centre": [0, 0], "radius": 1}}})");
   run = Facies("surface bad.json -o bad.obj", dir);
