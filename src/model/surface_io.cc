@@ -111,7 +111,7 @@ std::vector<double> Numbers(const json& j, const char* field, const std::string&
   return out;
 }
 
-Mesh Nurbs(const json& root, const std::string& source) {
+Mesh Nurbs(const json& root, const std::string& source, std::optional<double> tolerance) {
   NurbsSurface s;
   if (root.contains("sphere")) {
     s = NurbsSurface::Sphere(Number(root["sphere"], "radius", source + ": sphere"));
@@ -177,6 +177,12 @@ Mesh Nurbs(const json& root, const std::string& source) {
       h.overlays.push_back(std::move(overlay));
     }
   }
+  if (tolerance) {
+    if (!(*tolerance > 0)) Fail(source, "the tolerance must be a positive distance");
+    AdaptiveTessellationOptions options;
+    options.tolerance = *tolerance;
+    return TessellateAdaptive(ParametricOf(h), options);
+  }
   if (root.contains("tessellation") && root["tessellation"].is_object()) {
     // {"tolerance": t}: adaptive, the mesh within t of the surface.
     const json& t = root["tessellation"];
@@ -201,11 +207,14 @@ Mesh Nurbs(const json& root, const std::string& source) {
 
 }  // namespace
 
-Mesh SurfaceFromJson(std::string_view text, std::string_view source_view) {
+Mesh SurfaceFromJson(std::string_view text, std::string_view source_view,
+                     const SurfaceReadOptions& read) {
   const std::string source(source_view);
   const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) Fail(source, "not valid JSON");
-  if (root.is_object() && root.contains("facies_nurbs")) return Nurbs(root, source);
+  if (root.is_object() && root.contains("facies_nurbs")) return Nurbs(root, source, read.tolerance);
+  if (read.tolerance)
+    Fail(source, "a tolerance applies to NURBS surfaces; an implicit scene has its grid");
   if (!root.is_object() || !root.contains("facies_implicit"))
     Fail(source, "expected {\"facies_nurbs\": 1, ...} or {\"facies_implicit\": 1, ...}");
   if (!root.contains("shape")) Fail(source, "shape: missing");
@@ -228,8 +237,8 @@ Mesh SurfaceFromJson(std::string_view text, std::string_view source_view) {
   return mesh;
 }
 
-Mesh ReadSurface(const std::filesystem::path& path) {
-  return SurfaceFromJson(ReadFileToString(path), path.string());
+Mesh ReadSurface(const std::filesystem::path& path, const SurfaceReadOptions& options) {
+  return SurfaceFromJson(ReadFileToString(path), path.string(), options);
 }
 
 void WriteNrrd(const VoxelGrid& grid, const std::filesystem::path& path) {

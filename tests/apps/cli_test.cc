@@ -94,6 +94,15 @@ TEST(CliTest, SurfacesAndVoxels) {
   ASSERT_EQ(run.code, 0) << run.err;
   run = Facies("surface '" FACIES_SOURCE_DIR "/examples/surfaces/bump.json' -o bump.obj", dir);
   ASSERT_EQ(run.code, 0) << run.err;
+  run = Facies("surface '" FACIES_SOURCE_DIR
+               "/examples/surfaces/sphere.json' --tolerance 0.001 -o fine.obj",
+               dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  run = Facies("surface '" FACIES_SOURCE_DIR
+               "/examples/surfaces/snowman.json' --tolerance 0.01 -o no.obj",
+               dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("a tolerance applies to NURBS surfaces"));
   test::WriteText(dir / "bad.json", R"({"facies_implicit": 1, "grid": {"min": [-1, -1, -1],
     "max": [1, 1, 1], "spacing": 0.1}, "shape": {"sphere": {"centre": [0, 0], "radius": 1}}})");
   run = Facies("surface bad.json -o bad.obj", dir);
@@ -108,6 +117,8 @@ TEST(CliTest, SurfacesAndVoxels) {
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_THAT(test::ReadBytes(dir / "sphere.nrrd"), StartsWith("NRRD0004\n"));
   run = Facies("voxelize sphere.ply --size 32 -o again.obj", dir);
+  EXPECT_EQ(run.code, 0) << run.err;
+  run = Facies("voxelize sphere.ply --size 32 --unsigned --shell 0.5 -o shell.obj", dir);
   EXPECT_EQ(run.code, 0) << run.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "bad.obj"));
   // A hierarchical fit reads back, tessellated adaptively too.

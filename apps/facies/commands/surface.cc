@@ -23,7 +23,9 @@ struct SurfaceOptions {
   std::string part = "face";
   std::string count = "16x16";
   double smoothness = 1e-3;
-  double refine = 0.0;  // fit-nurbs --refine: 0 for none
+  double refine = 0.0;     // fit-nurbs --refine: 0 for none
+  double tolerance = 0.0;  // surface --tolerance: 0 for the file's tessellation
+  double shell = 0.9;      // voxelize --shell
 };
 
 void RunFitNurbs(const SurfaceOptions& o) {
@@ -56,7 +58,9 @@ void RunFitNurbs(const SurfaceOptions& o) {
 void RunSurface(const SurfaceOptions& o) {
   MeshFormatForPath(o.output);
   CheckNotAnInput(o.output, {o.input});
-  const Mesh mesh = ReadSurface(o.input);
+  SurfaceReadOptions read;
+  if (o.tolerance > 0) read.tolerance = o.tolerance;
+  const Mesh mesh = ReadSurface(o.input, read);
   PrintNotes(WriteMesh(mesh, o.output));
   std::printf("wrote %s (%s vertices, %s faces)\n", o.output.c_str(),
               WithThousands(mesh.NumVertices()).c_str(), WithThousands(mesh.NumFaces()).c_str());
@@ -84,6 +88,7 @@ void RunVoxelize(const SurfaceOptions& o) {
   // The vertices are put back at the exact distance from the mesh.
   VoxelsToMeshOptions back;
   back.signed_distance = options.signed_distance;
+  back.shell = o.shell;
   back.refine_to = &mesh;
   const Mesh surface = MeshFromVoxels(grid, back);
   PrintNotes(WriteMesh(surface, o.output));
@@ -99,6 +104,10 @@ void AddSurfaceCommands(CLI::App& app) {
       app.add_subcommand("surface", "Turn a NURBS surface or an implicit scene (JSON) into a mesh");
   surface->add_option("input", s->input, "Surface file (docs/formats.md, \"Surfaces\")")
       ->required();
+  surface
+      ->add_option("--tolerance", s->tolerance,
+                   "NURBS: tessellate adaptively, the mesh within this distance of the surface")
+      ->check(CLI::PositiveNumber);
   surface->add_option("-o,--output", s->output, "Mesh to write")->required();
   surface->callback([s] { RunSurface(*s); });
 
@@ -111,6 +120,12 @@ void AddSurfaceCommands(CLI::App& app) {
       ->capture_default_str();
   voxelize->add_flag("--unsigned", v->unsigned_distance,
                      "Unsigned distance (for meshes that are not closed, as the built-in head)");
+  voxelize
+      ->add_option("--shell", v->shell,
+                   "With --unsigned, back to a mesh: the shell this many samples around the "
+                   "surface (under 0.87 thin parts can fall between samples)")
+      ->check(CLI::Range(0.05, 3.0))
+      ->capture_default_str();
   voxelize->add_option("-o,--output", v->output, "grid.nrrd, or a mesh (.obj, .ply, .glb)")
       ->required();
   voxelize->callback([v] { RunVoxelize(*v); });

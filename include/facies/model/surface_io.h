@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string_view>
 
 #include "facies/core/mesh.h"
@@ -11,11 +12,18 @@
 
 namespace facies {
 
+struct SurfaceReadOptions {
+  // A NURBS surface tessellated adaptively within this distance, whatever its file says (an
+  // implicit scene refuses it).
+  std::optional<double> tolerance;
+};
+
 // The mesh a surface file describes: a NURBS surface tessellated at its "tessellation", or an
 // implicit scene sampled on its "grid" and polygonised (refined onto the surface). Throws
 // facies::Error naming the file and field.
-Mesh SurfaceFromJson(std::string_view text, std::string_view source);
-Mesh ReadSurface(const std::filesystem::path& path);
+Mesh SurfaceFromJson(std::string_view text, std::string_view source,
+                     const SurfaceReadOptions& options = {});
+Mesh ReadSurface(const std::filesystem::path& path, const SurfaceReadOptions& options = {});
 
 // A voxel grid as NRRD (float, raw, little-endian, with its spacing and origin), atomically.
 void WriteNrrd(const VoxelGrid& grid, const std::filesystem::path& path);
