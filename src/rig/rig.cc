@@ -193,7 +193,6 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
       if (move.squaredNorm() == 0.0f) continue;
       influence.vertices.push_back(v);
       influence.displacement.push_back(mask[v] * move);
-      influence.mask.push_back(mask[v]);
     }
     rig.direct_.push_back(std::move(influence));
   }
@@ -255,6 +254,7 @@ size_t Rig::NumInfluences() const {
   for (const internal::EyeRig& eye : eyes_)
     count += eye.upper.size() + eye.lower.size() + eye.eyeball.size();
   for (const Influence& influence : influences_) count += influence.vertices.size();
+  for (const Influence& influence : direct_) count += influence.vertices.size();
   return count;
 }
 
