@@ -33,10 +33,13 @@ std::vector<float> MuscleMask(const std::vector<std::string>& parts, MuscleRegio
   return mask;
 }
 
-// 1 inside the ellipsoid of `radii` around `centre`, fading by a smoothstep to 0 at `falloff`
-// times the radii.
+// 1 inside the ellipsoid of `radii` around `centre`, fading to 0 at `falloff` times the radii
+// by Perlin's smootherstep: its second derivative vanishes at both ends too, so the skin's
+// curvature has no seam there (a plain smoothstep left a faint line in the specular light).
 float Ellipsoid(const Vec3f& p, const Vec3f& centre, const Vec3f& radii, float falloff) {
-  return 1.0f - SmoothStep(1.0f, falloff, (p - centre).cwiseQuotient(radii).norm());
+  const float d = (p - centre).cwiseQuotient(radii).norm();
+  const float t = std::clamp((d - 1.0f) / (falloff - 1.0f), 0.0f, 1.0f);
+  return 1.0f - t * t * t * (t * (6.0f * t - 15.0f) + 10.0f);
 }
 
 }  // namespace

@@ -215,11 +215,15 @@ TEST(CliTest, RenderAndSheet) {
   EXPECT_THAT(video.err,
               HasSubstr("render: 100% (6/6 frames"));  // not a terminal: one line per 10%
   EXPECT_EQ(Facies("sheet --au 1,2,26 --size 64 -o aus.png", dir).code, 0);
+  const CliRun direct = Facies("sheet --param direct --size 32 -o direct.png", dir);
+  ASSERT_EQ(direct.code, 0) << direct.err;
+  EXPECT_THAT(direct.out, HasSubstr("14 renders"));  // 7 two-sided direct parameters
   const int entries = dir.CountEntries();
   for (const char* bad :
        {"render --camera top -o a.png", "render --shading toon -o a.png",
         "render --size 10x10 -o a.png", "render -o a.jpg", "render --size 64x64 -o no/where.png",
-        "render -o b.mp4", "sheet --au 1 --emotion anger -o s.png"}) {
+        "render -o b.mp4", "sheet --au 1 --emotion anger -o s.png",
+        "sheet --param nose_wiggle -o s.png"}) {
     const CliRun run = Facies(bad, dir);
     EXPECT_EQ(run.code, 1) << bad << ": " << run.err;
     EXPECT_EQ(std::count(run.err.begin(), run.err.end(), '\n'), 1) << bad << ": " << run.err;

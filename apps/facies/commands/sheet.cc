@@ -1,5 +1,7 @@
-// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|... | --viseme all|...) -o
+// facies sheet (--au all|1,2,.. | --emotion all|... | --arkit all|... | --viseme all|... |
+// --param all|GROUP|name,...) -o
 // sheet.png: a labelled grid of renders, one per shape, to check a rig at a glance.
+#include <algorithm>
 #include <cstdio>
 
 #include "commands/commands.h"
@@ -16,7 +18,7 @@ namespace {
 
 struct SheetOptions {
   std::string mesh, rig;
-  std::string aus, emotions, arkit, visemes;
+  std::string aus, emotions, arkit, visemes, params;
   std::string camera = "front";
   int size = 256;
   int columns = 6;
@@ -41,9 +43,10 @@ void RunSheet(const SheetOptions& o) {
   if (std::filesystem::path(o.output).extension() != ".png")
     throw Error(o.output + ": a contact sheet is a .png");
   CheckNotAnInput(o.output, {o.mesh, o.rig});
-  const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty();
+  const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty() +
+                     !o.params.empty();
   if (chosen != 1)
-    throw Error("choose one of --au, --emotion, --arkit or --viseme (a list, or 'all')");
+    throw Error("choose one of --au, --emotion, --arkit, --viseme or --param (a list, or 'all')");
   const Rig rig = LoadRig(o.mesh, o.rig);
   std::vector<std::string> labels;
   std::vector<RigParams> poses;
@@ -70,6 +73,35 @@ void RunSheet(const SheetOptions& o) {
       builder.AddEmotion(EmotionFromString(name), 1.0f);
       poses.push_back(builder.Finish());
       labels.push_back(name);
+    }
+  } else if (!o.params.empty()) {
+    // Each parameter at its maximum, and those that go below zero at their minimum too.
+    std::vector<std::string> names;
+    if (o.params == "all") {
+      for (const RigParam& param : rig.params()) names.push_back(param.name);
+    } else {
+      for (const std::string& item : Split(o.params)) {
+        const auto group = std::find_if(rig.spec().groups.begin(), rig.spec().groups.end(),
+                                        [&](const auto& g) { return g.first == item; });
+        if (group != rig.spec().groups.end()) {
+          names.insert(names.end(), group->second.begin(), group->second.end());
+        } else {
+          names.push_back(item);
+        }
+      }
+    }
+    for (const std::string& name : names) {
+      const int index = rig.FindParam(name);
+      if (index < 0)
+        throw Error("--param: '" + name + "' is neither a parameter nor a group of the rig");
+      const RigParam& param = rig.params()[index];
+      for (float value : {param.max, param.min}) {
+        if (value == 0.0f) continue;
+        RigParams pose = rig.Neutral();
+        pose.values[index] = value;
+        poses.push_back(pose);
+        labels.push_back(param.min < 0.0f ? name + (value > 0 ? " +" : " -") : name);
+      }
     }
   } else if (!o.visemes.empty()) {
     const std::vector<std::string> names = o.visemes == "all" ? VisemeNames() : Split(o.visemes);
@@ -111,13 +143,18 @@ void RunSheet(const SheetOptions& o) {
 void AddSheetCommand(CLI::App& app) {
   auto o = std::make_shared<SheetOptions>();
   CLI::App* command =
-      app.add_subcommand("sheet", "A labelled grid of renders: every AU, emotion or ARKit shape");
+      app.add_subcommand("sheet",
+                         "A labelled grid of renders: every AU, emotion, ARKit shape, "
+                         "viseme or rig parameter");
   command->add_option("mesh", o->mesh, "Mesh (default: the built-in head)");
   command->add_option("--rig", o->rig, "Rig file (default: the built-in head's rig)");
   command->add_option("--au", o->aus, "Action units: 'all' or a list 1,2,L12");
   command->add_option("--emotion", o->emotions, "Emotions: 'all' or a list");
   command->add_option("--arkit", o->arkit, "ARKit shapes: 'all' or a list");
   command->add_option("--viseme", o->visemes, "Visemes (sil, PP, FF, ... ou): 'all' or a list");
+  command->add_option("--param", o->params,
+                      "Rig parameters at their limits: 'all', a group (direct, brows, mouth, "
+                      "...) or a list of names");
   command->add_option("--camera", o->camera, "Camera preset (as for render)")
       ->capture_default_str();
   command->add_option("--size", o->size, "Size of each render, pixels")

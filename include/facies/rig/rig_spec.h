@@ -61,7 +61,7 @@ struct MuscleSpec {
 // A direct expression parameter (Parke's direct parametrization, the alternative to muscles):
 // it moves one region of the face straight away, by a translation and a scaling about a pivot
 // in proportion to its value. The region weighs 1 inside the ellipsoid of `radii` around
-// `centre` and fades by a smoothstep to 0 at `falloff` times the radii, within its parts and
+// `centre` and fades by a smootherstep to 0 at `falloff` times the radii, within its parts and
 // skin region like a muscle's.
 struct DirectSpec {
   std::string name;
