@@ -10,6 +10,7 @@ facies_add_library(NAME model
     closest_point.cc
     nurbs.cc
     nurbs_fit.cc
+    fit_terms.cc
     adaptive_tessellation.cc
     hierarchical_surface.cc
     welded_mesh.cc

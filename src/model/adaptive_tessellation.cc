@@ -23,6 +23,11 @@ uint64_t Key(int64_t x, int64_t y) {
   return (static_cast<uint64_t>(x) << 32) | static_cast<uint64_t>(y);
 }
 
+// The cell whose lower-left corner has that key.
+Cell CellOf(uint64_t key, int depth) {
+  return {static_cast<int64_t>(key >> 32), static_cast<int64_t>(key & 0xffffffffu), depth};
+}
+
 }  // namespace
 
 ParametricSurface ParametricOf(const NurbsSurface& surface) {
@@ -140,9 +145,7 @@ Mesh TessellateAdaptive(const ParametricSurface& surface,
   for (bool changed = true; changed;) {
     changed = false;
     std::vector<Cell> cells;
-    for (const auto& [key, depth] : leaves)
-      cells.push_back(
-          {static_cast<int64_t>(key >> 32), static_cast<int64_t>(key & 0xffffffffu), depth});
+    for (const auto& [key, depth] : leaves) cells.push_back(CellOf(key, depth));
     for (const Cell& c : cells) {
       if (c.depth + 2 > D) continue;
       const int64_t s = int64_t{1} << (D - c.depth), q = s / 4;
@@ -179,16 +182,16 @@ Mesh TessellateAdaptive(const ParametricSurface& surface,
   };
   std::unordered_set<uint64_t> corners;
   for (const auto& [key, depth] : leaves) {
-    const int64_t x = static_cast<int64_t>(key >> 32), y = static_cast<int64_t>(key & 0xffffffffu);
-    const int64_t s = int64_t{1} << (D - depth);
+    const auto [x, y, d] = CellOf(key, depth);
+    const int64_t s = int64_t{1} << (D - d);
     for (const auto& [cx, cy] :
          {std::pair{x, y}, std::pair{x + s, y}, std::pair{x, y + s}, std::pair{x + s, y + s}})
       corners.insert(Key(cx, cy));
   }
   std::vector<std::vector<int>> faces;
   for (const auto& [key, depth] : leaves) {
-    const int64_t x = static_cast<int64_t>(key >> 32), y = static_cast<int64_t>(key & 0xffffffffu);
-    const int64_t s = int64_t{1} << (D - depth), h = s / 2;
+    const auto [x, y, d] = CellOf(key, depth);
+    const int64_t s = int64_t{1} << (D - d), h = s / 2;
     // The boundary counter-clockwise in (u, v), with the edge midpoints finer neighbours made.
     const std::pair<int64_t, int64_t> ring[8] = {{x, y},         {x + h, y},     {x + s, y},
                                                  {x + s, y + h}, {x + s, y + s}, {x + h, y + s},

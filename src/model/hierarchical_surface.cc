@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "facies/core/error.h"
+#include "fit_terms.h"
 
 namespace facies {
 namespace {
@@ -137,27 +138,15 @@ HierarchicalSurface RefineFit(const NurbsSurface& base, const Mesh& mesh, const 
   options.Check();
   base.Validate();
   if (mesh.uv_layout() == UvLayout::kNone) throw Error("refining a fit: the mesh has no UVs");
-  const std::vector<int32_t> vertices =
-      part.empty() ? std::vector<int32_t>() : mesh.GetPart(part).vertices;
-  std::vector<Vec2f> uv_of(mesh.NumVertices(), Vec2f(NAN, NAN));
-  for (int c = 0; c < mesh.NumCorners(); ++c) {
-    const int v = mesh.corner_vertices[c];
-    if (std::isnan(uv_of[v].x())) uv_of[v] = mesh.CornerUv(c);
-  }
   // The samples: parameters (the UVs, as FitNurbs uses them) and what the surface misses.
+  const internal::UvSamples samples = internal::SamplesWithUvs(mesh, part);
   std::vector<Eigen::Vector2d> uv;
   std::vector<Eigen::Vector3d> residual;
-  auto add = [&](int v) {
-    if (std::isnan(uv_of[v].x())) return;
-    const Eigen::Vector2d p = uv_of[v].cast<double>();
+  for (size_t k = 0; k < samples.vertices.size(); ++k) {
+    const Eigen::Vector2d p = samples.uvs[k].cast<double>();
     uv.push_back(p);
-    residual.push_back(mesh.positions.row(v).cast<double>().transpose() -
+    residual.push_back(mesh.positions.row(samples.vertices[k]).cast<double>().transpose() -
                        base.Evaluate(p.x(), p.y()));
-  };
-  if (part.empty()) {
-    for (int v = 0; v < mesh.NumVertices(); ++v) add(v);
-  } else {
-    for (int32_t v : vertices) add(v);
   }
   if (uv.empty()) throw Error("refining a fit: no vertex has a UV");
   auto report = [&](NurbsFitSummary* s) {
@@ -214,18 +203,7 @@ HierarchicalSurface RefineFit(const NurbsSurface& base, const Mesh& mesh, const 
         }
         if (inside.empty()) continue;
         const double lambda = options.smoothness * static_cast<double>(inside.size()) / m;
-        for (int a = 0; a < n; ++a) {
-          for (int b = 0; b < n; ++b) {
-            for (const auto& [da, db] : {std::pair{1, 0}, std::pair{0, 1}}) {
-              if (a + 2 * da >= n || b + 2 * db >= n) continue;
-              const int idx[3] = {a * n + b, (a + da) * n + b + db, (a + 2 * da) * n + b + 2 * db};
-              const double w[3] = {1.0, -2.0, 1.0};
-              for (int x = 0; x < 3; ++x) {
-                for (int y = 0; y < 3; ++y) normal(idx[x], idx[y]) += lambda * w[x] * w[y];
-              }
-            }
-          }
-        }
+        internal::AddSecondDifferences(n, n, lambda, &normal);
         // Offsets no sample reaches stay at zero.
         normal += 1e-9 * (normal.trace() / m + 1e-300) * Eigen::MatrixXd::Identity(m, m);
         const Eigen::MatrixXd d = normal.ldlt().solve(rhs);

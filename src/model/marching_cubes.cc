@@ -223,9 +223,6 @@ Mesh Polygonise(const VoxelGrid& grid, const PolygoniseOptions& options) {
   if (nx < 2 || ny < 2 || nz < 2) throw Error("polygonise: the grid needs 2 samples each way");
   const float iso = static_cast<float>(options.iso);
   const float* values = grid.values.data();
-  const auto at = [&](int i, int j, int k) {
-    return values[(static_cast<size_t>(k) * ny + j) * nx + i];
-  };
   // Pass 1: each sample row's sign changes.
   std::vector<RowSpan> rows(static_cast<size_t>(ny) * nz);
   for (int k = 0; k < nz; ++k) {
@@ -276,7 +273,7 @@ Mesh Polygonise(const VoxelGrid& grid, const PolygoniseOptions& options) {
         float v[8];
         int signs = 0;
         for (int c = 0; c < 8; ++c) {
-          v[c] = at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) - iso;
+          v[c] = grid.At(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)) - iso;
           signs |= (v[c] < 0.0f) << c;
         }
         if (signs == 0 || signs == 255) continue;

@@ -7,6 +7,7 @@
 
 #include "bspline_basis.h"
 #include "facies/core/error.h"
+#include "fit_terms.h"
 
 namespace facies {
 namespace {
@@ -41,30 +42,16 @@ NurbsSurface FitNurbs(const Mesh& mesh, const std::string& part, const NurbsFitO
                       NurbsFitSummary* summary) {
   options.Check();
   if (mesh.uv_layout() == UvLayout::kNone) throw Error("fitting a surface: the mesh has no UVs");
-  std::vector<int32_t> vertices;
-  if (part.empty()) {
-    for (int v = 0; v < mesh.NumVertices(); ++v) vertices.push_back(v);
-  } else {
-    vertices = mesh.GetPart(part).vertices;
-  }
-  // One UV per vertex: the first corner that uses it.
-  std::vector<Vec2f> uv(mesh.NumVertices(), Vec2f(NAN, NAN));
-  for (int c = 0; c < mesh.NumCorners(); ++c) {
-    const int v = mesh.corner_vertices[c];
-    if (std::isnan(uv[v].x())) uv[v] = mesh.CornerUv(c);
-  }
-  std::vector<int32_t> used;
-  for (int32_t v : vertices) {
-    if (!std::isnan(uv[v].x())) used.push_back(v);
-  }
+  const internal::UvSamples samples = internal::SamplesWithUvs(mesh, part);
+  const std::vector<int32_t>& used = samples.vertices;
   const int m = options.count_u * options.count_v;
   if (static_cast<int>(used.size()) < m)
     throw Error("fitting a surface: " + std::to_string(used.size()) + " vertices for " +
                 std::to_string(m) + " control points; use fewer control points");
   double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
-  for (int32_t v : used) {
-    u0 = std::min(u0, double(uv[v].x())), u1 = std::max(u1, double(uv[v].x()));
-    v0 = std::min(v0, double(uv[v].y())), v1 = std::max(v1, double(uv[v].y()));
+  for (const Vec2f& uv : samples.uvs) {
+    u0 = std::min(u0, double(uv.x())), u1 = std::max(u1, double(uv.x()));
+    v0 = std::min(v0, double(uv.y())), v1 = std::max(v1, double(uv.y()));
   }
   NurbsSurface s;
   s.degree_u = s.degree_v = options.degree;
@@ -74,12 +61,14 @@ NurbsSurface FitNurbs(const Mesh& mesh, const std::string& part, const NurbsFitO
   s.knots_v = ClampedUniform(s.count_v, s.degree_v, v0, v1);
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(m, m);
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(m, 3);
-  for (int32_t v : used) {
+  for (size_t k = 0; k < used.size(); ++k) {
+    const int32_t v = used[k];
+    const Vec2f& uv = samples.uvs[k];
     // The (degree + 1)^2 control points whose basis functions are non-zero at the UV.
-    const int su = internal::FindSpan(s.count_u, s.degree_u, uv[v].x(), s.knots_u);
-    const int sv = internal::FindSpan(s.count_v, s.degree_v, uv[v].y(), s.knots_v);
-    const auto bu = internal::BasisDerivatives(su, uv[v].x(), s.degree_u, 0, s.knots_u)[0];
-    const auto bv = internal::BasisDerivatives(sv, uv[v].y(), s.degree_v, 0, s.knots_v)[0];
+    const int su = internal::FindSpan(s.count_u, s.degree_u, uv.x(), s.knots_u);
+    const int sv = internal::FindSpan(s.count_v, s.degree_v, uv.y(), s.knots_v);
+    const auto bu = internal::BasisDerivatives(su, uv.x(), s.degree_u, 0, s.knots_u)[0];
+    const auto bv = internal::BasisDerivatives(sv, uv.y(), s.degree_v, 0, s.knots_v)[0];
     std::vector<std::pair<int, double>> row;
     for (int i = 0; i <= s.degree_u; ++i) {
       for (int j = 0; j <= s.degree_v; ++j) {
@@ -95,30 +84,17 @@ NurbsSurface FitNurbs(const Mesh& mesh, const std::string& part, const NurbsFitO
   // Smoothness: the control net's second differences in u and in v, scaled by the data's
   // weight per control point so that the option means the same for any mesh size.
   const double lambda = options.smoothness * static_cast<double>(used.size()) / m;
-  auto penalise = [&](int a, int b, int c) {  // (P_a - 2 P_b + P_c)^2
-    const int idx[3] = {a, b, c};
-    const double w[3] = {1.0, -2.0, 1.0};
-    for (int x = 0; x < 3; ++x) {
-      for (int y = 0; y < 3; ++y) normal(idx[x], idx[y]) += lambda * w[x] * w[y];
-    }
-  };
-  for (int i = 0; i < s.count_u; ++i) {
-    for (int j = 0; j < s.count_v; ++j) {
-      if (i + 2 < s.count_u)
-        penalise(i * s.count_v + j, (i + 1) * s.count_v + j, (i + 2) * s.count_v + j);
-      if (j + 2 < s.count_v)
-        penalise(i * s.count_v + j, i * s.count_v + j + 1, i * s.count_v + j + 2);
-    }
-  }
+  internal::AddSecondDifferences(s.count_u, s.count_v, lambda, &normal);
   normal += 1e-12 * normal.trace() / m *
             Eigen::MatrixXd::Identity(m, m);  // control points no vertex reaches
   const Eigen::MatrixXd p = normal.ldlt().solve(rhs);
   for (int k = 0; k < m; ++k) s.points.emplace_back(p(k, 0), p(k, 1), p(k, 2));
   if (summary != nullptr) {
     double sum = 0.0, worst = 0.0;
-    for (int32_t v : used) {
+    for (size_t k = 0; k < used.size(); ++k) {
+      const Vec2f& uv = samples.uvs[k];
       const double d =
-          (s.Evaluate(uv[v].x(), uv[v].y()) - mesh.positions.row(v).cast<double>().transpose())
+          (s.Evaluate(uv.x(), uv.y()) - mesh.positions.row(used[k]).cast<double>().transpose())
               .norm();
       sum += d * d;
       worst = std::max(worst, d);
