@@ -176,9 +176,9 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     std::vector<Side> sides = {{rig.Resolve(d.centre, where + ": centre"),
                                 rig.Resolve(d.pivot, where + ": pivot"), d.translate, d.scale}};
     if (d.symmetric) {
-      sides.push_back({rig.Resolve(MirrorPoint(d.centre), where + ": centre (mirrored)"),
-                       rig.Resolve(MirrorPoint(d.pivot), where + ": pivot (mirrored)"),
-                       Vec3f(-d.translate.x(), d.translate.y(), d.translate.z()), d.scale});
+      const DirectSpec m = Mirror(d);
+      sides.push_back({rig.Resolve(m.centre, where + ": centre (mirrored)"),
+                       rig.Resolve(m.pivot, where + ": pivot (mirrored)"), m.translate, m.scale});
     }
     const Vec3f radii = rig.face_scale_ * d.radii;
     Influence influence;

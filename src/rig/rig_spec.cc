@@ -196,15 +196,6 @@ MuscleSpec Mirror(const MuscleSpec& m) {
   return out;
 }
 
-DirectSpec Mirror(const DirectSpec& d) {
-  DirectSpec out = d;
-  out.name = MirrorName(d.name);
-  out.centre = MirrorPoint(d.centre);
-  out.pivot = MirrorPoint(d.pivot);
-  out.translate.x() = -d.translate.x();
-  return out;
-}
-
 // An array of muscles or direct parameters, each followed by its right twin when marked
 // "mirror"; a name given twice is refused.
 template <typename Spec, typename Parse>
@@ -270,6 +261,15 @@ RigPoint MirrorPoint(const RigPoint& point) {
   const std::string name = MirrorName(point.landmark);
   return {name.empty() ? point.landmark : name,
           Vec3f(-point.offset.x(), point.offset.y(), point.offset.z())};
+}
+
+DirectSpec Mirror(const DirectSpec& d) {
+  DirectSpec out = d;
+  out.name = MirrorName(d.name);
+  out.centre = MirrorPoint(d.centre);
+  out.pivot = MirrorPoint(d.pivot);
+  out.translate.x() = -d.translate.x();
+  return out;
 }
 
 RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {

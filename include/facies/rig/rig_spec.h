@@ -127,5 +127,7 @@ RigSpec DefaultRigSpec();
 std::string MirrorName(std::string_view name);
 // A point's mirror image: the mirrored landmark (the same one on the midline), x flipped.
 RigPoint MirrorPoint(const RigPoint& point);
+// A direct parameter's mirror image: name, centre and pivot mirrored, translation x flipped.
+DirectSpec Mirror(const DirectSpec& d);
 
 }  // namespace facies
