@@ -26,16 +26,19 @@ double Number(const json& j, const char* field, const std::string& where) {
   return j[field].get<double>();
 }
 
+// A JSON [x, y, z]; anything else fails at `at` with `what`.
+Eigen::Vector3d Xyz(const json& value, const std::string& at,
+                    const char* what = "expected [x, y, z]") {
+  if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() ||
+      !value[2].is_number())
+    Fail(at, what);
+  return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
+}
+
 Eigen::Vector3d Vector(const json& j, const char* field, const std::string& where) {
   const std::string at = where + "." + field;
-  if (!j.contains(field) || !j[field].is_array() || j[field].size() != 3)
-    Fail(at, "expected [x, y, z]");
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) {
-    if (!j[field][i].is_number()) Fail(at, "expected [x, y, z]");
-    v(i) = j[field][i].get<double>();
-  }
-  return v;
+  if (!j.contains(field)) Fail(at, "expected [x, y, z]");
+  return Xyz(j[field], at);
 }
 
 ImplicitField Shape(const json& j, const std::string& where) {
@@ -131,13 +134,8 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
     s.knots_v = Numbers(root, "knots_v", source);
     if (!root.contains("points") || !root["points"].is_array())
       Fail(source + ": points", "expected [[x, y, z], ...]");
-    for (size_t i = 0; i < root["points"].size(); ++i) {
-      const json& p = root["points"][i];
-      if (!p.is_array() || p.size() != 3 || !p[0].is_number() || !p[1].is_number() ||
-          !p[2].is_number())
-        Fail(source + ": points[" + std::to_string(i) + "]", "expected [x, y, z]");
-      s.points.emplace_back(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
-    }
+    for (size_t i = 0; i < root["points"].size(); ++i)
+      s.points.push_back(Xyz(root["points"][i], source + ": points[" + std::to_string(i) + "]"));
     if (root.contains("weights")) s.weights = Numbers(root, "weights", source);
   }
   try {
@@ -163,12 +161,8 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
       overlay.count_v = static_cast<int>(std::clamp(count[1], -1.0, 1e6));
       if (!o.contains("offsets") || !o["offsets"].is_array())
         Fail(at + ".offsets", "expected [[x, y, z], ...]");
-      for (const json& d : o["offsets"]) {
-        if (!d.is_array() || d.size() != 3 || !d[0].is_number() || !d[1].is_number() ||
-            !d[2].is_number())
-          Fail(at + ".offsets", "expected [[x, y, z], ...]");
-        overlay.offsets.emplace_back(d[0].get<double>(), d[1].get<double>(), d[2].get<double>());
-      }
+      for (const json& d : o["offsets"])
+        overlay.offsets.push_back(Xyz(d, at + ".offsets", "expected [[x, y, z], ...]"));
       try {
         overlay.Validate();
       } catch (const Error& e) {
@@ -177,20 +171,20 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
       h.overlays.push_back(std::move(overlay));
     }
   }
+  // Adaptive, the mesh within a distance of the surface: the caller's tolerance, else the
+  // file's {"tolerance": t}.
   if (tolerance) {
     if (!(*tolerance > 0)) Fail(source, "the tolerance must be a positive distance");
-    AdaptiveTessellationOptions options;
-    options.tolerance = *tolerance;
-    return TessellateAdaptive(ParametricOf(h), options);
-  }
-  if (root.contains("tessellation") && root["tessellation"].is_object()) {
-    // {"tolerance": t}: adaptive, the mesh within t of the surface.
+  } else if (root.contains("tessellation") && root["tessellation"].is_object()) {
     const json& t = root["tessellation"];
     if (!t.contains("tolerance") || !t["tolerance"].is_number() ||
         !(t["tolerance"].get<double>() > 0))
       Fail(source + ": tessellation.tolerance", "expected a positive distance");
+    tolerance = t["tolerance"].get<double>();
+  }
+  if (tolerance) {
     AdaptiveTessellationOptions options;
-    options.tolerance = t["tolerance"].get<double>();
+    options.tolerance = *tolerance;
     return TessellateAdaptive(ParametricOf(h), options);
   }
   int su = 48, sv = 24;
