@@ -1,9 +1,22 @@
-# libFuzzer targets, one per reader (clang only): see docs/architecture.md, "Fuzzing".
+# libFuzzer targets, one per reader (clang only): see docs/architecture.md, "Fuzzing". Each
+# has a seed corpus in fuzz/corpus/<reader>/; scripts/test runs each over its corpus plus a
+# fixed number of seeded mutations, scripts/fuzz searches open-endedly.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "FACIES_BUILD_FUZZERS needs clang (-DCMAKE_CXX_COMPILER=clang++)")
 endif()
-foreach(reader obj ply gltf)
+set(FACIES_FUZZERS
+  obj=facies::core ply=facies::core gltf=facies::core
+  rig=facies::rig landmarks=facies::rig
+  scene=facies::speech timeline=facies::anim arkit_csv=facies::anim
+  capture_project=facies::capture surface=facies::model
+  wav=facies::speech ssml=facies::speech dialogue=facies::speech)
+foreach(entry ${FACIES_FUZZERS})
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 reader)
+  list(GET parts 1 library)
   add_executable(${reader}_fuzzer ${reader}_fuzzer.cc)
-  target_link_libraries(${reader}_fuzzer PRIVATE facies::core facies_flags)
+  target_link_libraries(${reader}_fuzzer PRIVATE ${library} facies_flags)
   target_link_options(${reader}_fuzzer PRIVATE -fsanitize=fuzzer)
+  list(APPEND fuzzer_targets ${reader}_fuzzer)
 endforeach()
+add_custom_target(fuzzers DEPENDS ${fuzzer_targets})

@@ -19,7 +19,7 @@ add_library(facies_cli_test_support STATIC support/cli.cc)
 target_link_libraries(facies_cli_test_support PUBLIC facies_test_support PRIVATE facies_flags)
 target_compile_definitions(facies_cli_test_support PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
 facies_add_test(NAME cli
-  SOURCES apps/cli_test.cc
+  SOURCES apps/cli_test.cc apps/regressions_test.cc
   DEPS facies_cli_test_support facies::model)
 add_dependencies(cli_test facies)
 target_compile_definitions(cli_test PRIVATE FACIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -50,8 +50,8 @@ target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_C
 
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
-    speech/alignment_test.cc speech/spoken_scene_test.cc
-  DEPS facies_rig_test_support facies::speech facies::model)
+    speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc
+  DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
 facies_add_test(NAME say
   SOURCES apps/say_test.cc
   DEPS facies_cli_test_support facies::speech)
@@ -67,3 +67,9 @@ facies_add_test(NAME reconstruct
   SOURCES capture/reconstruct_test.cc
   DEPS facies_capture_test_support facies_cli_test_support facies::render nlohmann_json::nlohmann_json)
 add_dependencies(reconstruct_test facies)
+
+# The Khronos glTF validator on every kind of glTF/GLB the CLI writes (scripts/test installs it).
+add_test(NAME validate.GltfOutputs
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate/gltf_outputs.sh $<TARGET_FILE:facies> ${PROJECT_SOURCE_DIR})
+set_tests_properties(validate.GltfOutputs PROPERTIES LABELS validate
+  ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

@@ -2,11 +2,13 @@
 // file and field (private to anim).
 #pragma once
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 
 namespace facies::internal {
 
@@ -23,7 +25,21 @@ inline double Number(const nlohmann::json& object, const char* field, const std:
     Fail(where, std::string(field) + ": missing");
   }
   if (!it->is_number()) Fail(where, std::string(field) + ": expected a number");
-  return it->get<double>();
+  const double value = it->get<double>();
+  if (!std::isfinite(value)) Fail(where, std::string(field) + ": expected a finite number");
+  return value;
+}
+
+// A number field within [min, max]; the message shows the value as the file writes it (a
+// double would print 2^63 - 1 as 9223372036854775808).
+inline double NumberIn(const nlohmann::json& object, const char* field, const std::string& where,
+                       double min, double max, std::optional<double> fallback = {}) {
+  const double value = Number(object, field, where, fallback);
+  if (!(value >= min && value <= max)) {
+    Fail(where, std::string(field) + ": " + Excerpt(object[field].dump()) + " is outside " +
+                    FormatNumber(min) + ".." + FormatNumber(max));
+  }
+  return value;
 }
 
 }  // namespace facies::internal

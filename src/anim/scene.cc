@@ -6,6 +6,7 @@
 #include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
 #include "json_fields.h"
 
 namespace facies {
@@ -15,11 +16,13 @@ using nlohmann::json;
 
 using internal::Fail;
 using internal::Number;
+using internal::NumberIn;
 
 }  // namespace
 
 Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
   const std::string source(source_view);
+  CheckJsonNesting(text, source);
   const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) Fail(source, "not valid JSON");
   if (!root.is_object() || !root.contains("facies_scene"))
@@ -30,8 +33,9 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
                      " is not one this facies reads (1)");
   }
   Timeline timeline;
-  timeline.duration = Number(root, "duration", source);
-  timeline.fps = Number(root, "fps", source, 30.0);
+  // Checked before anything is made per frame.
+  timeline.duration = NumberIn(root, "duration", source, 0.0, limits::kMaxDurationSeconds);
+  timeline.fps = NumberIn(root, "fps", source, limits::kMinFps, limits::kMaxFps, 30.0);
   if (!(timeline.duration > 0)) Fail(source, "duration: must be positive");
 
   // "keys": {"track": [[t, v], [t, v, "interpolation"], ...]}
@@ -81,6 +85,8 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
       const double start = Number(e, "start", where), end = Number(e, "end", where);
       const double ramp = Number(e, "ramp", where, 0.3);
       const float intensity = static_cast<float>(Number(e, "intensity", where, 1.0));
+      CheckTime(start, where + ": start");
+      CheckTime(end, where + ": end");
       if (!(end > start)) Fail(where, "end: must be after start");
       const double r = std::min(ramp, 0.5 * (end - start));
       auto it = std::find_if(layer.tracks.begin(), layer.tracks.end(),
@@ -153,6 +159,7 @@ Timeline ReadScene(const std::filesystem::path& path) {
 
 Timeline ReadSceneOrTimeline(const std::filesystem::path& path) {
   const std::string text = ReadFileToString(path);
+  CheckJsonNesting(text, path.string());
   const json root = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (root.is_object() && root.contains("facies_timeline"))
     return TimelineFromJson(text, path.string());

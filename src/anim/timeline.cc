@@ -4,6 +4,7 @@
 #include <set>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 
 namespace facies {
 
@@ -23,13 +24,12 @@ LayerMode LayerModeFromString(const std::string& name) {
   for (LayerMode mode : {LayerMode::kOverride, LayerMode::kAdditive, LayerMode::kMultiply}) {
     if (name == ToString(mode)) return mode;
   }
-  throw Error("unknown layer mode '" + name + "' (expected override, additive or multiply)");
+  throw Error("unknown layer mode '" + Excerpt(name) +
+              "' (expected override, additive or multiply)");
 }
 
 void Timeline::Validate(const std::string& where) const {
-  if (!std::isfinite(duration) || duration < 0)
-    throw Error(where + ": duration must be a finite number >= 0");
-  if (!std::isfinite(fps) || fps <= 0) throw Error(where + ": fps must be positive");
+  CheckTiming(duration, fps, where);
   for (size_t k = 0; k < key_states.size(); ++k) {
     const std::string at = where + ": key_states[" + std::to_string(k) + "]";
     if (!std::isfinite(key_states[k].time)) throw Error(at + ": the time is not finite");
@@ -49,6 +49,26 @@ void Timeline::Validate(const std::string& where) const {
         throw Error(at + ": track '" + track.name + "' appears twice");
       track.Validate(at);
     }
+  }
+}
+
+void CheckTiming(double duration, double fps, const std::string& where) {
+  const double max = limits::kMaxDurationSeconds;
+  if (!(duration >= 0 && duration <= max)) {
+    throw Error(where + ": duration " + FormatNumber(duration) + " s is outside 0.." +
+                FormatNumber(max) + " s");
+  }
+  if (!(fps >= limits::kMinFps && fps <= limits::kMaxFps)) {
+    throw Error(where + ": fps " + FormatNumber(fps) + " is outside " +
+                FormatNumber(limits::kMinFps) + ".." + FormatNumber(limits::kMaxFps));
+  }
+}
+
+void CheckTime(double time, const std::string& where) {
+  if (!(std::abs(time) <= limits::kMaxDurationSeconds)) {
+    throw Error(where + ": time " + FormatNumber(time) + " s is outside -" +
+                FormatNumber(limits::kMaxDurationSeconds) + ".." +
+                FormatNumber(limits::kMaxDurationSeconds) + " s");
   }
 }
 

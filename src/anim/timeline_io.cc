@@ -1,5 +1,6 @@
 #include "facies/anim/timeline_io.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -7,6 +8,8 @@
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
+#include "facies/core/json_text.h"
+#include "facies/core/limits.h"
 #include "facies/rig/expressions.h"
 #include "json_fields.h"
 
@@ -14,6 +17,7 @@ namespace facies {
 
 using internal::Fail;
 using internal::Number;
+using internal::NumberIn;
 
 namespace {
 
@@ -198,6 +202,7 @@ std::string TimelineToJson(const Timeline& timeline) {
 Timeline TimelineFromJson(std::string_view text, std::string_view source_view) {
   const std::string source(source_view);
   json::parser_callback_t no_callback = nullptr;
+  CheckJsonNesting(text, source);
   json root = json::parse(text.begin(), text.end(), no_callback, /*allow_exceptions=*/false);
   if (root.is_discarded()) Fail(source, "not valid JSON");
   if (!root.is_object() || !root.contains("facies_timeline"))
@@ -209,8 +214,9 @@ Timeline TimelineFromJson(std::string_view text, std::string_view source_view) {
          "facies_timeline: version " + version.dump() + " is not one this facies reads (1)");
   }
   Timeline timeline;
-  timeline.duration = Number(root, "duration", source);
-  if (root.contains("fps")) timeline.fps = Number(root, "fps", source);
+  timeline.duration = NumberIn(root, "duration", source, 0.0, limits::kMaxDurationSeconds);
+  if (root.contains("fps"))
+    timeline.fps = NumberIn(root, "fps", source, limits::kMinFps, limits::kMaxFps);
   const auto layers = root.find("layers");
   if (layers == root.end() || !layers->is_array()) Fail(source, "layers: expected an array");
   for (size_t l = 0; l < layers->size(); ++l) {
@@ -369,6 +375,13 @@ const std::string& ArkitCsvHeader() {
 Timeline ArkitCsvFromString(std::string_view text, std::string_view source_view) {
   const std::string source(source_view);
   if (text.empty()) Fail(source, "the file is empty");
+  // Counted before anything is reserved: each row becomes 52 keys.
+  const auto rows = std::count(text.begin(), text.end(), '\n');
+  if (rows > limits::kMaxTakeRows) {
+    Fail(source, "has " + std::to_string(rows) + " rows, more than the " +
+                     std::to_string(limits::kMaxTakeRows) +
+                     " facies reads in one take (an hour at 60 fps); split the take");
+  }
   std::vector<std::string_view> lines;
   for (size_t start = 0; start < text.size();) {
     size_t end = text.find('\n', start);
@@ -396,7 +409,7 @@ Timeline ArkitCsvFromString(std::string_view text, std::string_view source_view)
     const std::string_view got = c < header.size() ? header[c] : std::string_view();
     const bool ok = got == expected[c] || (c == 1 && got == "BlendshapeCount");
     if (!ok) {
-      Fail(source + ":1", "column " + std::to_string(c + 1) + " is '" + std::string(got) +
+      Fail(source + ":1", "column " + std::to_string(c + 1) + " is '" + Excerpt(got) +
                               "', expected '" + std::string(expected[c]) +
                               "' (Live Link Face's header)");
     }
@@ -420,10 +433,13 @@ Timeline ArkitCsvFromString(std::string_view text, std::string_view source_view)
     int hh = 0, mm = 0, ss = 0;
     double ff = 0.0;
     const std::string timecode(cells[0]);
-    if (std::sscanf(timecode.c_str(), "%d:%d:%d:%lf", &hh, &mm, &ss, &ff) != 4) {
-      Fail(where, "timecode '" + timecode + "': expected HH:MM:SS:FF.mmm");
+    if (timecode.size() > 32 ||
+        std::sscanf(timecode.c_str(), "%3d:%2d:%2d:%lf", &hh, &mm, &ss, &ff) != 4 || hh < 0 ||
+        mm < 0 || mm > 59 || ss < 0 || ss > 59 || !(ff >= 0 && ff < 1000)) {
+      Fail(where, "timecode '" + Excerpt(timecode) + "': expected HH:MM:SS:FF.mmm");
     }
     const double time = hh * 3600.0 + mm * 60.0 + ss + ff / 60.0;
+    if (first_time >= 0) CheckTime(time - first_time, where + ": timecode");
     if (first_time < 0) first_time = time;
     for (size_t s = 0; s < 52; ++s) {
       float value = 0.0f;
@@ -432,10 +448,10 @@ Timeline ArkitCsvFromString(std::string_view text, std::string_view source_view)
       if (result.ec != std::errc() || result.ptr != cell.data() + cell.size() ||
           !std::isfinite(value)) {
         Fail(where,
-             std::string(kCsvShapes[s]) + ": expected a number, got '" + std::string(cell) + "'");
+             std::string(kCsvShapes[s]) + ": expected a number, got '" + Excerpt(cell) + "'");
       }
       if (value < -1e-6f || value > 1.0f + 1e-6f) {
-        Fail(where, std::string(kCsvShapes[s]) + ": " + std::string(cell) + " is outside [0, 1]");
+        Fail(where, std::string(kCsvShapes[s]) + ": " + Excerpt(cell) + " is outside [0, 1]");
       }
       Track& track = layer.tracks[s];
       const double t = time - first_time;
@@ -453,8 +469,8 @@ Timeline ArkitCsvFromString(std::string_view text, std::string_view source_view)
       const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), value);
       if (result.ec != std::errc() || result.ptr != cell.data() + cell.size() ||
           !std::isfinite(value)) {
-        Fail(where, std::string(kCsvRotations[r]) + ": expected a number, got '" +
-                        std::string(cell) + "'");
+        Fail(where,
+             std::string(kCsvRotations[r]) + ": expected a number, got '" + Excerpt(cell) + "'");
       }
     }
   }

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 
 namespace facies {
 namespace {
@@ -49,7 +50,8 @@ KeyInterpolation KeyInterpolationFromString(const std::string& name) {
   for (int i = 0; i < 4; ++i) {
     if (name == kNames[i]) return static_cast<KeyInterpolation>(i);
   }
-  throw Error("unknown interpolation '" + name + "' (expected step, linear, cubic or bezier)");
+  throw Error("unknown interpolation '" + Excerpt(name) +
+              "' (expected step, linear, cubic or bezier)");
 }
 
 Key MakeKey(double time, float value, KeyInterpolation interpolation) {

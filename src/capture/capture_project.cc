@@ -4,6 +4,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
 
 namespace facies {
 namespace {
@@ -31,6 +32,7 @@ Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& where) {
 CaptureProject ParseCaptureProject(std::string_view text, std::string_view source_view,
                                    const std::filesystem::path& folder) {
   const std::string source(source_view);
+  CheckJsonNesting(text, source);
   const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) Fail(source, "not valid JSON");
   if (!root.is_object() || !root.contains("facies_capture"))

@@ -5,7 +5,9 @@ facies_add_library(NAME core
     check.cc
     data_dir.cc
     file.cc
+    json_text.cc
     kd_tree.cc
+    limits.cc
     mesh.cc
     morph_animation.cc
     names.cc

@@ -1,12 +1,12 @@
 #include "facies/core/file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include "facies/core/error.h"
@@ -15,10 +15,13 @@ namespace facies {
 namespace fs = std::filesystem;
 namespace {
 
+// A path as messages show it: cut to a sane length (a path may be 4 KiB).
+std::string Shown(const fs::path& path) { return Excerpt(path.string(), 240); }
+
 // Built with append: GCC 12 warns falsely (-Wrestrict) on "'" + std::string.
 std::string Quote(const fs::path& path) {
   std::string quoted(1, '\'');
-  quoted.append(path.string()).push_back('\'');
+  quoted.append(Shown(path)).push_back('\'');
   return quoted;
 }
 
@@ -73,21 +76,58 @@ void WriteFileAtomically(const fs::path& path, std::string_view bytes) {
   }
 }
 
-std::string ReadFileToString(const fs::path& path) {
-  std::error_code ec;
-  const fs::file_status status = fs::status(path, ec);
-  if (!fs::exists(status)) throw Error(path.string() + ": no such file");
-  if (fs::is_directory(status)) throw Error(path.string() + ": is a directory, expected a file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot open: " + ErrnoText());
-  std::string bytes;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw Error(path.string() + ": cannot read");
-  bytes.resize(static_cast<size_t>(size));
-  in.seekg(0);
-  in.read(bytes.data(), size);
-  if (!in) throw Error(path.string() + ": cannot read");
+uint64_t CheckInputFile(const fs::path& path, uint64_t max_bytes) {
+  if (path.empty()) throw Error("an input file name is empty");
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) {
+    if (errno == ENOENT || errno == ENOTDIR) throw Error(Shown(path) + ": no such file");
+    throw Error(Shown(path) + ": cannot read: " + ErrnoText());
+  }
+  const char* kind = nullptr;
+  if (S_ISDIR(info.st_mode)) kind = "a directory";
+  if (S_ISFIFO(info.st_mode)) kind = "a FIFO (named pipe)";
+  if (S_ISSOCK(info.st_mode)) kind = "a socket";
+  if (S_ISCHR(info.st_mode)) kind = "a character device";
+  if (S_ISBLK(info.st_mode)) kind = "a block device";
+  if (kind != nullptr || !S_ISREG(info.st_mode)) {
+    throw Error(Shown(path) + ": is " + (kind ? kind : "not a regular file") +
+                ", expected a regular file");
+  }
+  const auto size = static_cast<uint64_t>(info.st_size);
+  if (size > max_bytes) {
+    throw Error(Shown(path) + ": is " + std::to_string(size) + " bytes, more than the " +
+                std::to_string(max_bytes) + " facies reads");
+  }
+  return size;
+}
+
+std::string ReadFileToString(const fs::path& path, uint64_t max_bytes) {
+  CheckInputFile(path, max_bytes);
+  // O_NONBLOCK: a FIFO swapped in after the check must not block the open; fstat then checks
+  // what was opened.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) throw Error(Shown(path) + ": cannot open: " + ErrnoText());
+  struct stat info {};
+  if (::fstat(fd, &info) != 0 || !S_ISREG(info.st_mode) ||
+      static_cast<uint64_t>(info.st_size) > max_bytes) {
+    ::close(fd);
+    throw Error(Shown(path) + ": changed while it was read, expected a regular file");
+  }
+  std::string bytes(static_cast<size_t>(info.st_size), '\0');
+  size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::read(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const std::string reason = ErrnoText();
+      ::close(fd);
+      throw Error(Shown(path) + ": cannot read: " + reason);
+    }
+    if (n == 0) break;  // shrank while read: take what is there
+    done += static_cast<size_t>(n);
+  }
+  ::close(fd);
+  bytes.resize(done);
   return bytes;
 }
 

@@ -1,6 +1,7 @@
 #include "facies/core/morph_animation.h"
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 
 namespace facies {
 
@@ -21,7 +22,8 @@ Interpolation InterpolationFromString(const std::string& name) {
        {Interpolation::kStep, Interpolation::kLinear, Interpolation::kCubicSpline}) {
     if (name == ToString(i)) return i;
   }
-  throw Error("unknown interpolation '" + name + "' (expected STEP, LINEAR or CUBICSPLINE)");
+  throw Error("unknown interpolation '" + Excerpt(name) +
+              "' (expected STEP, LINEAR or CUBICSPLINE)");
 }
 
 }  // namespace facies

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "facies/core/limits.h"
+
 namespace facies {
 namespace {
 
@@ -54,7 +56,7 @@ std::vector<std::string> CloseMatches(std::string_view name,
 
 std::string UnknownNameMessage(std::string_view what, std::string_view name,
                                const std::vector<std::string>& candidates) {
-  std::string message = "unknown " + std::string(what) + " '" + std::string(name) + "'";
+  std::string message = "unknown " + std::string(what) + " '" + Excerpt(name) + "'";
   const std::vector<std::string> close = CloseMatches(name, candidates);
   for (size_t i = 0; i < close.size(); ++i) {
     message += (i == 0 ? "; did you mean '" : ", '") + close[i] + "'";

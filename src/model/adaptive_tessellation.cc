@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "welded_mesh.h"
 
 namespace facies {
@@ -50,6 +51,8 @@ void AdaptiveTessellationOptions::Check() const {
   if (!(tolerance > 0)) throw Error("tolerance: must be positive");
   if (max_depth < 0 || max_depth > 20) throw Error("max_depth: expected 0..20");
   if (min_depth < 0 || min_depth > max_depth) throw Error("min_depth: expected 0..max_depth");
+  if (max_cells < 1 || max_cells > limits::kMaxMeshFaces / 8)
+    throw Error("max_cells: expected 1.." + std::to_string(limits::kMaxMeshFaces / 8));
 }
 
 Mesh TessellateAdaptive(const ParametricSurface& surface,
@@ -125,6 +128,13 @@ Mesh TessellateAdaptive(const ParametricSurface& surface,
     const Cell c = todo.back();
     todo.pop_back();
     if (c.depth < D && (c.depth < options.min_depth || !flat(c))) {
+      // Checked as it grows: a tolerance far below the surface's size would split every cell
+      // to max_depth (4^max_depth cells each).
+      if (static_cast<int64_t>(leaves.size() + todo.size()) + 4 > options.max_cells) {
+        throw Error("tessellation: tolerance " + FormatNumber(options.tolerance) +
+                    " needs more than " + std::to_string(options.max_cells) +
+                    " cells (max_cells); use a larger tolerance");
+      }
       split(c, &todo);
     } else {
       leaves[Key(c.x, c.y)] = c.depth;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 
 namespace facies {
 namespace implicit {
@@ -98,29 +99,37 @@ Eigen::Vector3d ImplicitGradient(const ImplicitField& field, const Eigen::Vector
   return g;
 }
 
-void CheckGridSize(int nx, int ny, int nz, const std::string& what) {
-  const double samples = static_cast<double>(nx) * ny * nz;
-  if (samples <= 512.0 * 512 * 512) return;
-  char text[200];
+Eigen::Vector3i GridCounts(const Eigen::Vector3d& extent, int extra, const std::string& what,
+                           int64_t max_samples) {
+  const Eigen::Vector3d counts = extent.array().ceil() + extra;
+  const double samples = counts.prod();
+  if (counts.allFinite() && counts.minCoeff() >= 1 && samples <= static_cast<double>(max_samples))
+    return counts.cast<int>();
+  const double gib = samples * sizeof(float) / (1024.0 * 1024 * 1024);
+  char text[240];
   std::snprintf(text, sizeof text,
-                "%s: %d x %d x %d samples would need %.1f GiB; at most 512^3 (0.5 GiB): use a "
-                "larger spacing",
-                what.c_str(), nx, ny, nz, samples * sizeof(float) / (1024.0 * 1024 * 1024));
+                gib < 1e5 ? "%s: %.4g x %.4g x %.4g samples would need %.1f GiB; at most %lld "
+                            "samples%s: use a larger spacing"
+                          : "%s: %.4g x %.4g x %.4g samples would need %.3g GiB; at most %lld "
+                            "samples%s: use a larger spacing",
+                what.c_str(), counts.x(), counts.y(), counts.z(), gib,
+                static_cast<long long>(max_samples),
+                max_samples == limits::kMaxGridSamples ? " (512^3)" : "");
   throw Error(text);
 }
 
 VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
                       const Eigen::Vector3d& max, double spacing) {
-  if (!(spacing > 0) || !((max - min).minCoeff() > 0))
-    throw Error("voxel grid: expected min < max and a positive spacing");
+  if (!(spacing > 0) || !std::isfinite(spacing) || !((max - min).minCoeff() > 0) ||
+      !min.allFinite() || !max.allFinite())
+    throw Error("voxel grid: expected finite min < max and a positive spacing");
   VoxelGrid grid;
   grid.origin = min;
   grid.spacing = spacing;
-  const Eigen::Vector3d size = (max - min) / spacing;
-  grid.nx = static_cast<int>(std::ceil(size.x())) + 1;
-  grid.ny = static_cast<int>(std::ceil(size.y())) + 1;
-  grid.nz = static_cast<int>(std::ceil(size.z())) + 1;
-  CheckGridSize(grid.nx, grid.ny, grid.nz, "voxel grid");
+  const Eigen::Vector3i counts = GridCounts((max - min) / spacing, 1, "voxel grid");
+  grid.nx = counts.x();
+  grid.ny = counts.y();
+  grid.nz = counts.z();
   grid.values.resize(static_cast<size_t>(grid.nx) * grid.ny * grid.nz);
   for (int k = 0; k < grid.nz; ++k) {
     for (int j = 0; j < grid.ny; ++j) {

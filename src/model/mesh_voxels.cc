@@ -30,10 +30,10 @@ VoxelGrid VoxelizeMesh(const Mesh& mesh, const MeshVoxelOptions& options) {
   grid.spacing = h;
   grid.origin = lo - options.padding * h * Eigen::Vector3d::Ones();
   const Eigen::Vector3d size = (hi - lo) / h;
-  grid.nx = static_cast<int>(std::ceil(size.x())) + 2 * options.padding + 1;
-  grid.ny = static_cast<int>(std::ceil(size.y())) + 2 * options.padding + 1;
-  grid.nz = static_cast<int>(std::ceil(size.z())) + 2 * options.padding + 1;
-  CheckGridSize(grid.nx, grid.ny, grid.nz, "voxelising");
+  const Eigen::Vector3i counts = GridCounts(size, 2 * options.padding + 1, "voxelising");
+  grid.nx = counts.x();
+  grid.ny = counts.y();
+  grid.nz = counts.z();
   const float far = static_cast<float>(options.band * h);
   grid.values.assign(static_cast<size_t>(grid.nx) * grid.ny * grid.nz, far);
   auto sample = [&](int i, int j, int k) {

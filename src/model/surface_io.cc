@@ -8,6 +8,8 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
+#include "facies/core/limits.h"
 #include "facies/model/adaptive_tessellation.h"
 #include "facies/model/hierarchical_surface.h"
 #include "facies/model/nurbs.h"
@@ -21,9 +23,18 @@ using nlohmann::json;
   throw Error(where + ": " + what);
 }
 
+// Every length, coordinate and parameter in a surface file: finite and within
+// limits::kMaxCoordinate, so that sampling and tessellation keep their precision.
+bool InRange(double value) { return std::abs(value) <= limits::kMaxCoordinate; }
+
 double Number(const json& j, const char* field, const std::string& where) {
   if (!j.contains(field) || !j[field].is_number()) Fail(where + "." + field, "expected a number");
-  return j[field].get<double>();
+  const double value = j[field].get<double>();
+  if (!InRange(value)) {
+    Fail(where + "." + field, "expected a number within +-" + FormatNumber(limits::kMaxCoordinate) +
+                                  ", got " + Excerpt(j[field].dump()));
+  }
+  return value;
 }
 
 // A JSON [x, y, z]; anything else fails at `at` with `what`.
@@ -32,7 +43,12 @@ Eigen::Vector3d Xyz(const json& value, const std::string& at,
   if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() ||
       !value[2].is_number())
     Fail(at, what);
-  return {value[0].get<double>(), value[1].get<double>(), value[2].get<double>()};
+  const Eigen::Vector3d xyz(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
+  if (!InRange(xyz.x()) || !InRange(xyz.y()) || !InRange(xyz.z())) {
+    Fail(at, "expected coordinates within +-" + FormatNumber(limits::kMaxCoordinate) + ", got " +
+                 Excerpt(value.dump()));
+  }
+  return xyz;
 }
 
 Eigen::Vector3d Vector(const json& j, const char* field, const std::string& where) {
@@ -41,19 +57,38 @@ Eigen::Vector3d Vector(const json& j, const char* field, const std::string& wher
   return Xyz(j[field], at);
 }
 
-ImplicitField Shape(const json& j, const std::string& where) {
+// Shapes read so far and the nesting depth: both bounded (limits::kMaxCsgShapes and
+// kMaxCsgDepth), since the field calls every shape at every sample, through one call per level.
+struct ShapeCount {
+  int shapes = 0;
+};
+
+ImplicitField Shape(const json& j, const std::string& where, int depth, ShapeCount* count) {
   using namespace implicit;
+  if (depth > limits::kMaxCsgDepth) {
+    Fail(where, "shapes are nested more than " + std::to_string(limits::kMaxCsgDepth) + " deep");
+  }
+  if (++count->shapes > limits::kMaxCsgShapes) {
+    Fail(where, "more than " + std::to_string(limits::kMaxCsgShapes) + " shapes in one scene");
+  }
   if (!j.is_object() || j.size() != 1)
     Fail(where, "expected one shape: {\"sphere\": {...}}, {\"union\": [...]}, ...");
-  const auto& [kind, body] = *j.items().begin();
-  const std::string at = where + "." + kind;
+  // Not a structured binding: clang 14 cannot capture one in the lambda below.
+  const std::string kind = j.items().begin().key();
+  const json& body = j.items().begin().value();
+  const std::string at = where + "." + Excerpt(kind, 24);
   auto list = [&](size_t at_least) {
-    const json& shapes = body.is_array() ? body : body.value("shapes", json());
+    // By pointer: a conditional of json values would copy the whole subtree, recursively.
+    static const json kNone;
+    const json* list_of = &kNone;
+    if (body.is_array()) list_of = &body;
+    if (body.is_object() && body.contains("shapes")) list_of = &body["shapes"];
+    const json& shapes = *list_of;
     if (!shapes.is_array() || shapes.size() < at_least)
       Fail(at, "expected " + std::to_string(at_least) + " or more shapes");
     std::vector<ImplicitField> out;
     for (size_t i = 0; i < shapes.size(); ++i)
-      out.push_back(Shape(shapes[i], at + "[" + std::to_string(i) + "]"));
+      out.push_back(Shape(shapes[i], at + "[" + std::to_string(i) + "]", depth + 1, count));
     return out;
   };
   if (kind == "sphere") return Sphere(Vector(body, "centre", at), Number(body, "radius", at));
@@ -97,7 +132,8 @@ ImplicitField Shape(const json& j, const std::string& where) {
                               Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()));
     }
     if (!body.contains("shape")) Fail(at, "shape: missing");
-    return Transform(Shape(body["shape"], at + ".shape"), world_from_local.matrix());
+    return Transform(Shape(body["shape"], at + ".shape", depth + 1, count),
+                     world_from_local.matrix());
   }
   Fail(at,
        "unknown shape (sphere, ellipsoid, box, capsule, cylinder, torus, plane, union, "
@@ -108,13 +144,16 @@ std::vector<double> Numbers(const json& j, const char* field, const std::string&
   if (!j.contains(field) || !j[field].is_array()) Fail(where + "." + field, "expected numbers");
   std::vector<double> out;
   for (const json& v : j[field]) {
-    if (!v.is_number()) Fail(where + "." + field, "expected numbers");
+    if (!v.is_number() || !InRange(v.get<double>()))
+      Fail(where + "." + field,
+           "expected numbers within +-" + FormatNumber(limits::kMaxCoordinate));
     out.push_back(v.get<double>());
   }
   return out;
 }
 
-Mesh Nurbs(const json& root, const std::string& source, std::optional<double> tolerance) {
+Mesh Nurbs(const json& root, const std::string& source, std::optional<double> tolerance,
+           int64_t max_samples) {
   NurbsSurface s;
   if (root.contains("sphere")) {
     s = NurbsSurface::Sphere(Number(root["sphere"], "radius", source + ": sphere"));
@@ -126,6 +165,14 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
     const std::vector<double> degree = Numbers(root, "degree", source);
     const std::vector<double> count = Numbers(root, "count", source);
     if (degree.size() != 2 || count.size() != 2) Fail(source, "degree, count: expected [u, v]");
+    for (const double d : degree) {
+      if (d != std::floor(d) || d < 1 || d > 15)
+        Fail(source + ": degree", "expected 1..15 each way");
+    }
+    for (const double c : count) {
+      if (c != std::floor(c) || c < 2 || c > 4096)
+        Fail(source + ": count", "expected 2..4096 each way");
+    }
     s.degree_u = static_cast<int>(degree[0]);
     s.degree_v = static_cast<int>(degree[1]);
     s.count_u = static_cast<int>(count[0]);
@@ -185,7 +232,12 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
   if (tolerance) {
     AdaptiveTessellationOptions options;
     options.tolerance = *tolerance;
-    return TessellateAdaptive(ParametricOf(h), options);
+    options.max_cells = std::min(options.max_cells, max_samples);
+    try {
+      return TessellateAdaptive(ParametricOf(h), options);
+    } catch (const Error& e) {
+      Fail(source, e.what());
+    }
   }
   int su = 48, sv = 24;
   if (root.contains("tessellation")) {
@@ -196,6 +248,11 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
     su = static_cast<int>(t[0]);
     sv = static_cast<int>(t[1]);
   }
+  if (static_cast<int64_t>(su + 1) * (sv + 1) > max_samples) {
+    Fail(source + ": tessellation", std::to_string(su) + " x " + std::to_string(sv) +
+                                        " segments would make more than " +
+                                        std::to_string(max_samples) + " vertices");
+  }
   return Tessellate(h, su, sv);
 }
 
@@ -204,23 +261,29 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
 Mesh SurfaceFromJson(std::string_view text, std::string_view source_view,
                      const SurfaceReadOptions& read) {
   const std::string source(source_view);
+  CheckJsonNesting(text, source);
   const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) Fail(source, "not valid JSON");
-  if (root.is_object() && root.contains("facies_nurbs")) return Nurbs(root, source, read.tolerance);
+  if (root.is_object() && root.contains("facies_nurbs"))
+    return Nurbs(root, source, read.tolerance, read.max_samples);
   if (read.tolerance)
     Fail(source, "a tolerance applies to NURBS surfaces; an implicit scene has its grid");
   if (!root.is_object() || !root.contains("facies_implicit"))
     Fail(source, "expected {\"facies_nurbs\": 1, ...} or {\"facies_implicit\": 1, ...}");
   if (!root.contains("shape")) Fail(source, "shape: missing");
-  const ImplicitField field = Shape(root["shape"], source + ": shape");
+  ShapeCount count;
+  const ImplicitField field = Shape(root["shape"], source + ": shape", 0, &count);
   if (!root.contains("grid") || !root["grid"].is_object())
     Fail(source, "grid: expected {min, max, spacing}");
   const json& grid = root["grid"];
   const std::string at = source + ": grid";
   VoxelGrid samples;
+  const Eigen::Vector3d min = Vector(grid, "min", at), max = Vector(grid, "max", at);
+  const double spacing = Number(grid, "spacing", at);
   try {
-    samples = SampleField(field, Vector(grid, "min", at), Vector(grid, "max", at),
-                          Number(grid, "spacing", at));
+    if (spacing > 0 && (max - min).minCoeff() > 0)
+      GridCounts((max - min) / spacing, 1, "voxel grid", read.max_samples);  // throws past it
+    samples = SampleField(field, min, max, spacing);
   } catch (const Error& e) {
     Fail(at, e.what());
   }

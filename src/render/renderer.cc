@@ -8,6 +8,7 @@
 #include "egl_context.h"
 #include "facies/core/bounding_box.h"
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "facies/core/normals.h"
 #include "facies/core/triangulation.h"
 
@@ -233,7 +234,7 @@ Shading ShadingFromString(const std::string& name) {
   for (int i = 0; i < 3; ++i) {
     if (name == kShadingNames[i]) return static_cast<Shading>(i);
   }
-  throw Error("unknown shading '" + name + "' (expected flat, gouraud or phong)");
+  throw Error("unknown shading '" + Excerpt(name) + "' (expected flat, gouraud or phong)");
 }
 
 const char* ToString(CameraPreset camera) { return kCameraNames[static_cast<int>(camera)]; }
@@ -244,7 +245,7 @@ CameraPreset CameraPresetFromString(const std::string& name) {
   for (int i = 0; i < 6; ++i) {
     if (name == kCameraNames[i]) return static_cast<CameraPreset>(i);
   }
-  throw Error("unknown camera '" + name +
+  throw Error("unknown camera '" + Excerpt(name) +
               "' (expected front, three-quarter[-left|-right], profile[-left|-right] or mouth)");
 }
 

@@ -1,6 +1,7 @@
 #include "facies/rig/blendshapes.h"
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "facies/rig/expressions.h"
 
 namespace facies {
@@ -22,7 +23,7 @@ BlendshapeSet BlendshapeSetFromString(const std::string& name) {
        {BlendshapeSet::kArkit, BlendshapeSet::kActionUnits, BlendshapeSet::kParams}) {
     if (name == ToString(set)) return set;
   }
-  throw Error("unknown blendshape set '" + name + "' (expected arkit, aus or params)");
+  throw Error("unknown blendshape set '" + Excerpt(name) + "' (expected arkit, aus or params)");
 }
 
 Mesh MakeBlendshapes(const Rig& rig, BlendshapeSet set) {

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "facies/core/names.h"
 
 namespace facies {
@@ -32,9 +34,9 @@ float FacsIntensity(std::string_view text) {
   if (text.size() == 1 && text[0] >= 'A' && text[0] <= 'E') return 0.2f * (text[0] - 'A' + 1);
   float value = 0.0f;
   const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
-    throw Error("intensity '" + std::string(text) +
-                "': expected a number 0..1 or a FACS letter A-E");
+  if (result.ec != std::errc() || result.ptr != text.data() + text.size() ||
+      !std::isfinite(value)) {
+    throw Error("intensity '" + Excerpt(text) + "': expected a number 0..1 or a FACS letter A-E");
   }
   return value;
 }

@@ -1,10 +1,14 @@
 #include "facies/rig/landmark_fit.h"
 
+#include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
 #include "facies/core/kd_tree.h"
+#include "facies/core/limits.h"
 #include "facies/core/names.h"
 #include "facies/model/ict_head.h"
 
@@ -12,6 +16,7 @@ namespace facies {
 
 void ApplyLandmarkJson(std::string_view text, std::string_view source_view, Mesh* mesh) {
   const std::string source(source_view);
+  CheckJsonNesting(text, source);
   const nlohmann::json root = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
   if (root.is_discarded() || !root.is_object() || !root.contains("landmarks")) {
     throw Error(source + ": expected {\"landmarks\": ...} (see docs/formats.md)");
@@ -47,16 +52,26 @@ void ApplyLandmarkJson(std::string_view text, std::string_view source_view, Mesh
     const std::string where = source + ": landmarks: " + name;
     int vertex = -1;
     if (value->is_number_integer()) {
-      vertex = value->get<int>();
-      if (vertex < 0 || vertex >= mesh->NumVertices()) {
-        throw Error(where + ": vertex " + std::to_string(vertex) +
-                    " is out of range (the mesh has " + std::to_string(mesh->NumVertices()) + ")");
+      // As written: an unsigned above 2^63 would wrap as a signed read.
+      if (value->is_number_unsigned()
+              ? value->get<uint64_t>() >= static_cast<uint64_t>(mesh->NumVertices())
+              : (value->get<int64_t>() < 0 || value->get<int64_t>() >= mesh->NumVertices())) {
+        throw Error(where + ": vertex " + value->dump() + " is out of range (the mesh has " +
+                    std::to_string(mesh->NumVertices()) + ")");
       }
+      vertex = static_cast<int>(value->get<int64_t>());
     } else if (value->is_array() && value->size() == 3 && (*value)[0].is_number() &&
                (*value)[1].is_number() && (*value)[2].is_number()) {
-      vertex = tree.Nearest(Vec3f((*value)[0].get<float>(), (*value)[1].get<float>(),
-                                  (*value)[2].get<float>()))
-                   .index;
+      Vec3f point;
+      for (int i = 0; i < 3; ++i) {
+        const double x = (*value)[i].get<double>();
+        if (!(std::abs(x) <= limits::kMaxCoordinate)) {
+          throw Error(where + ": expected coordinates within +-" +
+                      FormatNumber(limits::kMaxCoordinate) + ", got " + Excerpt(value->dump()));
+        }
+        point[i] = static_cast<float>(x);
+      }
+      vertex = tree.Nearest(point).index;
     } else {
       throw Error(where + ": expected a vertex index or [x, y, z]");
     }

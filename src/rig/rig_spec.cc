@@ -5,6 +5,7 @@
 #include "facies/core/data_dir.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
 
 namespace facies {
 namespace {
@@ -274,6 +275,7 @@ DirectSpec Mirror(const DirectSpec& d) {
 
 RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
   const std::string src(source);
+  CheckJsonNesting(json_text, src);
   json root = json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded()) throw Error(src + ": not valid JSON");
   const Fields f(root, src);

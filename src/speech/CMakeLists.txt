@@ -3,9 +3,11 @@ facies_add_library(NAME speech
     alignment.cc
     audio.cc
     coarticulation.cc
+    dialogue_table.cc
     mfcc.cc
     mouth_cues.cc
     spoken_scene.cc
+    ssml.cc
     synthesizer.cc
     visemes.cc
   PUBLIC_DEPS facies::core facies::rig facies::anim Eigen3::Eigen

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <string_view>
 
 #include "facies/core/check.h"
 #include "facies/core/error.h"
@@ -53,29 +54,45 @@ sf_count_t MemoryTell(void* user) { return static_cast<MemoryFile*>(user)->posit
 
 }  // namespace
 
-Audio ReadAudio(const std::filesystem::path& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error))
-    throw Error(path.string() + ": no such audio file");
+Audio AudioFromBytes(std::string_view bytes, std::string_view source_view) {
+  const std::string source(source_view);
+  MemoryFile memory{std::string(bytes), 0};
+  SF_VIRTUAL_IO io{MemoryLength, MemorySeek, MemoryRead, MemoryWrite, MemoryTell};
   SF_INFO info{};
-  SNDFILE* file = sf_open(path.c_str(), SFM_READ, &info);
+  SNDFILE* file = sf_open_virtual(&io, SFM_READ, &info, &memory);
   if (file == nullptr) {
-    throw Error(path.string() + ": not an audio file libsndfile reads (WAV, FLAC, OGG, AIFF): " +
+    throw Error(source + ": not an audio file libsndfile reads (WAV, FLAC, OGG, AIFF): " +
                 sf_strerror(nullptr));
+  }
+  // libsndfile takes frame counts from headers: check them before the buffer is reserved.
+  if (info.samplerate < 1000 || info.samplerate > 384000 || info.channels < 1 ||
+      info.channels > 64 || info.frames < 0 ||
+      static_cast<double>(info.frames) > limits::kMaxDurationSeconds * info.samplerate) {
+    sf_close(file);
+    throw Error(source + ": " + std::to_string(info.frames) + " frames of " +
+                std::to_string(info.channels) + " channels at " + std::to_string(info.samplerate) +
+                " Hz: expected 1-64 channels at 1000-384000 Hz and at most " +
+                std::to_string(static_cast<int>(limits::kMaxDurationSeconds)) + " s");
   }
   Audio audio;
   audio.sample_rate = info.samplerate;
   std::vector<float> frames(static_cast<size_t>(info.frames) * info.channels);
   const sf_count_t read = sf_readf_float(file, frames.data(), info.frames);
   sf_close(file);
-  if (read <= 0 || info.samplerate <= 0) throw Error(path.string() + ": the audio file is empty");
+  if (read <= 0) throw Error(source + ": the audio file is empty");
   audio.samples.resize(read);
   for (sf_count_t i = 0; i < read; ++i) {
     float sum = 0.0f;
     for (int c = 0; c < info.channels; ++c) sum += frames[i * info.channels + c];
-    audio.samples[i] = sum / info.channels;
+    // A float file may hold NaN or infinities; they would poison every filter downstream.
+    const float mean = sum / info.channels;
+    audio.samples[i] = std::isfinite(mean) ? mean : 0.0f;
   }
   return audio;
+}
+
+Audio ReadAudio(const std::filesystem::path& path) {
+  return AudioFromBytes(ReadFileToString(path), path.string());
 }
 
 void WriteWav(const Audio& audio, const std::filesystem::path& path) {

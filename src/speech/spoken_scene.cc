@@ -7,6 +7,8 @@
 #include "facies/anim/scene.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
+#include "facies/core/limits.h"
 
 namespace facies {
 namespace {
@@ -23,11 +25,13 @@ constexpr double kRamp = 0.08;  // s: the speech layer's fade in and out around 
 
 std::vector<SceneLine> ParseSceneLines(std::string_view text, std::string_view source_view) {
   const std::string source(source_view);
+  CheckJsonNesting(text, source);
   const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (root.is_discarded() || !root.is_object() || !root.contains("say")) return {};
   const json& say = root["say"];
   if (!say.is_array()) Fail(source, "say: expected [{\"text\": ..., \"start\": seconds}, ...]");
   std::vector<SceneLine> lines;
+  size_t total_text = 0;
   for (size_t i = 0; i < say.size(); ++i) {
     const json& j = say[i];
     const std::string where = source + ": say[" + std::to_string(i) + "]";
@@ -35,9 +39,18 @@ std::vector<SceneLine> ParseSceneLines(std::string_view text, std::string_view s
     SceneLine line;
     if (!j.contains("text") || !j["text"].is_string()) Fail(where, "text: expected a string");
     line.text = j["text"].get<std::string>();
+    total_text += line.text.size();
+    if (total_text > limits::kMaxSpeechTextBytes) {
+      Fail(where, "text: the scene's lines add up to more than the " +
+                      std::to_string(limits::kMaxSpeechTextBytes) + " bytes facies speaks at once");
+    }
     if (j.contains("start")) {
-      if (!j["start"].is_number() || !(j["start"].get<double>() >= 0))
-        Fail(where, "start: expected seconds >= 0");
+      const double max = limits::kMaxDurationSeconds;
+      if (!j["start"].is_number() || !(j["start"].get<double>() >= 0) ||
+          !(j["start"].get<double>() <= max)) {
+        Fail(where, "start: expected seconds in 0.." + FormatNumber(max) + ", got " +
+                        Excerpt(j["start"].dump()));
+      }
       line.start = j["start"].get<double>();
     }
     if (j.contains("voice")) {
@@ -84,6 +97,11 @@ Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* 
       throw Error("say[" + std::to_string(k) + "]: " + e.what());
     }
     const double end = line.start + u.Duration();
+    if (end > limits::kMaxDurationSeconds) {
+      throw Error("say[" + std::to_string(k) + "]: ends at " + FormatNumber(end) +
+                  " s, after the " + FormatNumber(limits::kMaxDurationSeconds) +
+                  " s a timeline may last");
+    }
     if (line.start < previous_end) {
       char text[160];
       std::snprintf(text, sizeof text, "say[%zu]: starts at %.2f s, before say[%zu] ends (%.2f s)",

@@ -7,7 +7,9 @@
 #include <mutex>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "facies/core/names.h"
+#include "facies/speech/ssml.h"
 
 namespace facies {
 namespace {
@@ -149,8 +151,14 @@ Utterance Synthesize(std::string_view text, const SynthesisOptions& options) {
   options.Check();
   if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
     throw Error("the text is empty: nothing to say");
+  if (text.size() > limits::kMaxSpeechTextBytes) {
+    throw Error("the text is " + std::to_string(text.size()) + " bytes, more than the " +
+                std::to_string(limits::kMaxSpeechTextBytes) +
+                " facies speaks at once (split it into lines)");
+  }
+  if (options.ssml) CheckSsml(text, "the text");
   if (!HasSpeakableText(text)) {
-    throw Error("the text has nothing to say: '" + std::string(text.substr(0, 60)) +
+    throw Error("the text has nothing to say: '" + Excerpt(text) +
                 "' is only punctuation, symbols or emoji");
   }
   Capture capture;

@@ -98,7 +98,16 @@ TEST(SayTest, BatchDoesEveryLineOnceAndSkipsWhatIsDone) {
   test::WriteText(dir / "lines.tsv",
                   "# id\ttext\nguard_01\tHalt! Who goes there?\nguard_02\tMove along.\n"
                   "merchant_01\tFine wares for sale!\n");
+  // The output folder must exist (docs/cli.md): a missing one is an error, not created.
   auto run = Facies("say --batch lines.tsv --format tsv -o dialogue", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("the output folder 'dialogue' does not exist"));
+  test::WriteText(dir / "not_a_folder.obj", "");
+  run = Facies("say --batch lines.tsv --format tsv -o not_a_folder.obj", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("is not a folder"));
+  std::filesystem::create_directory(dir / "dialogue");
+  run = Facies("say --batch lines.tsv --format tsv -o dialogue", dir);
   ASSERT_EQ(run.code, 0) << run.err;
   for (const char* id : {"guard_01", "guard_02", "merchant_01"})
     EXPECT_TRUE(std::filesystem::exists(dir / "dialogue" / (std::string(id) + ".tsv"))) << id;

@@ -55,7 +55,7 @@ TEST(MeshIoTest, MissingEmptyAndDirectoryInputs) {
   EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / "missing.obj"); }),
             (dir / "missing.obj").string() + ": no such file");
   EXPECT_EQ(ErrorOf([&] { ReadMesh(dir.path()); }),
-            dir.path().string() + ": is a directory, expected a file");
+            dir.path().string() + ": is a directory, expected a regular file");
   for (const char* name : {"empty.obj", "empty.ply", "empty.glb"}) {
     test::WriteText(dir / name, "");
     EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / name); }),

@@ -64,7 +64,22 @@ TEST(PlyTest, HeaderErrorsNameTheLine) {
   EXPECT_EQ(ErrorOf([] {
               ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex x\nend_header\n", "h.ply");
             }),
-            "h.ply:3: expected 'element <name> <count>'");
+            "h.ply:3: expected 'element <name> <count>', got 'element vertex x'");
+  // A count with anything after its digits (the fuzzer's crash: "8_indices").
+  EXPECT_EQ(ErrorOf([] {
+              ReadPlyFromString("ply\nformat ascii 1.0\nelement vertex 8_indices\nend_header\n",
+                                "h.ply");
+            }),
+            "h.ply:3: expected 'element <name> <count>', got 'element vertex 8_indices'");
+  // A list where one number is used: the crash's second half (a list of none).
+  EXPECT_THAT(ErrorOf([] {
+                ReadPlyFromString(
+                    "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar "
+                    "float x\nproperty float y\nproperty float z\nend_header\n0 1 "
+                    "2\n",
+                    "h.ply");
+              }),
+              HasSubstr(": vertex 0 (x): expected one value, got a list of 0"));
   EXPECT_EQ(ErrorOf([] {
               ReadPlyFromString(
                   "ply\nformat ascii 1.0\nelement vertex 1\nproperty quux x\nend_header\n",

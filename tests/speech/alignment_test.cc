@@ -150,7 +150,7 @@ TEST(AudioTest, NotAudioIsAClearError) {
   EXPECT_THAT(test::ErrorOf([&] { ReadAudio(dir / "notes.wav"); }),
               HasSubstr("notes.wav: not an audio file"));
   EXPECT_THAT(test::ErrorOf([&] { ReadAudio(dir / "missing.wav"); }),
-              HasSubstr("missing.wav: no such audio file"));
+              HasSubstr("missing.wav: no such file"));
   EXPECT_THAT(test::ErrorOf([&] {
                 WriteWav(Audio{{0.0f}, 22050}, dir / "nowhere" / "x.wav");
               }),

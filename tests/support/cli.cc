@@ -7,10 +7,10 @@
 
 namespace facies::test {
 
-CliRun Facies(const std::string& args, const TempDir& dir) {
+CliRun Facies(const std::string& args, const TempDir& dir, const std::string& prefix) {
   const std::string err_path = (dir / ".stderr").string();
-  const std::string command =
-      "cd '" + dir.path().string() + "' && '" FACIES_CLI_PATH "' " + args + " 2>'" + err_path + "'";
+  const std::string command = "cd '" + dir.path().string() + "' && " + prefix + " '" +
+                              FACIES_CLI_PATH "' " + args + " 2>'" + err_path + "'";
   CliRun run;
   FILE* pipe = popen(command.c_str(), "r");
   char buffer[4096];

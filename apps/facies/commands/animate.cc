@@ -139,7 +139,7 @@ void AddAnimateCommand(CLI::App& app) {
                       "Head with the 68 landmarks (default: the built-in head)");
   command->add_option("--rig", options->rig, "Rig file (default: the built-in head's rig)");
   command->add_option("--fps", options->fps, "Frame rate of the output (default: the input's)")
-      ->check(CLI::Range(1.0, 240.0));
+      ->check(FiniteNumber(1.0, 240.0));
   command->add_option(
       "--targets", options->targets,
       "glTF morph targets: params (the rig's own shapes) or arkit (the 52; needs arkit: tracks). "

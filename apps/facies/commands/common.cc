@@ -1,9 +1,12 @@
 #include "commands/common.h"
 
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 
 #include "facies/core/error.h"
 #include "facies/core/io/mesh_io.h"
+#include "facies/core/limits.h"
 #include "facies/model/ict_head.h"
 
 namespace facies::cli {
@@ -44,6 +47,53 @@ std::string WithThousands(long long value) {
   std::string digits = std::to_string(value < 0 ? -value : value);
   for (int i = static_cast<int>(digits.size()) - 3; i > 0; i -= 3) digits.insert(i, ",");
   return value < 0 ? "-" + digits : digits;
+}
+
+CLI::Validator FiniteNumber(double min, double max, bool exclusive_min) {
+  const std::string range =
+      (exclusive_min ? "(" : "[") + FormatNumber(min) + ", " + FormatNumber(max) + "]";
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        double value = 0;
+        const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+        const bool number = !text.empty() && result.ec == std::errc() &&
+                            result.ptr == text.data() + text.size() && std::isfinite(value);
+        if (number && (exclusive_min ? value > min : value >= min) && value <= max) return {};
+        return "expected a number in " + range + ", got '" + Excerpt(text) + "'";
+      },
+      "NUMBER in " + range);
+}
+
+namespace {
+
+// The whole number `text` spells, if it is one (decimal digits, an optional '-').
+template <typename T>
+bool ParseWhole(const std::string& text, T* value) {
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return !text.empty() && result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
+
+}  // namespace
+
+CLI::Validator WholeNumber(int64_t min, int64_t max) {
+  const std::string range = std::to_string(min) + ".." + std::to_string(max);
+  return CLI::Validator(
+      [=](std::string& text) -> std::string {
+        int64_t value = 0;
+        if (ParseWhole(text, &value) && value >= min && value <= max) return {};
+        return "expected a whole number in " + range + ", got '" + Excerpt(text) + "'";
+      },
+      "INTEGER in " + range);
+}
+
+CLI::Validator UnsignedWholeNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        uint64_t value = 0;
+        if (ParseWhole(text, &value)) return {};
+        return "expected a whole number in 0..18446744073709551615, got '" + Excerpt(text) + "'";
+      },
+      "INTEGER >= 0");
 }
 
 }  // namespace facies::cli

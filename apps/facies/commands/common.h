@@ -1,10 +1,13 @@
 // Helpers shared by the verbs: loading the input mesh (or the built-in head) and reporting.
 #pragma once
 
+#include <CLI/CLI.hpp>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "facies/core/limits.h"
 #include "facies/core/mesh.h"
 
 namespace facies::cli {
@@ -21,5 +24,14 @@ void PrintNotes(const std::vector<std::string>& notes);
 bool IsGltfPath(const std::string& path);
 // "26,719"
 std::string WithThousands(long long value);
+
+// CLI11 checks of an option's text as typed, before it is converted: CLI::Range lets "nan"
+// through and CLI11's integer conversions wrap values out of the type's range.
+// A finite number in [min, max] ((min, max] when `exclusive_min`).
+CLI::Validator FiniteNumber(double min, double max, bool exclusive_min = false);
+// A whole number in [min, max], written in decimal digits (a leading '-' when min < 0).
+CLI::Validator WholeNumber(int64_t min, int64_t max);
+// A whole number in [0, 2^64 - 1].
+CLI::Validator UnsignedWholeNumber();
 
 }  // namespace facies::cli

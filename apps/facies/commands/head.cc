@@ -74,17 +74,20 @@ void AddHeadCommand(CLI::App& app) {
   auto options = std::make_shared<HeadOptions>();
   CLI::App* command = app.add_subcommand(
       "head", "Write the built-in head, optionally as a new identity of its morphable model");
-  auto* seed = command->add_option("--identity-seed", options->seed,
-                                   "Draw the 100 identity weights from N(0, 1) with this seed");
+  auto* seed = command
+                   ->add_option("--identity-seed", options->seed,
+                                "Draw the 100 identity weights from N(0, 1) with this seed")
+                   ->check(UnsignedWholeNumber());
   auto* weights = command
                       ->add_option("--identity", options->weights,
                                    "Identity weights w1,w2,... (missing ones are 0)")
-                      ->delimiter(',');
+                      ->delimiter(',')
+                      ->check(FiniteNumber(-100.0, 100.0));
   seed->excludes(weights);
   command
       ->add_option("--identity-scale", options->scale,
                    "Standard deviation of the drawn weights (with --identity-seed)")
-      ->check(CLI::Range(0.0f, 3.0f))
+      ->check(FiniteNumber(0.0, 3.0))
       ->needs(seed);
   command
       ->add_option("--param", options->params,

@@ -121,7 +121,7 @@ void AddRenderCommand(CLI::App& app) {
                       "For a video: the head to animate (default: the built-in head)");
   command->add_option("--audio", o->audio, "For a video: a sound track (WAV) to mux");
   command->add_option("--fps", o->fps, "For a video: frames per second (default: the animation's)")
-      ->check(CLI::Range(1.0, 240.0));
+      ->check(FiniteNumber(1.0, 240.0));
   command->add_option("--au", o->aus, "Action units, as for 'facies pose'")->delimiter(',');
   command->add_option("--emotion", o->emotions, "Emotions, as for 'facies pose'")->delimiter(',');
   command->add_option("--arkit", o->arkit, "ARKit shapes, as for 'facies pose'")->delimiter(',');
@@ -135,8 +135,10 @@ void AddRenderCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--shading", o->shading, "flat, gouraud or phong")->capture_default_str();
   command->add_option("--size", o->size, "WIDTHxHEIGHT, up to 3840x2160")->capture_default_str();
-  command->add_option("--yaw", o->yaw, "Orbit the camera, degrees toward the subject's left");
-  command->add_option("--pitch", o->pitch, "Orbit the camera, degrees up");
+  command->add_option("--yaw", o->yaw, "Orbit the camera, degrees toward the subject's left")
+      ->check(FiniteNumber(-360.0, 360.0));
+  command->add_option("--pitch", o->pitch, "Orbit the camera, degrees up")
+      ->check(FiniteNumber(-90.0, 90.0));
   command->add_flag("--wireframe", o->wireframe, "Draw the mesh's edges over the shading");
   command->add_flag(
       "--muscle-overlay", o->muscles_overlay,

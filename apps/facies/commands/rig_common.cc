@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 
 #include "commands/common.h"
 #include "facies/core/error.h"
@@ -25,8 +26,10 @@ std::vector<std::pair<std::string, float>> ParseAssignments(const std::vector<st
     const char* begin = item.data() + (eq == std::string::npos ? 0 : eq + 1);
     const char* end = item.data() + item.size();
     const auto result = std::from_chars(begin, end, value);
-    if (eq == std::string::npos || eq == 0 || result.ec != std::errc() || result.ptr != end) {
-      throw Error(option + ": expected NAME=VALUE, got '" + item + "'");
+    if (eq == std::string::npos || eq == 0 || result.ec != std::errc() || result.ptr != end ||
+        !std::isfinite(value)) {
+      throw Error(option + ": expected NAME=VALUE with a finite number, got '" + Excerpt(item) +
+                  "'");
     }
     out.emplace_back(item.substr(0, eq), value);
   }
@@ -68,7 +71,7 @@ std::pair<std::string, std::string> SplitAssignment(const std::string& item,
                                                     const std::string& option) {
   const size_t eq = item.find('=');
   if (eq == 0 || eq + 1 == item.size())
-    throw Error(option + ": expected NAME=VALUE, got '" + item + "'");
+    throw Error(option + ": expected NAME=VALUE, got '" + Excerpt(item) + "'");
   if (eq == std::string::npos) return {item, ""};  // full intensity
   return {item.substr(0, eq), item.substr(eq + 1)};
 }

@@ -22,6 +22,7 @@
 #include "facies/rig/expressions.h"
 #include "facies/speech/alignment.h"
 #include "facies/speech/coarticulation.h"
+#include "facies/speech/dialogue_table.h"
 #include "facies/speech/mouth_cues.h"
 #include "facies/speech/synthesizer.h"
 
@@ -223,51 +224,25 @@ std::string Write(const SayOptions& o, const Spoken& spoken, const Rig& rig, For
   return "";
 }
 
-struct BatchLine {
-  std::string id, text;
-};
-
-std::vector<BatchLine> ReadBatch(const std::string& path) {
-  const std::string content = ReadFileToString(path);
-  std::vector<BatchLine> lines;
-  size_t begin = 0;
-  for (int number = 1; begin < content.size(); ++number) {
-    size_t end = content.find('\n', begin);
-    if (end == std::string::npos) end = content.size();
-    std::string line = content.substr(begin, end - begin);
-    begin = end + 1;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty() || line[0] == '#') continue;
-    const size_t tab = line.find('\t');
-    const std::string where = path + ":" + std::to_string(number);
-    if (tab == std::string::npos) throw Error(where + ": expected id<TAB>text");
-    BatchLine entry{line.substr(0, tab), line.substr(tab + 1)};
-    if (entry.id.empty() ||
-        entry.id.find_first_not_of(
-            "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
-            std::string::npos ||
-        entry.id[0] == '.') {
-      throw Error(where + ": id '" + entry.id +
-                  "' must be letters, digits, '_', '-' or '.' (it names the output file)");
-    }
-    for (const BatchLine& other : lines) {
-      if (other.id == entry.id) throw Error(where + ": id '" + entry.id + "' repeats");
-    }
-    lines.push_back(std::move(entry));
-  }
-  if (lines.empty()) throw Error(path + ": no lines (expected id<TAB>text per line)");
-  return lines;
-}
-
 void RunBatch(const SayOptions& o, const Rig& rig) {
   if (!o.audio.empty()) throw Error("--batch: takes text only, not --audio");
-  const std::vector<BatchLine> lines = ReadBatch(o.batch);
+  const std::vector<DialogueLine> lines = ReadDialogueTable(o.batch);
   const Format format = o.format.empty() ? Format::kMp4 : FormatOf(o, "");
-  std::filesystem::create_directories(o.output);
+  // The folder must be there (docs/cli.md): creating one from a typo would scatter outputs.
+  std::error_code error;
+  const auto status = std::filesystem::status(o.output, error);
+  if (!std::filesystem::exists(status)) {
+    throw Error("--batch: the output folder '" + Excerpt(o.output) +
+                "' does not exist (create it first)");
+  }
+  if (!std::filesystem::is_directory(status)) {
+    throw Error("--batch: -o '" + Excerpt(o.output) + "' is not a folder (expected the folder " +
+                "the lines are written into)");
+  }
   std::vector<size_t> todo;
   for (size_t i = 0; i < lines.size(); ++i) {
-    if (!std::filesystem::exists(std::filesystem::path(o.output) /
-                                 (lines[i].id + ExtensionOf(format))))
+    if (!std::filesystem::exists(
+            std::filesystem::path(o.output) / (lines[i].id + ExtensionOf(format)), error))
       todo.push_back(i);
   }
   const size_t skipped = lines.size() - todo.size();
@@ -282,7 +257,7 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   auto work = [&] {
     std::unique_ptr<Renderer> renderer;
     for (size_t k = next++; k < todo.size(); k = next++) {
-      const BatchLine& line = lines[todo[k]];
+      const DialogueLine& line = lines[todo[k]];
       try {
         if (format == Format::kMp4 && !renderer) renderer = std::make_unique<Renderer>();
         const Spoken spoken = Speak(o, line.text, rig);
@@ -358,8 +333,12 @@ void AddSayCommand(CLI::App& app) {
                       "A dialogue table: one 'id<TAB>text' per line; -o names the folder");
   command->add_option("--voice", o->voice, "espeak-ng voice (see 'facies voices')")
       ->capture_default_str();
-  command->add_option("--rate", o->rate, "Words per minute (80-450)")->capture_default_str();
-  command->add_option("--pitch", o->pitch, "Base pitch (0-100)")->capture_default_str();
+  command->add_option("--rate", o->rate, "Words per minute (80-450)")
+      ->check(WholeNumber(80, 450))
+      ->capture_default_str();
+  command->add_option("--pitch", o->pitch, "Base pitch (0-100)")
+      ->check(WholeNumber(0, 100))
+      ->capture_default_str();
   command->add_flag("--ssml", o->ssml, "The text is SSML");
   command->add_option("--emotion", o->emotions, "Say it with an expression: happiness=0.5")
       ->delimiter(',');
@@ -370,14 +349,15 @@ void AddSayCommand(CLI::App& app) {
   command->add_option("--shading", o->shading, "flat, gouraud or phong")->capture_default_str();
   command->add_option("--size", o->size, "Video WIDTHxHEIGHT")->capture_default_str();
   command->add_option("--fps", o->fps, "Frames per second")
-      ->check(CLI::Range(1.0, 240.0))
+      ->check(FiniteNumber(1.0, 240.0))
       ->capture_default_str();
   command->add_flag("--basic-shapes", o->basic_shapes,
                     "Rhubarb cues with shapes A-F only (no G, H, X)");
   command->add_option("--format", o->format,
                       "mp4, glb, gltf, json (timeline), csv (ARKit), tsv or rhubarb-json "
                       "(mouth cues), wav; default: by the output's extension (batch: mp4)");
-  command->add_option("-j,--jobs", o->jobs, "Batch: lines at once (default: all cores)");
+  command->add_option("-j,--jobs", o->jobs, "Batch: lines at once (default: all cores)")
+      ->check(WholeNumber(1, limits::kMaxThreads));
   command->add_option("-o,--output", o->output, "Output file (batch: folder)")->required();
   command->callback([o] { RunSay(*o); });
 }

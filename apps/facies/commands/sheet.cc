@@ -158,10 +158,10 @@ void AddSheetCommand(CLI::App& app) {
   command->add_option("--camera", o->camera, "Camera preset (as for render)")
       ->capture_default_str();
   command->add_option("--size", o->size, "Size of each render, pixels")
-      ->check(CLI::Range(32, 1024))
+      ->check(WholeNumber(32, 1024))
       ->capture_default_str();
   command->add_option("--columns", o->columns, "Renders per row")
-      ->check(CLI::Range(1, 20))
+      ->check(WholeNumber(1, 20))
       ->capture_default_str();
   command->add_option("-o,--output", o->output, "PNG to write")->required();
   command->callback([o] { RunSheet(*o); });

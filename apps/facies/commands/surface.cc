@@ -107,7 +107,7 @@ void AddSurfaceCommands(CLI::App& app) {
   surface
       ->add_option("--tolerance", s->tolerance,
                    "NURBS: tessellate adaptively, the mesh within this distance of the surface")
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteNumber(0.0, limits::kMaxCoordinate, /*exclusive_min=*/true));
   surface->add_option("-o,--output", s->output, "Mesh to write")->required();
   surface->callback([s] { RunSurface(*s); });
 
@@ -116,7 +116,7 @@ void AddSurfaceCommands(CLI::App& app) {
       "voxelize", "Sample the distance to a mesh on a grid (NRRD), or polygonise it back");
   voxelize->add_option("input", v->input, "Mesh (default: the built-in head)");
   voxelize->add_option("--size", v->size, "Samples along the mesh's longest side")
-      ->check(CLI::Range(4, 500))
+      ->check(WholeNumber(4, 500))
       ->capture_default_str();
   voxelize->add_flag("--unsigned", v->unsigned_distance,
                      "Unsigned distance (for meshes that are not closed, as the built-in head)");
@@ -124,7 +124,7 @@ void AddSurfaceCommands(CLI::App& app) {
       ->add_option("--shell", v->shell,
                    "With --unsigned, back to a mesh: the shell this many samples around the "
                    "surface (under 0.87 thin parts can fall between samples)")
-      ->check(CLI::Range(0.05, 3.0))
+      ->check(FiniteNumber(0.05, 3.0))
       ->capture_default_str();
   voxelize->add_option("-o,--output", v->output, "grid.nrrd, or a mesh (.obj, .ply, .glb)")
       ->required();
@@ -137,12 +137,12 @@ void AddSurfaceCommands(CLI::App& app) {
   fit->add_option("--part", f->part, "Mesh part ('' for all)")->capture_default_str();
   fit->add_option("--count", f->count, "Control points UxV")->capture_default_str();
   fit->add_option("--smoothness", f->smoothness, "Weight of the control net's bending")
-      ->check(CLI::Range(0.0, 1e6))
+      ->check(FiniteNumber(0.0, 1e6))
       ->capture_default_str();
   fit->add_option("--refine", f->refine,
                   "Add hierarchical overlays (Forsey-Bartels) where a vertex is farther than this "
                   "from the fit (mesh units)")
-      ->check(CLI::PositiveNumber);
+      ->check(FiniteNumber(0.0, limits::kMaxCoordinate, /*exclusive_min=*/true));
   fit->add_option("-o,--output", f->output, "Surface file (.json)")->required();
   fit->callback([f] { RunFitNurbs(*f); });
 }

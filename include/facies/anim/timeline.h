@@ -53,13 +53,19 @@ struct Timeline {
   StateEase state_ease = StateEase::kLinear;
   std::vector<KeyStateRef> key_states;  // strictly increasing times; none: the rest mesh
 
-  // Throws facies::Error naming the layer, track and key when a track is invalid, a weight or
-  // the duration is not finite, or a track name repeats in a layer.
+  // Throws facies::Error naming the layer, track and key when a track is invalid, a weight is
+  // not finite, the timing is outside CheckTiming's limits, or a track name repeats in a layer.
   void Validate(const std::string& where) const;
   // The latest key time of any track.
   double LastKeyTime() const;
 
   bool operator==(const Timeline&) const = default;
 };
+
+// Throws facies::Error naming `where` unless 0 <= duration <= limits::kMaxDurationSeconds and
+// limits::kMinFps <= fps <= limits::kMaxFps: call it before making anything per frame.
+void CheckTiming(double duration, double fps, const std::string& where);
+// Throws facies::Error naming `where` unless |time| <= limits::kMaxDurationSeconds.
+void CheckTime(double time, const std::string& where);
 
 }  // namespace facies

@@ -2,8 +2,12 @@
 // partial file behind.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
+#include <string>
 #include <string_view>
+
+#include "facies/core/limits.h"
 
 namespace facies {
 
@@ -13,8 +17,15 @@ namespace facies {
 // temporary file is removed on every failure.
 void WriteFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
-// Reads a whole file. Throws facies::Error naming the path when it is missing, a directory,
-// or unreadable.
-std::string ReadFileToString(const std::filesystem::path& path);
+// Checks that `path` names a regular file that may be read (not a directory, FIFO, socket or
+// device, which could block or never end) of at most `max_bytes`; returns its size. Throws
+// facies::Error naming the path and what it is otherwise. Opens nothing.
+uint64_t CheckInputFile(const std::filesystem::path& path,
+                        uint64_t max_bytes = limits::kMaxInputFileBytes);
+
+// Reads a whole regular file (CheckInputFile's rules). Throws facies::Error naming the path
+// when it is missing, not a regular file, too large or unreadable.
+std::string ReadFileToString(const std::filesystem::path& path,
+                             uint64_t max_bytes = limits::kMaxInputFileBytes);
 
 }  // namespace facies

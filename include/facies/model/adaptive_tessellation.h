@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <functional>
 #include <vector>
 
@@ -26,7 +27,9 @@ struct AdaptiveTessellationOptions {
   double tolerance = 1e-3;  // largest distance from the surface to its mesh (model units)
   int min_depth = 1;        // splits of every starting cell, before the test
   int max_depth = 10;       // splits at most
-  void Check() const;       // throws facies::Error naming the field
+  // Cells at most (each becomes up to 8 triangles): a tolerance that needs more is refused.
+  int64_t max_cells = int64_t{1} << 20;
+  void Check() const;  // throws facies::Error naming the field
 };
 
 // Cells balanced so that neighbours differ by one level at most; a cell that meets finer

@@ -6,6 +6,7 @@
 #include <functional>
 #include <string>
 
+#include "facies/core/limits.h"
 #include "facies/core/mesh.h"
 
 namespace facies {
@@ -40,9 +41,11 @@ ImplicitField SmoothUnion(ImplicitField a, ImplicitField b, double radius);
 Eigen::Vector3d ImplicitGradient(const ImplicitField& field, const Eigen::Vector3d& p,
                                  double h = 1e-6);
 
-// Throws facies::Error ("<what>: N x N x N samples would need X GiB ...") for a grid over 512^3
-// samples.
-void CheckGridSize(int nx, int ny, int nz, const std::string& what);
+// The samples along each axis of a grid that spans `extent` spacings plus `extra` samples:
+// ceil(extent) + extra. Throws facies::Error ("<what>: N x N x N samples would need X GiB ...")
+// for a grid over limits::kMaxGridSamples (512^3) samples, checked before any integer is made.
+Eigen::Vector3i GridCounts(const Eigen::Vector3d& extent, int extra, const std::string& what,
+                           int64_t max_samples = limits::kMaxGridSamples);
 
 // Samples of a field on a regular grid: value (i, j, k) at origin + spacing * (i, j, k).
 struct VoxelGrid {

@@ -3,10 +3,12 @@
 // and voxel grids as NRRD files.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string_view>
 
+#include "facies/core/limits.h"
 #include "facies/core/mesh.h"
 #include "facies/model/implicit.h"
 
@@ -16,6 +18,9 @@ struct SurfaceReadOptions {
   // A NURBS surface tessellated adaptively within this distance, whatever its file says (an
   // implicit scene refuses it).
   std::optional<double> tolerance;
+  // Samples at most: an implicit scene's grid samples, a NURBS tessellation's vertices or
+  // adaptive cells. A file that asks for more is refused before any is made.
+  int64_t max_samples = limits::kMaxGridSamples;
 };
 
 // The mesh a surface file describes: a NURBS surface tessellated at its "tessellation", or an

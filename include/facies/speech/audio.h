@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 namespace facies {
@@ -16,8 +17,11 @@ struct Audio {
 };
 
 // Reads any file libsndfile reads (WAV, FLAC, OGG/Vorbis, AIFF, ...), its channels averaged to
-// mono. Throws facies::Error naming the file when it is missing, not audio or empty.
+// mono. Throws facies::Error naming the file when it is missing, not a regular file, not
+// audio, empty, or longer than limits::kMaxDurationSeconds.
 Audio ReadAudio(const std::filesystem::path& path);
+// The same from the bytes of a file; `source` names it in errors.
+Audio AudioFromBytes(std::string_view bytes, std::string_view source);
 
 // Writes a 16-bit PCM WAV file atomically (a temporary file renamed into place). Throws
 // facies::Error naming the file.

@@ -10,6 +10,8 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/json_text.h"
+#include "facies/core/limits.h"
 #include "facies/core/normals.h"
 #include "facies/core/triangulation.h"
 #include "io/metadata.h"
@@ -201,6 +203,7 @@ class AccessorReader {
            " is not supported (expected 5126, float)");
     }
     CheckType(index, accessor, components, what);
+    CheckRange(index, accessor, sizeof(float) * components, what);
     std::vector<float> out(accessor.count * components, 0.0f);
     ForEachElement(index, accessor, sizeof(float) * components, what,
                    [&](size_t i, const unsigned char* p) {
@@ -228,6 +231,7 @@ class AccessorReader {
         Fail(Name(index, what) + ": component type " + std::to_string(accessor.componentType) +
              " is not supported (expected an unsigned integer type)");
     }
+    CheckRange(index, accessor, size, what);
     std::vector<uint32_t> out(accessor.count, 0);
     ForEachElement(index, accessor, size, what, [&](size_t i, const unsigned char* p) {
       uint32_t value = 0;
@@ -240,6 +244,23 @@ class AccessorReader {
       if (size == 4) std::memcpy(&value, p, 4);
       out[i] = value;
     });
+    return out;
+  }
+
+  // Vertex ids: FLOAT (what facies writes, exact below 2^24) or unsigned integers (files
+  // written before that).
+  std::vector<uint32_t> Ids(int index, const std::string& what) const {
+    if (Get(index, what).componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) return Uints(index, what);
+    const std::vector<float> values = Floats(index, 1, what);
+    std::vector<uint32_t> out(values.size());
+    for (size_t i = 0; i < values.size(); ++i) {
+      const float v = values[i];
+      if (!(v >= 0 && v < static_cast<float>(limits::kMaxMeshVertices)) || v != std::floor(v)) {
+        Fail(Name(index, what) + ": element " + std::to_string(i) + " is " + FormatNumber(v) +
+             ", expected a whole number in 0..2^24");
+      }
+      out[i] = static_cast<uint32_t>(v);
+    }
     return out;
   }
 
@@ -273,6 +294,22 @@ class AccessorReader {
     }
   }
 
+  // Throws unless the accessor's elements lie inside its buffer view and buffer (or, without a
+  // view, are few enough to be zeros in memory): checked before anything is reserved.
+  void CheckRange(int index, const tinygltf::Accessor& accessor, size_t element_size,
+                  const std::string& what) const {
+    if (accessor.count == 0) return;
+    if (accessor.bufferView < 0) {
+      if (accessor.count > static_cast<size_t>(limits::kMaxMeshVertices)) {
+        Fail(Name(index, what) + ": " + std::to_string(accessor.count) +
+             " elements without a buffer view, more than the " +
+             std::to_string(limits::kMaxMeshVertices) + " facies reads");
+      }
+      return;
+    }
+    ForEachElement(index, accessor, element_size, what, [](size_t, const unsigned char*) {});
+  }
+
   template <typename Visit>
   void ForEachElement(int index, const tinygltf::Accessor& accessor, size_t element_size,
                       const std::string& what, Visit&& visit) const {
@@ -288,6 +325,10 @@ class AccessorReader {
     const std::vector<unsigned char>& buffer = model_.buffers[view.buffer].data;
     const uint64_t stride = view.byteStride == 0 ? element_size : view.byteStride;
     if (stride < element_size) Fail(Name(index, what) + ": byteStride is smaller than an element");
+    // Counts up to 2^64 and strides up to 2^8 cannot overflow once count is below the buffer.
+    if (static_cast<uint64_t>(accessor.count) > buffer.size())
+      Fail(Name(index, what) + ": " + std::to_string(accessor.count) +
+           " elements run past the end of buffer view " + std::to_string(accessor.bufferView));
     const uint64_t last = static_cast<uint64_t>(accessor.byteOffset) +
                           stride * (static_cast<uint64_t>(accessor.count) - 1) + element_size;
     if (static_cast<uint64_t>(view.byteOffset) + view.byteLength > buffer.size()) {
@@ -305,6 +346,42 @@ class AccessorReader {
   const tinygltf::Model& model_;
   std::string_view source_;
 };
+
+// glTF 2.0 (5.25): children name existing nodes, every node has one parent at most, and no
+// node is its own ancestor.
+void CheckNodeTree(const tinygltf::Model& model, const AccessorReader& reader) {
+  const size_t n = model.nodes.size();
+  std::vector<int> parent(n, -1);
+  for (size_t i = 0; i < n; ++i) {
+    for (const int child : model.nodes[i].children) {
+      if (child < 0 || static_cast<size_t>(child) >= n) {
+        reader.Fail("node " + std::to_string(i) + " names child " + std::to_string(child) +
+                    ", but the file has " + std::to_string(n) + " nodes");
+      }
+      if (static_cast<size_t>(child) == i)
+        reader.Fail("node " + std::to_string(i) + " is its own child");
+      if (parent[child] >= 0) {
+        reader.Fail("node " + std::to_string(child) + " has two parents (nodes " +
+                    std::to_string(parent[child]) + " and " + std::to_string(i) + ")");
+      }
+      parent[child] = static_cast<int>(i);
+    }
+  }
+  // With one parent each, a cycle is a walk up that meets itself. Each node is walked once:
+  // 1 while on the current walk, 2 once known to reach a root.
+  std::vector<uint8_t> state(n, 0);
+  std::vector<int> walk;
+  for (size_t i = 0; i < n; ++i) {
+    walk.clear();
+    int p = static_cast<int>(i);
+    for (; p >= 0 && state[p] == 0; p = parent[p]) {
+      state[p] = 1;
+      walk.push_back(p);
+    }
+    if (p >= 0 && state[p] == 1) reader.Fail("node " + std::to_string(p) + " is its own ancestor");
+    for (const int w : walk) state[w] = 2;
+  }
+}
 
 json ParseExtras(const std::string& text, std::string_view source, const std::string& where) {
   if (text.empty()) return json::object();
@@ -386,16 +463,21 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
     gltf_of_corner = mesh.corner_vertices;
   }
   const size_t count = keys.size();
+  if (count > static_cast<size_t>(limits::kMaxMeshVertices)) {
+    throw Error(path.string() + ": " + std::to_string(count) + " glTF vertices, more than the " +
+                std::to_string(limits::kMaxMeshVertices) +
+                " facies writes (vertex ids are exact floats below 2^24)");
+  }
 
   const TriangulatedMesh triangulated = Triangulate(mesh);
   const Positions normals = ComputeVertexNormals(mesh.positions, triangulated.triangles);
   std::vector<float> positions(count * 3), normal_values(count * 3), uvs, exact_uvs;
-  std::vector<uint32_t> vertex_ids(count);
+  std::vector<float> vertex_ids(count);
   bool flip_is_exact = true;
   if (layout != UvLayout::kNone) uvs.resize(count * 2);
   for (size_t g = 0; g < count; ++g) {
     const auto [vertex, uv_row] = keys[g];
-    vertex_ids[g] = static_cast<uint32_t>(vertex);
+    vertex_ids[g] = static_cast<float>(vertex);
     for (int i = 0; i < 3; ++i) {
       positions[3 * g + i] = mesh.positions(vertex, i);
       normal_values[3 * g + i] = normals(vertex, i);
@@ -427,8 +509,9 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
           builder.AddFloats(exact_uvs, 2, false, TINYGLTF_TARGET_ARRAY_BUFFER);
     }
   }
-  attributes[kVertexIdAttribute] = builder.AddScalars(
-      vertex_ids, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TARGET_ARRAY_BUFFER);
+  // A FLOAT attribute (the spec allows no UNSIGNED_INT vertex attribute), exact below 2^24.
+  attributes[kVertexIdAttribute] =
+      builder.AddFloats(vertex_ids, 1, false, TINYGLTF_TARGET_ARRAY_BUFFER);
 
   std::vector<std::map<std::string, int>> targets;
   tinygltf::Value::Array target_names;
@@ -559,6 +642,20 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
   std::string err, warn;
   const bool is_binary = bytes.size() >= 4 && bytes.substr(0, 4) == "glTF";
   if (bytes.size() > UINT32_MAX) throw Error(std::string(source) + ": the file is too large");
+  if (is_binary) {
+    uint32_t version = 0;
+    if (bytes.size() >= 8) std::memcpy(&version, bytes.data() + 4, 4);
+    if (version != 2) {
+      throw Error(std::string(source) + ": GLB version " + std::to_string(version) +
+                  " in the header, expected 2 (glTF 2.0)");
+    }
+    // The JSON chunk (glTF 2.0, 4.4.3): its length, then "JSON", then the text.
+    uint32_t length = 0;
+    if (bytes.size() >= 20) std::memcpy(&length, bytes.data() + 12, 4);
+    if (bytes.size() > 20) CheckJsonNesting(bytes.substr(20, length), source);
+  } else {
+    CheckJsonNesting(bytes, source);  // tinygltf converts extras to values recursively
+  }
   const bool ok =
       is_binary
           ? loader.LoadBinaryFromMemory(&model, &err, &warn,
@@ -568,10 +665,15 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
                                        static_cast<unsigned int>(bytes.size()), base_dir.string());
   if (!ok) {
     while (!err.empty() && (err.back() == '\n' || err.back() == '.')) err.pop_back();
+    // tinygltf passes on the JSON parser's text, which can quote kilobytes of the file.
     throw Error(std::string(source) +
-                ": not a valid glTF file: " + (err.empty() ? "unknown error" : err));
+                ": not a valid glTF file: " + (err.empty() ? "unknown error" : Excerpt(err, 160)));
   }
   const AccessorReader reader(model, source);
+  if (model.asset.version != "2.0") {
+    reader.Fail("asset.version is '" + Excerpt(model.asset.version, 12) + "', expected '2.0'");
+  }
+  CheckNodeTree(model, reader);
   if (model.meshes.empty()) reader.Fail("the file has no mesh");
   if (model.meshes.size() > 1) {
     reader.Fail("the file has " + std::to_string(model.meshes.size()) +
@@ -645,7 +747,7 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
         has_uvs = false;
       }
       if (const int id = attribute(kVertexIdAttribute); id >= 0) {
-        const std::vector<uint32_t> i1 = reader.Uints(id, where + " " + kVertexIdAttribute);
+        const std::vector<uint32_t> i1 = reader.Ids(id, where + " " + kVertexIdAttribute);
         check_count(id, i1.size(), where + " " + kVertexIdAttribute);
         ids.insert(ids.end(), i1.begin(), i1.end());
       } else {

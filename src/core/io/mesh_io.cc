@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "facies/core/error.h"
+#include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
 #include "facies/core/io/obj.h"
 #include "facies/core/io/ply.h"
@@ -55,9 +56,7 @@ MeshFormat DetectMeshFormat(const fs::path& path) {
 }
 
 Mesh ReadMesh(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw Error(path.string() + ": no such file");
-  if (fs::is_directory(path, ec)) throw Error(path.string() + ": is a directory, expected a file");
+  CheckInputFile(path);  // before the format sniff opens it: a FIFO would block
   switch (DetectMeshFormat(path)) {
     case MeshFormat::kObj:
       return ReadObj(path);

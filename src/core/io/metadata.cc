@@ -1,6 +1,7 @@
 #include "io/metadata.h"
 
 #include "facies/core/error.h"
+#include "facies/core/json_text.h"
 
 namespace facies::internal {
 namespace {
@@ -108,6 +109,7 @@ json MetadataToJson(const Mesh& mesh, bool with_materials) {
 }
 
 json ParseMetadata(std::string_view text, std::string_view source) {
+  CheckJsonNesting(text, source);
   json record = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
   if (record.is_discarded() || !record.is_object()) {
     throw Error(std::string(source) + ": facies record: expected a JSON object");

@@ -8,6 +8,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/limits.h"
 #include "io/metadata.h"
 #include "io/text_lines.h"
 
@@ -20,17 +21,58 @@ constexpr std::string_view kRecordPrefix = "# facies ";
 // What tinyobjloader does not check: its number parser turns "nan", "inf" or any other word
 // in a `v` or `vt` line into 0 without a word, so those lines are checked here. Also picks up
 // facies' own record.
+// Each index of an 'f' line as written: an integer (negative: relative) whose magnitude fits
+// tinyobjloader's int, so that it can neither wrap nor be misreported.
+void CheckFaceIndices(std::string_view line, std::string_view source, int number) {
+  size_t i = 1;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    size_t end = i;
+    while (end < line.size() && line[end] != ' ' && line[end] != '\t') ++end;
+    const std::string_view corner = line.substr(i, end - i);
+    for (size_t start = 0; start <= corner.size() && !corner.empty();) {
+      size_t slash = corner.find('/', start);
+      if (slash == std::string_view::npos) slash = corner.size();
+      const std::string_view index = corner.substr(start, slash - start);
+      if (!index.empty()) {
+        int64_t value = 0;
+        const auto result = std::from_chars(index.data(), index.data() + index.size(), value);
+        const bool whole = result.ec == std::errc() && result.ptr == index.data() + index.size();
+        if (!whole || value == 0 || value > INT32_MAX || value < -INT32_MAX) {
+          throw Error(std::string(source) + ":" + std::to_string(number) + ": face index '" +
+                      Excerpt(index, 24) + "' " +
+                      (whole || result.ec == std::errc::result_out_of_range ? "is out of range"
+                                                                            : "is not an integer") +
+                      " (expected 1.." + std::to_string(INT32_MAX) +
+                      ", or negative to count back)");
+        }
+      }
+      start = slash + 1;
+    }
+    i = end;
+  }
+}
+
 std::string ScanText(std::string_view text, std::string_view source) {
   std::string record;
+  int64_t vertices = 0;
   internal::ForEachLine(text, [&](std::string_view line, int number) {
     if (line.starts_with(kRecordPrefix)) {
       record = line.substr(kRecordPrefix.size());
       return true;
     }
     line = internal::TrimLeft(line);
+    if (line.starts_with("f ") || line.starts_with("f\t")) {
+      CheckFaceIndices(line, source, number);
+      return true;
+    }
     if (!(line.starts_with("v ") || line.starts_with("vt ") || line.starts_with("v\t") ||
           line.starts_with("vt\t"))) {
       return true;
+    }
+    if (line[1] != 't' && ++vertices > limits::kMaxMeshVertices) {
+      throw Error(std::string(source) + ":" + std::to_string(number) + ": more than " +
+                  std::to_string(limits::kMaxMeshVertices) + " vertices, the most facies reads");
     }
     for (char c : line.substr(line[1] == 't' ? 2 : 1)) {
       const bool numeric = (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' ||
@@ -38,7 +80,7 @@ std::string ScanText(std::string_view text, std::string_view source) {
       if (!numeric) {
         throw Error(std::string(source) + ":" + std::to_string(number) + ": expected numbers in '" +
                     std::string(line.substr(0, line[1] == 't' ? 2 : 1)) + "', got '" +
-                    std::string(line) + "'");
+                    Excerpt(line) + "'");
       }
     }
     return true;

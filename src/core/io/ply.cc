@@ -9,6 +9,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
+#include "facies/core/limits.h"
 #include "io/metadata.h"
 #include "io/text_lines.h"
 
@@ -113,7 +114,7 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
       } else if (words[1] == "binary_big_endian") {
         header.format = Format::kBig;
       } else {
-        fail(number, "unknown encoding '" + std::string(words[1]) +
+        fail(number, "unknown encoding '" + Excerpt(words[1]) +
                          "' (expected ascii, binary_little_endian or binary_big_endian)");
       }
       has_format = true;
@@ -122,11 +123,13 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
       if (rest.starts_with("facies ")) header.record = rest.substr(7);
     } else if (keyword == "element") {
       int64_t count = -1;
-      if (words.size() != 3 ||
-          std::from_chars(words[2].data(), words[2].data() + words[2].size(), count).ec !=
-              std::errc() ||
-          count < 0) {
-        fail(number, "expected 'element <name> <count>'");
+      const auto parsed =
+          words.size() == 3
+              ? std::from_chars(words[2].data(), words[2].data() + words[2].size(), count)
+              : std::from_chars_result{nullptr, std::errc::invalid_argument};
+      if (words.size() != 3 || parsed.ec != std::errc() ||
+          parsed.ptr != words[2].data() + words[2].size() || count < 0) {
+        fail(number, "expected 'element <name> <count>', got '" + Excerpt(line) + "'");
       }
       header.elements.push_back({std::string(words[1]), count, {}});
     } else if (keyword == "property") {
@@ -135,7 +138,7 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
       if (words.size() == 5 && words[1] == "list") {
         property.is_list = true;
         if (!ParseType(words[2], &property.count_type) || !ParseType(words[3], &property.type)) {
-          fail(number, "unknown type in '" + std::string(line) + "'");
+          fail(number, "unknown type in '" + Excerpt(line) + "'");
         }
         if (property.count_type == Type::kFloat32 || property.count_type == Type::kFloat64) {
           fail(number, "a list count must be an integer type");
@@ -143,7 +146,7 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
         property.name = words[4];
       } else if (words.size() == 3) {
         if (!ParseType(words[1], &property.type)) {
-          fail(number, "unknown type '" + std::string(words[1]) + "'");
+          fail(number, "unknown type '" + Excerpt(words[1]) + "'");
         }
         property.name = words[2];
       } else {
@@ -158,7 +161,7 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
       ended = true;
       return false;
     } else {
-      fail(number, "unknown header line '" + std::string(line) + "'");
+      fail(number, "unknown header line '" + Excerpt(line) + "'");
     }
     return true;
   });
@@ -245,7 +248,7 @@ class BodyReader {
     if (result.ec != std::errc() ||
         (result.ptr != end && *result.ptr != ' ' && *result.ptr != '\t')) {
       const std::string_view word = rest.substr(0, rest.find_first_of(" \t"));
-      Fail("expected a number, got '" + std::string(word) + "'");
+      Fail("expected a number, got '" + Excerpt(word) + "'");
     }
     line_pos_ += static_cast<size_t>(result.ptr - begin);
     return value;
@@ -355,6 +358,16 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
     const int indices = FindProperty(element, {"vertex_indices", "vertex_index"});
     const int texcoord = FindProperty(element, {"texcoord"});
     const int material = FindProperty(element, {"material_index"});
+    if ((is_vertex && element.count > limits::kMaxMeshVertices) ||
+        (is_face && element.count > limits::kMaxMeshFaces)) {
+      throw Error(std::string(source) + ": element '" + element.name + "' declares " +
+                  std::to_string(element.count) + " items, more than the " +
+                  std::to_string(is_vertex ? limits::kMaxMeshVertices : limits::kMaxMeshFaces) +
+                  " facies reads");
+    }
+    if (is_vertex && has_vertices) {
+      throw Error(std::string(source) + ": a second 'vertex' element (expected one)");
+    }
     if (is_vertex) {
       if (x < 0 || y < 0 || z < 0) {
         throw Error(std::string(source) + ": element 'vertex' has no x, y and z properties");
@@ -388,8 +401,16 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
         } else {
           values.push_back(reader.Read(property.type, property.name));
         }
-        if (is_vertex) {
-          const float value = static_cast<float>(values[0]);
+        // A property used as one number must be one: a list there may hold none.
+        auto scalar = [&] {
+          if (values.size() != 1) {
+            reader.Fail("expected one value, got a list of " + std::to_string(values.size()));
+          }
+          return values[0];
+        };
+        const bool vertex_scalar = p == x || p == y || p == z || p == u || p == v;
+        if (is_vertex && vertex_scalar) {
+          const float value = static_cast<float>(scalar());
           if (p == x) mesh.positions(item, 0) = value;
           if (p == y) mesh.positions(item, 1) = value;
           if (p == z) mesh.positions(item, 2) = value;
@@ -417,7 +438,10 @@ Mesh ReadPlyFromString(std::string_view bytes, std::string_view source) {
             mesh.corner_uvs.push_back(it->second);
           }
         } else if (is_face && p == material) {
-          face_material = static_cast<int32_t>(values[0]);
+          const double m = scalar();
+          if (!(m >= -1 && m <= std::numeric_limits<int32_t>::max()) || m != std::floor(m))
+            reader.Fail("expected a material index, got " + FormatNumber(m));
+          face_material = static_cast<int32_t>(m);
         }
       }
       reader.EndItem();
