@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "facies/speech/audio.h"
 #include "facies/speech/synthesizer.h"
 #include "facies/speech/visemes.h"
 #include "support/cli.h"
@@ -47,6 +48,12 @@ TEST(SayTest, WritesEveryFormat) {
               StartsWith("Timecode,BlendShapeCount,EyeBlinkLeft"));
   run = Facies("say 'Hello.' -o voice.wav", dir);
   ASSERT_EQ(run.code, 0) << run.err;
+  // Decoded by libsndfile, as any player would.
+  for (const char* wav : {"voice.wav", "line.wav"}) {
+    const Audio voice = ReadAudio(dir / wav);
+    EXPECT_EQ(voice.sample_rate, 22050) << wav;
+    EXPECT_GT(voice.Duration(), 0.3) << wav;
+  }
   run = Facies("voices", dir);
   EXPECT_EQ(run.code, 0);
   EXPECT_THAT(run.out, HasSubstr("en-us"));
