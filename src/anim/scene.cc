@@ -18,6 +18,17 @@ using internal::Fail;
 using internal::Number;
 using internal::NumberIn;
 
+// A seed: a whole number >= 0 as written (a negative or fractional one would be undefined as an
+// unsigned integer).
+uint64_t Seed(const json& object, const std::string& where, uint64_t fallback) {
+  const auto it = object.find("seed");
+  if (it == object.end()) return fallback;
+  if (!it->is_number_unsigned()) {
+    Fail(where, "seed: expected a whole number >= 0, got " + Excerpt(it->dump()));
+  }
+  return it->get<uint64_t>();
+}
+
 }  // namespace
 
 Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
@@ -115,7 +126,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
     const json& b = root["blinks"];
     BlinkOptions options;
     if (b.is_object()) {
-      options.seed = static_cast<uint64_t>(Number(b, "seed", source + ": blinks", 1));
+      options.seed = Seed(b, source + ": blinks", 1);
       options.mean_interval =
           Number(b, "mean_interval", source + ": blinks", options.mean_interval);
     } else if (!b.is_boolean()) {
@@ -128,7 +139,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
     const json& s = root["saccades"];
     SaccadeOptions options;
     if (s.is_object())
-      options.seed = static_cast<uint64_t>(Number(s, "seed", source + ": saccades", 2));
+      options.seed = Seed(s, source + ": saccades", 2);
     else if (!s.is_boolean())
       Fail(source, "saccades: expected true, false or {\"seed\": N}");
     for (Track& track : MakeSaccadeTracks(timeline.duration, options))
@@ -138,7 +149,7 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
     const json& i = root["idle"];
     IdleOptions options;
     if (i.is_object()) {
-      options.seed = static_cast<uint64_t>(Number(i, "seed", source + ": idle", 3));
+      options.seed = Seed(i, source + ": idle", 3);
       options.amplitude =
           static_cast<float>(Number(i, "amplitude", source + ": idle", options.amplitude));
     } else if (!i.is_boolean()) {
