@@ -119,14 +119,14 @@ Eigen::Vector3i GridCounts(const Eigen::Vector3d& extent, int extra, const std::
 }
 
 VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
-                      const Eigen::Vector3d& max, double spacing) {
+                      const Eigen::Vector3d& max, double spacing, int64_t max_samples) {
   if (!(spacing > 0) || !std::isfinite(spacing) || !((max - min).minCoeff() > 0) ||
       !min.allFinite() || !max.allFinite())
     throw Error("voxel grid: expected finite min < max and a positive spacing");
   VoxelGrid grid;
   grid.origin = min;
   grid.spacing = spacing;
-  const Eigen::Vector3i counts = GridCounts((max - min) / spacing, 1, "voxel grid");
+  const Eigen::Vector3i counts = GridCounts((max - min) / spacing, 1, "voxel grid", max_samples);
   grid.nx = counts.x();
   grid.ny = counts.y();
   grid.nz = counts.z();

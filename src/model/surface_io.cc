@@ -57,18 +57,14 @@ Eigen::Vector3d Vector(const json& j, const char* field, const std::string& wher
   return Xyz(j[field], at);
 }
 
-// Shapes read so far and the nesting depth: both bounded (limits::kMaxCsgShapes and
-// kMaxCsgDepth), since the field calls every shape at every sample, through one call per level.
-struct ShapeCount {
-  int shapes = 0;
-};
-
-ImplicitField Shape(const json& j, const std::string& where, int depth, ShapeCount* count) {
+// `depth` (the nesting) and `*read_so_far` (shapes) are both bounded (limits::kMaxCsgDepth and
+// kMaxCsgShapes), since the field calls every shape at every sample, through one call per level.
+ImplicitField Shape(const json& j, const std::string& where, int depth, int* read_so_far) {
   using namespace implicit;
   if (depth > limits::kMaxCsgDepth) {
     Fail(where, "shapes are nested more than " + std::to_string(limits::kMaxCsgDepth) + " deep");
   }
-  if (++count->shapes > limits::kMaxCsgShapes) {
+  if (++*read_so_far > limits::kMaxCsgShapes) {
     Fail(where, "more than " + std::to_string(limits::kMaxCsgShapes) + " shapes in one scene");
   }
   if (!j.is_object() || j.size() != 1)
@@ -88,7 +84,7 @@ ImplicitField Shape(const json& j, const std::string& where, int depth, ShapeCou
       Fail(at, "expected " + std::to_string(at_least) + " or more shapes");
     std::vector<ImplicitField> out;
     for (size_t i = 0; i < shapes.size(); ++i)
-      out.push_back(Shape(shapes[i], at + "[" + std::to_string(i) + "]", depth + 1, count));
+      out.push_back(Shape(shapes[i], at + "[" + std::to_string(i) + "]", depth + 1, read_so_far));
     return out;
   };
   if (kind == "sphere") return Sphere(Vector(body, "centre", at), Number(body, "radius", at));
@@ -132,7 +128,7 @@ ImplicitField Shape(const json& j, const std::string& where, int depth, ShapeCou
                               Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()));
     }
     if (!body.contains("shape")) Fail(at, "shape: missing");
-    return Transform(Shape(body["shape"], at + ".shape", depth + 1, count),
+    return Transform(Shape(body["shape"], at + ".shape", depth + 1, read_so_far),
                      world_from_local.matrix());
   }
   Fail(at,
@@ -271,8 +267,8 @@ Mesh SurfaceFromJson(std::string_view text, std::string_view source_view,
   if (!root.is_object() || !root.contains("facies_implicit"))
     Fail(source, "expected {\"facies_nurbs\": 1, ...} or {\"facies_implicit\": 1, ...}");
   if (!root.contains("shape")) Fail(source, "shape: missing");
-  ShapeCount count;
-  const ImplicitField field = Shape(root["shape"], source + ": shape", 0, &count);
+  int read_so_far = 0;
+  const ImplicitField field = Shape(root["shape"], source + ": shape", 0, &read_so_far);
   if (!root.contains("grid") || !root["grid"].is_object())
     Fail(source, "grid: expected {min, max, spacing}");
   const json& grid = root["grid"];
@@ -281,9 +277,7 @@ Mesh SurfaceFromJson(std::string_view text, std::string_view source_view,
   const Eigen::Vector3d min = Vector(grid, "min", at), max = Vector(grid, "max", at);
   const double spacing = Number(grid, "spacing", at);
   try {
-    if (spacing > 0 && (max - min).minCoeff() > 0)
-      GridCounts((max - min) / spacing, 1, "voxel grid", read.max_samples);  // throws past it
-    samples = SampleField(field, min, max, spacing);
+    samples = SampleField(field, min, max, spacing, read.max_samples);
   } catch (const Error& e) {
     Fail(at, e.what());
   }

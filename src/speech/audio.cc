@@ -9,6 +9,7 @@
 #include <cstring>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "facies/core/check.h"
 #include "facies/core/error.h"
@@ -52,11 +53,9 @@ sf_count_t MemoryWrite(const void* data, sf_count_t count, void* user) {
 }
 sf_count_t MemoryTell(void* user) { return static_cast<MemoryFile*>(user)->position; }
 
-}  // namespace
-
-Audio AudioFromBytes(std::string_view bytes, std::string_view source_view) {
-  const std::string source(source_view);
-  MemoryFile memory{std::string(bytes), 0};
+// Decodes the file's bytes, taken by value: ReadAudio moves the file in instead of copying it.
+Audio Decode(std::string bytes, const std::string& source) {
+  MemoryFile memory{std::move(bytes), 0};
   SF_VIRTUAL_IO io{MemoryLength, MemorySeek, MemoryRead, MemoryWrite, MemoryTell};
   SF_INFO info{};
   SNDFILE* file = sf_open_virtual(&io, SFM_READ, &info, &memory);
@@ -91,8 +90,14 @@ Audio AudioFromBytes(std::string_view bytes, std::string_view source_view) {
   return audio;
 }
 
+}  // namespace
+
+Audio AudioFromBytes(std::string_view bytes, std::string_view source) {
+  return Decode(std::string(bytes), std::string(source));
+}
+
 Audio ReadAudio(const std::filesystem::path& path) {
-  return AudioFromBytes(ReadFileToString(path), path.string());
+  return Decode(ReadFileToString(path), path.string());
 }
 
 void WriteWav(const Audio& audio, const std::filesystem::path& path) {

@@ -45,13 +45,13 @@ std::vector<SceneLine> ParseSceneLines(std::string_view text, std::string_view s
                       std::to_string(limits::kMaxSpeechTextBytes) + " bytes facies speaks at once");
     }
     if (j.contains("start")) {
+      const json& start = j["start"];
       const double max = limits::kMaxDurationSeconds;
-      if (!j["start"].is_number() || !(j["start"].get<double>() >= 0) ||
-          !(j["start"].get<double>() <= max)) {
+      line.start = start.is_number() ? start.get<double>() : -1.0;
+      if (!(line.start >= 0 && line.start <= max)) {
         Fail(where, "start: expected seconds in 0.." + FormatNumber(max) + ", got " +
-                        Excerpt(j["start"].dump()));
+                        Excerpt(start.dump()));
       }
-      line.start = j["start"].get<double>();
     }
     if (j.contains("voice")) {
       if (!j["voice"].is_string()) Fail(where, "voice: expected a name (facies voices)");

@@ -1,6 +1,5 @@
 #include "commands/common.h"
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -63,17 +62,6 @@ CLI::Validator FiniteNumber(double min, double max, bool exclusive_min) {
       },
       "NUMBER in " + range);
 }
-
-namespace {
-
-// The whole number `text` spells, if it is one (decimal digits, an optional '-').
-template <typename T>
-bool ParseWhole(const std::string& text, T* value) {
-  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
-  return !text.empty() && result.ec == std::errc() && result.ptr == text.data() + text.size();
-}
-
-}  // namespace
 
 CLI::Validator WholeNumber(int64_t min, int64_t max) {
   const std::string range = std::to_string(min) + ".." + std::to_string(max);

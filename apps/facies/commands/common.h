@@ -2,9 +2,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "facies/core/limits.h"
@@ -24,6 +26,14 @@ void PrintNotes(const std::vector<std::string>& notes);
 bool IsGltfPath(const std::string& path);
 // "26,719"
 std::string WithThousands(long long value);
+
+// Whether `text` is exactly a whole number (decimal digits, a leading '-' for signed T) that
+// fits T; then *value holds it.
+template <typename T>
+bool ParseWhole(std::string_view text, T* value) {
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
+  return !text.empty() && result.ec == std::errc() && result.ptr == text.data() + text.size();
+}
 
 // CLI11 checks of an option's text as typed, before it is converted: CLI::Range lets "nan"
 // through and CLI11's integer conversions wrap values out of the type's range.

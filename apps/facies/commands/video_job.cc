@@ -3,11 +3,11 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <charconv>
 #include <cstdio>
 #include <limits>
 #include <string_view>
 
+#include "commands/common.h"
 #include "commands/progress.h"
 #include "facies/anim/animation_export.h"
 #include "facies/anim/timeline_sampler.h"
@@ -51,18 +51,12 @@ void ParseSize(const std::string& size, RenderOptions* options) {
   // Strictly WIDTHxHEIGHT in digits: sscanf's %d would wrap 4294967360 to 64.
   const size_t x = size.find('x');
   int64_t width = 0, height = 0;
-  auto whole = [](std::string_view text, int64_t* value) {
-    const auto result = std::from_chars(text.data(), text.data() + text.size(), *value);
-    return !text.empty() && result.ec == std::errc() && result.ptr == text.data() + text.size();
-  };
-  if (x == std::string::npos || !whole(std::string_view(size).substr(0, x), &width) ||
-      !whole(std::string_view(size).substr(x + 1), &height)) {
+  if (x == std::string::npos || !ParseWhole(std::string_view(size).substr(0, x), &width) ||
+      !ParseWhole(std::string_view(size).substr(x + 1), &height)) {
     throw Error("--size: expected WIDTHxHEIGHT in pixels (e.g. 1280x720), got '" + Excerpt(size) +
                 "'");
   }
-  // The size's own limits, apart from the other options' (their errors name them).
-  RenderOptions size_only;
-  // Out of int's range is out of any frame's: shown as written, checked as the largest int.
+  // Beyond int, beyond any frame: said with the number as written.
   constexpr int64_t kLargest = std::numeric_limits<int>::max();
   if (width > kLargest || height > kLargest) {
     throw Error(
@@ -70,6 +64,8 @@ void ParseSize(const std::string& size, RenderOptions* options) {
         (width > kLargest ? "width " + std::to_string(width) : "height " + std::to_string(height)) +
         " is far beyond any frame facies renders");
   }
+  // The size's own limits, apart from the other options' (their errors name them).
+  RenderOptions size_only;
   size_only.width = static_cast<int>(width);
   size_only.height = static_cast<int>(height);
   try {

@@ -56,9 +56,10 @@ struct VoxelGrid {
   float At(int i, int j, int k) const { return values[(static_cast<size_t>(k) * ny + j) * nx + i]; }
 };
 // The field sampled over [min, max] every `spacing`. Throws facies::Error for an empty box, a
-// grid over 512^3 samples (before allocating, with the memory it would need) or a NaN sample.
+// grid over `max_samples` (before allocating, with the memory it would need) or a NaN sample.
 VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
-                      const Eigen::Vector3d& max, double spacing);
+                      const Eigen::Vector3d& max, double spacing,
+                      int64_t max_samples = limits::kMaxGridSamples);
 
 struct PolygoniseOptions {
   double iso = 0.0;

@@ -123,12 +123,14 @@ Header ParseHeader(std::string_view bytes, std::string_view source) {
       if (rest.starts_with("facies ")) header.record = rest.substr(7);
     } else if (keyword == "element") {
       int64_t count = -1;
-      const auto parsed =
-          words.size() == 3
-              ? std::from_chars(words[2].data(), words[2].data() + words[2].size(), count)
-              : std::from_chars_result{nullptr, std::errc::invalid_argument};
-      if (words.size() != 3 || parsed.ec != std::errc() ||
-          parsed.ptr != words[2].data() + words[2].size() || count < 0) {
+      bool ok = words.size() == 3;
+      if (ok) {
+        const auto parsed =
+            std::from_chars(words[2].data(), words[2].data() + words[2].size(), count);
+        ok = parsed.ec == std::errc() && parsed.ptr == words[2].data() + words[2].size() &&
+             count >= 0;
+      }
+      if (!ok) {
         fail(number, "expected 'element <name> <count>', got '" + Excerpt(line) + "'");
       }
       header.elements.push_back({std::string(words[1]), count, {}});
