@@ -70,6 +70,7 @@ add_dependencies(reconstruct_test facies)
 
 # The Khronos glTF validator on every kind of glTF/GLB the CLI writes (scripts/test installs it).
 add_test(NAME validate.GltfOutputs
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate/gltf_outputs.sh $<TARGET_FILE:facies> ${PROJECT_SOURCE_DIR})
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate/gltf_outputs.sh $<TARGET_FILE:facies> ${PROJECT_SOURCE_DIR}
+    $<TARGET_FILE:reconstruct_test>)
 set_tests_properties(validate.GltfOutputs PROPERTIES LABELS validate
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")

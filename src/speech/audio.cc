@@ -63,30 +63,39 @@ Audio Decode(std::string bytes, const std::string& source) {
     throw Error(source + ": not an audio file libsndfile reads (WAV, FLAC, OGG, AIFF): " +
                 sf_strerror(nullptr));
   }
-  // libsndfile takes frame counts from headers: check them before the buffer is reserved.
+  // libsndfile takes frame counts from headers, which may lie: the samples are read in chunks
+  // until the file ends, never into a buffer sized by the header.
+  const double max_samples = static_cast<double>(limits::kMaxAudioSamples);
   if (info.samplerate < 1000 || info.samplerate > 384000 || info.channels < 1 ||
-      info.channels > 64 || info.frames < 0 ||
-      static_cast<double>(info.frames) > limits::kMaxDurationSeconds * info.samplerate) {
+      info.channels > 64 || info.frames < 0 || static_cast<double>(info.frames) > max_samples) {
     sf_close(file);
     throw Error(source + ": " + std::to_string(info.frames) + " frames of " +
                 std::to_string(info.channels) + " channels at " + std::to_string(info.samplerate) +
                 " Hz: expected 1-64 channels at 1000-384000 Hz and at most " +
-                std::to_string(static_cast<int>(limits::kMaxDurationSeconds)) + " s");
+                std::to_string(limits::kMaxAudioSamples) + " frames (an hour at 48 kHz)");
   }
   Audio audio;
   audio.sample_rate = info.samplerate;
-  std::vector<float> frames(static_cast<size_t>(info.frames) * info.channels);
-  const sf_count_t read = sf_readf_float(file, frames.data(), info.frames);
-  sf_close(file);
-  if (read <= 0) throw Error(source + ": the audio file is empty");
-  audio.samples.resize(read);
-  for (sf_count_t i = 0; i < read; ++i) {
-    float sum = 0.0f;
-    for (int c = 0; c < info.channels; ++c) sum += frames[i * info.channels + c];
-    // A float file may hold NaN or infinities; they would poison every filter downstream.
-    const float mean = sum / info.channels;
-    audio.samples[i] = std::isfinite(mean) ? mean : 0.0f;
+  constexpr sf_count_t kChunk = 65536;  // frames
+  std::vector<float> chunk(static_cast<size_t>(kChunk) * info.channels);
+  for (;;) {
+    const sf_count_t read = sf_readf_float(file, chunk.data(), kChunk);
+    if (read <= 0) break;
+    if (static_cast<double>(audio.samples.size() + read) > max_samples) {
+      sf_close(file);
+      throw Error(source + ": more than " + std::to_string(limits::kMaxAudioSamples) +
+                  " frames (an hour at 48 kHz)");
+    }
+    for (sf_count_t i = 0; i < read; ++i) {
+      float sum = 0.0f;
+      for (int c = 0; c < info.channels; ++c) sum += chunk[i * info.channels + c];
+      // A float file may hold NaN or infinities; they would poison every filter downstream.
+      const float mean = sum / info.channels;
+      audio.samples.push_back(std::isfinite(mean) ? mean : 0.0f);
+    }
   }
+  sf_close(file);
+  if (audio.samples.empty()) throw Error(source + ": the audio file is empty");
   return audio;
 }
 

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <random>
 
 #include "facies/core/error.h"
+#include "facies/speech/audio.h"
 #include "facies/speech/synthesizer.h"
 #include "support/test_meshes.h"
 
@@ -142,6 +144,21 @@ TEST(AudioTest, WavRoundTripAndResampling) {
   EXPECT_NEAR(up.Duration(), 1.0, 0.002);
   // No temporary file left beside it.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+}
+
+// A header that claims two billion frames over a thousand real ones: the reader goes by what is
+// there (it once reserved what the header claimed: 8 GB, a minute under ASan).
+TEST(AudioTest, AHeaderThatLiesAboutItsLengthCostsNothing) {
+  test::TempDir dir;
+  WriteWav(Audio{std::vector<float>(1000, 0.25f), 22050}, dir / "a.wav");
+  std::string bytes = test::ReadBytes(dir / "a.wav");
+  const size_t data = bytes.find("data");
+  ASSERT_NE(data, std::string::npos);
+  const uint32_t claimed = 0xFFFFFFF0u;
+  std::memcpy(&bytes[data + 4], &claimed, 4);
+  const Audio audio = AudioFromBytes(bytes, "a.wav");
+  EXPECT_EQ(audio.samples.size(), 1000u);
+  EXPECT_NEAR(audio.samples[500], 0.25f, 1e-3f);
 }
 
 TEST(AudioTest, NotAudioIsAClearError) {

@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Every kind of glTF/GLB facies writes, checked by the Khronos glTF validator (0 errors and 0
+# Every kind of glTF/GLB facies writes (and the shipped data/head.glb), checked by the Khronos glTF validator (0 errors and 0
 # warnings): the head as GLB and glTF, a posed head, the rig's ARKit blendshapes, a keyframed
-# scene with morph targets and baked, speech, a converted mesh and surfaces.
-# Usage: gltf_outputs.sh FACIES SOURCE_DIR (run by CTest; the validator from tools/gltf-validator).
+# scene with morph targets and baked, speech, a converted mesh, surfaces, and the textured
+# personal head that reconstruct_test builds from rendered photos.
+# Usage: gltf_outputs.sh FACIES SOURCE_DIR RECONSTRUCT_TEST (run by CTest; the validator from
+# tools/gltf-validator).
 set -euo pipefail
 facies=$1
 source_dir=$2
+reconstruct_test=$3
 validator=$source_dir/tools/gltf-validator
 if [ ! -d "$validator/node_modules/gltf-validator" ]; then
   echo "the glTF validator is not installed: npm ci --prefix $validator" >&2
@@ -25,4 +28,6 @@ cd "$work"
 "$facies" convert "$source_dir/data/ict-facekit/generic_neutral_mesh.obj" converted.glb >/dev/null
 "$facies" surface "$source_dir/examples/surfaces/bump.json" -o bump.glb >/dev/null
 "$facies" surface "$source_dir/examples/surfaces/snowman.json" -o snowman.gltf >/dev/null
-node "$validator/validate.mjs" ./*.glb ./*.gltf
+FACIES_KEEP_RECONSTRUCTION="$work/reconstruction" "$reconstruct_test" \
+  --gtest_filter=ReconstructTest.ATexturedHeadFromRenderedPhotos >/dev/null
+node "$validator/validate.mjs" ./*.glb ./*.gltf reconstruction/me.glb "$source_dir/data/head.glb"

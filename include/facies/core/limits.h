@@ -18,6 +18,8 @@ inline constexpr int64_t kMaxMeshVertices = int64_t{1} << 24;  // 16,777,216
 inline constexpr int64_t kMaxMeshFaces = int64_t{1} << 25;     // 33,554,432
 // Seconds of animation, speech or audio in one timeline, take or recording.
 inline constexpr double kMaxDurationSeconds = 3600.0;  // one hour
+// Frames of one recording, whatever its rate (an hour at 48 kHz; 691 MB as mono floats).
+inline constexpr int64_t kMaxAudioSamples = int64_t{3600} * 48000;
 // Frames per second of a timeline, a take or a video.
 inline constexpr double kMinFps = 1.0;
 inline constexpr double kMaxFps = 1000.0;

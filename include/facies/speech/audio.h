@@ -18,7 +18,8 @@ struct Audio {
 
 // Reads any file libsndfile reads (WAV, FLAC, OGG/Vorbis, AIFF, ...), its channels averaged to
 // mono. Throws facies::Error naming the file when it is missing, not a regular file, not
-// audio, empty, or longer than limits::kMaxDurationSeconds.
+// audio, empty, or longer than limits::kMaxAudioSamples frames (read in chunks: a header's frame
+// count is never trusted for memory).
 Audio ReadAudio(const std::filesystem::path& path);
 // The same from the bytes of a file; `source` names it in errors.
 Audio AudioFromBytes(std::string_view bytes, std::string_view source);
