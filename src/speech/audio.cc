@@ -76,10 +76,11 @@ Audio Decode(std::string bytes, const std::string& source) {
   }
   Audio audio;
   audio.sample_rate = info.samplerate;
-  constexpr sf_count_t kChunk = 65536;  // frames
-  std::vector<float> chunk(static_cast<size_t>(kChunk) * info.channels);
+  // 64 Ki samples a chunk, fewer for a short file: the header may lie, but only about speed.
+  const sf_count_t chunk_frames = std::clamp<sf_count_t>(info.frames, 1, 65536 / info.channels);
+  std::vector<float> chunk(static_cast<size_t>(chunk_frames) * info.channels);
   for (;;) {
-    const sf_count_t read = sf_readf_float(file, chunk.data(), kChunk);
+    const sf_count_t read = sf_readf_float(file, chunk.data(), chunk_frames);
     if (read <= 0) break;
     if (static_cast<double>(audio.samples.size() + read) > max_samples) {
       sf_close(file);
