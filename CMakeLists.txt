@@ -34,12 +34,13 @@ add_subdirectory(src/anim)
 add_subdirectory(src/render)
 add_subdirectory(src/speech)
 add_subdirectory(src/capture)
+add_subdirectory(src/calibrate)
 
 # The umbrella target that users link: facies::facies.
 add_library(facies_facies INTERFACE)
 add_library(facies::facies ALIAS facies_facies)
 set_target_properties(facies_facies PROPERTIES EXPORT_NAME facies)
-target_link_libraries(facies_facies INTERFACE facies::core facies::model facies::rig facies::anim facies::render facies::speech facies::capture)
+target_link_libraries(facies_facies INTERFACE facies::core facies::model facies::rig facies::anim facies::render facies::speech facies::capture facies::calibrate)
 install(TARGETS facies_facies EXPORT faciesTargets)
 
 add_subdirectory(apps/facies)

@@ -6,7 +6,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 set(FACIES_FUZZERS
   obj=facies::core ply=facies::core gltf=facies::core
-  rig=facies::rig landmarks=facies::rig
+  rig=facies::rig landmarks=facies::rig example_shapes=facies::rig
   scene=facies::speech timeline=facies::anim arkit_csv=facies::anim
   capture_project=facies::capture surface=facies::model
   wav=facies::speech ssml=facies::speech dialogue=facies::speech)

@@ -74,3 +74,9 @@ add_test(NAME validate.GltfOutputs
     $<TARGET_FILE:reconstruct_test>)
 set_tests_properties(validate.GltfOutputs PROPERTIES LABELS validate
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+
+facies_add_test(NAME calibrate
+  SOURCES calibrate/rig_calibration_test.cc calibrate/example_shapes_test.cc
+    calibrate/expression_targets_test.cc
+  DEPS facies_rig_test_support facies::calibrate facies::model)
+target_compile_definitions(calibrate_test PRIVATE FACIES_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

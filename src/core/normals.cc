@@ -1,5 +1,7 @@
 #include "facies/core/normals.h"
 
+#include "facies/core/mesh.h"
+
 namespace facies {
 
 void ComputeVertexNormals(const Positions& positions, const Triangles& triangles,
@@ -19,6 +21,27 @@ void ComputeVertexNormals(const Positions& positions, const Triangles& triangles
     const float length = normals->row(v).norm();
     if (length > 0) normals->row(v) /= length;
   }
+}
+
+Positions ComputePolygonVertexNormals(const Mesh& mesh) {
+  Positions normals = Positions::Zero(mesh.NumVertices(), 3);
+  for (int f = 0; f + 1 < static_cast<int>(mesh.face_offsets.size()); ++f) {
+    const int first = mesh.face_offsets[f], last = mesh.face_offsets[f + 1];
+    // The vector area: half the sum of p_i x p_(i+1) around the polygon.
+    Vec3f area = Vec3f::Zero();
+    for (int c = first; c < last; ++c) {
+      const int next = c + 1 < last ? c + 1 : first;
+      area += Vec3f(mesh.positions.row(mesh.corner_vertices[c]))
+                  .cross(Vec3f(mesh.positions.row(mesh.corner_vertices[next])));
+    }
+    for (int c = first; c < last; ++c)
+      normals.row(mesh.corner_vertices[c]) += 0.5f * area.transpose();
+  }
+  for (Eigen::Index v = 0; v < normals.rows(); ++v) {
+    const float length = normals.row(v).norm();
+    if (length > 0) normals.row(v) /= length;
+  }
+  return normals;
 }
 
 Positions ComputeVertexNormals(const Positions& positions, const Triangles& triangles) {

@@ -19,7 +19,8 @@ constexpr float kPi = static_cast<float>(M_PI);
 
 constexpr const char* kShadingNames[] = {"flat", "gouraud", "phong"};
 constexpr const char* kCameraNames[] = {"front",        "three-quarter-left", "three-quarter-right",
-                                        "profile-left", "profile-right",      "mouth"};
+                                        "profile-left", "profile-right",      "mouth",
+                                        "face"};
 
 // How the built-in head's materials look without textures. Other meshes use their own
 // material colours.
@@ -242,11 +243,12 @@ const char* ToString(CameraPreset camera) { return kCameraNames[static_cast<int>
 CameraPreset CameraPresetFromString(const std::string& name) {
   if (name == "three-quarter") return CameraPreset::kThreeQuarterLeft;
   if (name == "profile") return CameraPreset::kProfileLeft;
-  for (int i = 0; i < 6; ++i) {
+  for (int i = 0; i < 7; ++i) {
     if (name == kCameraNames[i]) return static_cast<CameraPreset>(i);
   }
-  throw Error("unknown camera '" + Excerpt(name) +
-              "' (expected front, three-quarter[-left|-right], profile[-left|-right] or mouth)");
+  throw Error(
+      "unknown camera '" + Excerpt(name) +
+      "' (expected front, three-quarter[-left|-right], profile[-left|-right], mouth or face)");
 }
 
 void RenderOptions::Check() const {
@@ -263,7 +265,10 @@ void RenderOptions::Check() const {
 CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
   // Frame the face when the mesh has one, else everything.
   Box3f box;
-  if (const Part* face = mesh.FindPart("face")) {
+  const Part* narrow = mesh.FindPart("narrow_face");
+  if (options.camera == CameraPreset::kFace && narrow != nullptr) {
+    for (int32_t v : narrow->vertices) box.extend(mesh.positions.row(v).transpose());
+  } else if (const Part* face = mesh.FindPart("face")) {
     for (int32_t v : face->vertices) box.extend(mesh.positions.row(v).transpose());
   } else {
     box = BoundingBox(mesh.positions);
@@ -294,8 +299,11 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
       camera.target = box.center() - Vec3f(0.0f, 0.22f * size.y(), 0.0f);
       height = 0.3f * size.y();
       break;
+    case CameraPreset::kFace:
+      height *= 0.92f;  // the box is the face itself
+      break;
   }
-  if (options.camera != CameraPreset::kMouth) {
+  if (options.camera != CameraPreset::kMouth && options.camera != CameraPreset::kFace) {
     camera.target.y() += 0.08f * size.y();  // the face, not the neck, at the centre
     height *= 0.75f;
   }

@@ -1,6 +1,7 @@
 facies_add_library(NAME rig
   SOURCES
     blendshapes.cc
+    example_shapes.cc
     expressions.cc
     eye_rig.cc
     face_regions.cc
@@ -8,5 +9,6 @@ facies_add_library(NAME rig
     muscle_models.cc
     rig.cc
     rig_spec.cc
+    shape_metrics.cc
   PUBLIC_DEPS facies::core facies::model
   PRIVATE_DEPS nlohmann_json::nlohmann_json)

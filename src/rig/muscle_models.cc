@@ -1,5 +1,6 @@
 #include "facies/rig/muscle_models.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace facies {
@@ -19,7 +20,15 @@ float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p) {
   const float radial = distance < muscle.rs
                            ? std::cos((1.0f - distance / muscle.rs) * kHalfPi)
                            : std::cos((distance - muscle.rs) / (muscle.rf - muscle.rs) * kHalfPi);
-  return std::max(0.0f, angular * radial);
+  if (angular <= 0.0f || radial <= 0.0f) return 0.0f;
+  const float a = muscle.angular_power == 1.0f ? angular : std::pow(angular, muscle.angular_power);
+  const float r = muscle.radial_power == 1.0f ? radial : std::pow(radial, muscle.radial_power);
+  return a * r;
+}
+
+Vec3f SlideAndBulge(const Vec3f& pull, const Vec3f& normal, float factor, float contraction,
+                    float slide, float bulge) {
+  return pull - slide * pull.dot(normal) * normal + contraction * factor * bulge * normal;
 }
 
 Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,

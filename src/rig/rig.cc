@@ -6,32 +6,12 @@
 #include "eye_rig.h"
 #include "facies/core/check.h"
 #include "facies/core/error.h"
+#include "facies/core/normals.h"
 
 namespace facies {
 namespace {
 
 constexpr float kDegrees = static_cast<float>(M_PI / 180.0);
-
-// The allowed-part mask of a muscle: 1 on its parts (every vertex when the mesh has none of
-// them), times its region, 0 where nothing may move.
-std::vector<float> MuscleMask(const std::vector<std::string>& parts, MuscleRegion region,
-                              const Mesh& mesh, const FaceRegions& regions) {
-  std::vector<float> mask(mesh.NumVertices(), 0.0f);
-  bool any_part = false;
-  for (const std::string& name : parts) {
-    if (const Part* part = mesh.FindPart(name)) {
-      any_part = true;
-      for (int32_t v : part->vertices) mask[v] = 1.0f;
-    }
-  }
-  if (!any_part) mask.assign(mesh.NumVertices(), 1.0f);
-  for (int v = 0; v < mesh.NumVertices(); ++v) {
-    if (region == MuscleRegion::kUpperLip) mask[v] *= regions.upper_lip[v];
-    if (region == MuscleRegion::kLowerLip) mask[v] *= regions.lower_lip[v];
-    if (regions.fixed[v]) mask[v] = 0.0f;
-  }
-  return mask;
-}
 
 // 1 inside the ellipsoid of `radii` around `centre`, fading to 0 at `falloff` times the radii
 // by Perlin's smootherstep: its second derivative vanishes at both ends too, so the skin's
@@ -58,6 +38,57 @@ Vec3f Rig::Resolve(const RigPoint& point, const std::string& where) const {
   return Vec3f(rest_.positions.row(landmark->vertex)) + face_scale_ * point.offset;
 }
 
+std::vector<float> Rig::Mask(const std::vector<std::string>& parts, MuscleRegion region) const {
+  std::vector<float> mask(rest_.NumVertices(), 0.0f);
+  bool any_part = false;
+  for (const std::string& name : parts) {
+    if (const Part* part = rest_.FindPart(name)) {
+      any_part = true;
+      for (int32_t v : part->vertices) mask[v] = 1.0f;
+    }
+  }
+  if (!any_part) mask.assign(rest_.NumVertices(), 1.0f);
+  for (int v = 0; v < rest_.NumVertices(); ++v) {
+    if (region == MuscleRegion::kUpperLip) mask[v] *= regions_.upper_lip[v];
+    if (region == MuscleRegion::kLowerLip) mask[v] *= regions_.lower_lip[v];
+    if (regions_.fixed[v]) mask[v] = 0.0f;
+  }
+  return mask;
+}
+
+PlacedMuscle Rig::Place(const MuscleSpec& muscle, const std::string& where) const {
+  PlacedMuscle placed;
+  placed.type = muscle.type;
+  placed.model = spec_.linear_model;
+  if (muscle.type == MuscleType::kLinear) {
+    LinearMuscleGeometry& linear = placed.linear;
+    linear.bone = Resolve(muscle.bone, where + ": bone");
+    linear.skin = Resolve(muscle.skin, where + ": skin");
+    const float length = (linear.skin - linear.bone).norm();
+    if (length < 1e-6f * face_scale_) throw Error(where + ": skin: the muscle has zero length");
+    linear.omega = muscle.zone_angle_deg * kDegrees;
+    linear.rs = muscle.rs * length;
+    linear.rf = muscle.rf * length;
+    linear.angular_power = muscle.angular_power;
+    linear.radial_power = muscle.radial_power;
+    placed.pull = muscle.max_pull * face_scale_;
+    placed.lee_spring = muscle.lee_spring;
+    placed.slide = muscle.slide;
+    placed.bulge = muscle.bulge * face_scale_;
+  } else {
+    SphincterGeometry& sphincter = placed.sphincter;
+    sphincter.centre = Resolve(muscle.centre, where + ": centre");
+    sphincter.axis_u = muscle.axis_u.normalized();
+    sphincter.axis_v =
+        (muscle.axis_v - muscle.axis_v.dot(sphincter.axis_u) * sphincter.axis_u).normalized();
+    sphincter.a = muscle.semi_a * face_scale_;
+    sphincter.b = muscle.semi_b * face_scale_;
+    placed.squeeze = muscle.squeeze;
+    placed.protrusion = muscle.protrusion * face_scale_;
+  }
+  return placed;
+}
+
 Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   Rig rig;
   rig.spec_ = spec;
@@ -79,37 +110,19 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   rig.jaw_pivot_ = 0.5f * (left + right);
   rig.jaw_axis_ = (left - right).normalized();  // toward the subject's left
   rig.regions_ = ComputeFaceRegions(mesh, rig.face_scale_, rig.jaw_pivot_);
+  rig.rest_normals_ = ComputePolygonVertexNormals(mesh);
   const int n = mesh.NumVertices();
   for (const MuscleSpec& muscle : spec.muscles) {
     const std::string where = name + ": muscle '" + muscle.name + "'";
     rig.params_.push_back({muscle.name, muscle.min, muscle.max});
-    const std::vector<float> mask = MuscleMask(muscle.parts, muscle.region, mesh, rig.regions_);
+    const std::vector<float> mask = rig.Mask(muscle.parts, muscle.region);
+    rig.placed_.push_back(rig.Place(muscle, where));
+    const PlacedMuscle& placed = rig.placed_.back();
     Influence influence;
-    LinearMuscleGeometry linear;
-    SphincterGeometry sphincter;
-    if (muscle.type == MuscleType::kLinear) {
-      linear.bone = rig.Resolve(muscle.bone, where + ": bone");
-      linear.skin = rig.Resolve(muscle.skin, where + ": skin");
-      const float length = (linear.skin - linear.bone).norm();
-      if (length < 1e-6f * rig.face_scale_)
-        throw Error(where + ": skin: the muscle has zero length");
-      linear.omega = muscle.zone_angle_deg * kDegrees;
-      linear.rs = muscle.rs * length;
-      linear.rf = muscle.rf * length;
-    } else {
-      sphincter.centre = rig.Resolve(muscle.centre, where + ": centre");
-      sphincter.axis_u = muscle.axis_u.normalized();
-      sphincter.axis_v =
-          (muscle.axis_v - muscle.axis_v.dot(sphincter.axis_u) * sphincter.axis_u).normalized();
-      sphincter.a = muscle.semi_a * rig.face_scale_;
-      sphincter.b = muscle.semi_b * rig.face_scale_;
-    }
-    rig.linear_.push_back(linear);
-    rig.sphincter_.push_back(sphincter);
-    const size_t m = rig.linear_.size() - 1;
     for (int v = 0; v < n; ++v) {
       if (mask[v] == 0.0f) continue;
-      const Vec3f d = rig.MuscleDisplacement(m, rig.rest_.positions.row(v), 1.0f);
+      const Vec3f d =
+          MuscleDisplacement(placed, rig.rest_.positions.row(v), rig.rest_normals_.row(v), 1.0f);
       if (d.squaredNorm() == 0.0f) continue;
       influence.vertices.push_back(v);
       influence.displacement.push_back(mask[v] * d);
@@ -168,7 +181,7 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     if (rig.FindParam(d.name) >= 0)
       throw Error(where + ": the rig already has a parameter so named");
     rig.params_.push_back({d.name, d.min, d.max});
-    const std::vector<float> mask = MuscleMask(d.parts, d.region, mesh, rig.regions_);
+    const std::vector<float> mask = rig.Mask(d.parts, d.region);
     // The region and its mirror image (for symmetric parameters), each with its motion.
     struct Side {
       Vec3f centre, pivot, translate, scale;
@@ -237,14 +250,14 @@ std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
     }
   };
   if (spec_.muscles[m].type == MuscleType::kLinear) {
-    const LinearMuscleGeometry& g = linear_[m];
+    const LinearMuscleGeometry& g = placed_[m].linear;
     segments.emplace_back(g.bone, g.skin);
     const Vec3f axis = (g.skin - g.bone).normalized();
     const Vec3f u = axis.unitOrthogonal(), v = axis.cross(u);
     const float radius = g.rs * std::sin(g.omega);
     ring(g.bone + g.rs * std::cos(g.omega) * axis, u, v, radius, radius);
   } else {
-    const SphincterGeometry& g = sphincter_[m];
+    const SphincterGeometry& g = placed_[m].sphincter;
     ring(g.centre, g.axis_u, g.axis_v, g.a, g.b);
     segments.emplace_back(g.centre - g.a * g.axis_u, g.centre + g.a * g.axis_u);
     segments.emplace_back(g.centre - g.b * g.axis_v, g.centre + g.b * g.axis_v);
@@ -261,20 +274,18 @@ size_t Rig::NumInfluences() const {
   return count;
 }
 
-Vec3f Rig::MuscleDisplacement(size_t m, const Vec3f& p, float k) const {
-  const MuscleSpec& muscle = spec_.muscles[m];
+Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f& n, float k) {
   if (muscle.type == MuscleType::kSphincter) {
-    return WatersSphincterDisplacement(sphincter_[m], p, k, muscle.squeeze,
-                                       muscle.protrusion * face_scale_);
+    return WatersSphincterDisplacement(muscle.sphincter, p, k, muscle.squeeze, muscle.protrusion);
   }
-  const float pull = muscle.max_pull * face_scale_;
-  if (spec_.linear_model == LinearModel::kWaters)
-    return WatersLinearDisplacement(linear_[m], p, k, pull);
-  // Lee: g = 1 inside the zone of influence.
-  return WatersLinearFactor(linear_[m], p) > 0.0f
-             ? LeeDisplacement(linear_[m].bone, linear_[m].skin, p, muscle.lee_spring, pull, 1.0f,
-                               k)
-             : Vec3f::Zero();
+  const float factor = WatersLinearFactor(muscle.linear, p);
+  if (factor == 0.0f) return Vec3f::Zero();
+  const Vec3f pull =
+      muscle.model == LinearModel::kWaters
+          ? WatersLinearDisplacement(muscle.linear, p, k, muscle.pull)
+          : LeeDisplacement(muscle.linear.bone, muscle.linear.skin, p, muscle.lee_spring,
+                            muscle.pull, 1.0f, k);  // Lee: g = 1 inside the zone of influence
+  return SlideAndBulge(pull, n, factor, k, muscle.slide, muscle.bulge);
 }
 
 namespace {
@@ -306,7 +317,8 @@ void Rig::ApplyMuscles(const RigParams& params, int begin, int end, Positions* p
     for (size_t i = first; i < last; ++i) {
       const int v = influence.vertices[i];
       positions->row(v) +=
-          influence.mask[i] * MuscleDisplacement(m, positions->row(v), k).transpose();
+          influence.mask[i] *
+          MuscleDisplacement(placed_[m], positions->row(v), rest_normals_.row(v), k).transpose();
     }
   }
 }

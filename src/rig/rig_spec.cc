@@ -1,5 +1,7 @@
 #include "facies/rig/rig_spec.h"
 
+#include <charconv>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "facies/core/data_dir.h"
@@ -57,6 +59,12 @@ class Fields {
       throw Error(where + ": expected [x, y, z]");
     }
     return Vec3f(value[0].get<float>(), value[1].get<float>(), value[2].get<float>());
+  }
+  // [a, b], returned as (a, b, 0).
+  static Vec3f ToVector2(const json& value, const std::string& where) {
+    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
+      throw Error(where + ": expected [a, b]");
+    return Vec3f(value[0].get<float>(), value[1].get<float>(), 0.0f);
   }
   RigPoint Point(const char* field) const {
     const Fields point(Get(field), Where(field));
@@ -118,6 +126,23 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
                   ": the muscle has zero length (bone and skin are the same point)");
     }
     if (!(m.lee_spring > 0.0f)) throw Error(named.Where("lee_spring") + ": must be positive");
+    if (named.Has("falloff_power")) {
+      const Vec3f p = Fields::ToVector2(named.Get("falloff_power"), named.Where("falloff_power"));
+      m.angular_power = p.x();
+      m.radial_power = p.y();
+      if (!(p.x() >= 1.0f && p.x() <= 8.0f && p.y() >= 1.0f && p.y() <= 8.0f)) {
+        throw Error(named.Where("falloff_power") +
+                    ": expected [angular, radial], each 1 to 8 (1: Waters 1987)");
+      }
+    }
+    m.slide = named.Number("slide", 0.0f);
+    if (!(m.slide >= 0.0f && m.slide <= 1.0f))
+      throw Error(named.Where("slide") + ": expected 0 to 1");
+    m.bulge = named.Number("bulge", 0.0f);
+    if (!(std::abs(m.bulge) <= 0.5f))
+      throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
+    if (!(std::abs(m.max_pull) <= 1.0f))
+      throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
   } else {
     m.centre = named.Point("centre");
     m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
@@ -182,18 +207,6 @@ std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Fields& root
     }
     out.emplace_back(name, std::move(params));
   }
-  return out;
-}
-
-MuscleSpec Mirror(const MuscleSpec& m) {
-  MuscleSpec out = m;
-  out.name = MirrorName(m.name);
-  out.bone = MirrorPoint(m.bone);
-  out.skin = MirrorPoint(m.skin);
-  out.centre = MirrorPoint(m.centre);
-  // A mirror flips handedness: flipping u keeps u x v pointing the same way out of the face.
-  out.axis_u = Vec3f(m.axis_u.x(), -m.axis_u.y(), -m.axis_u.z());
-  out.axis_v = Vec3f(-m.axis_v.x(), m.axis_v.y(), m.axis_v.z());
   return out;
 }
 
@@ -262,6 +275,18 @@ RigPoint MirrorPoint(const RigPoint& point) {
   const std::string name = MirrorName(point.landmark);
   return {name.empty() ? point.landmark : name,
           Vec3f(-point.offset.x(), point.offset.y(), point.offset.z())};
+}
+
+MuscleSpec Mirror(const MuscleSpec& m) {
+  MuscleSpec out = m;
+  out.name = MirrorName(m.name);
+  out.bone = MirrorPoint(m.bone);
+  out.skin = MirrorPoint(m.skin);
+  out.centre = MirrorPoint(m.centre);
+  // A mirror flips handedness: flipping u keeps u x v pointing the same way out of the face.
+  out.axis_u = Vec3f(m.axis_u.x(), -m.axis_u.y(), -m.axis_u.z());
+  out.axis_v = Vec3f(-m.axis_v.x(), m.axis_v.y(), m.axis_v.z());
+  return out;
 }
 
 DirectSpec Mirror(const DirectSpec& d) {
@@ -344,6 +369,120 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
 
 RigSpec ReadRigSpec(const std::filesystem::path& path) {
   return ParseRigSpec(ReadFileToString(path), path.string());
+}
+
+namespace {
+
+using ordered = nlohmann::ordered_json;
+
+// The shortest decimal that reads back to the same float, as a JSON number.
+ordered Number(float value) {
+  char text[32];
+  const auto end = std::to_chars(text, text + sizeof(text), value).ptr;
+  return std::stod(std::string(text, end));
+}
+ordered Vector(const Vec3f& v) { return {Number(v.x()), Number(v.y()), Number(v.z())}; }
+ordered Point(const RigPoint& point) {
+  ordered out = {{"landmark", point.landmark}};
+  if (!point.offset.isZero()) out["offset"] = Vector(point.offset);
+  return out;
+}
+ordered Common(const std::string& name, MuscleRegion region, const std::vector<std::string>& parts,
+               float min, float max, float default_min) {
+  ordered out = {{"name", name}};
+  if (region != MuscleRegion::kFace) out["region"] = ToString(region);
+  if (parts != std::vector<std::string>{"face"}) out["parts"] = parts;
+  if (min != default_min) out["min"] = Number(min);
+  if (max != 1.0f) out["max"] = Number(max);
+  return out;
+}
+
+ordered MuscleJson(const MuscleSpec& m) {
+  ordered out = Common(m.name, m.region, m.parts, m.min, m.max, 0.0f);
+  out["type"] = ToString(m.type);
+  if (m.type == MuscleType::kLinear) {
+    out["bone"] = Point(m.bone);
+    out["skin"] = Point(m.skin);
+    out["zone_angle_deg"] = Number(m.zone_angle_deg);
+    out["rs"] = Number(m.rs);
+    out["rf"] = Number(m.rf);
+    out["max_pull"] = Number(m.max_pull);
+    if (m.lee_spring != 1.0f) out["lee_spring"] = Number(m.lee_spring);
+    out["falloff_power"] = {Number(m.angular_power), Number(m.radial_power)};
+    if (m.slide != 0.0f) out["slide"] = Number(m.slide);
+    if (m.bulge != 0.0f) out["bulge"] = Number(m.bulge);
+  } else {
+    out["centre"] = Point(m.centre);
+    out["axis_u"] = Vector(m.axis_u);
+    out["axis_v"] = Vector(m.axis_v);
+    out["semi_a"] = Number(m.semi_a);
+    out["semi_b"] = Number(m.semi_b);
+    out["squeeze"] = Number(m.squeeze);
+    out["protrusion"] = Number(m.protrusion);
+  }
+  return out;
+}
+
+ordered DirectJson(const DirectSpec& d) {
+  ordered out = Common(d.name, d.region, d.parts, d.min, d.max, -1.0f);
+  out["centre"] = Point(d.centre);
+  if (!(d.pivot == d.centre)) out["pivot"] = Point(d.pivot);
+  out["radii"] = Vector(d.radii);
+  out["falloff"] = Number(d.falloff);
+  if (!d.translate.isZero()) out["translate"] = Vector(d.translate);
+  if (!d.scale.isZero()) out["scale"] = Vector(d.scale);
+  if (d.symmetric) out["symmetric"] = true;
+  return out;
+}
+
+// Each spec, its exact mirror twin folded into "mirror": true.
+template <typename Spec, typename ToJson>
+ordered Mirrored(const std::vector<Spec>& specs, ToJson to_json) {
+  ordered out = ordered::array();
+  for (size_t i = 0; i < specs.size(); ++i) {
+    ordered item = to_json(specs[i]);
+    if (i + 1 < specs.size() && !MirrorName(specs[i].name).empty() &&
+        specs[i + 1] == Mirror(specs[i])) {
+      item["mirror"] = true;
+      ++i;
+    }
+    out.push_back(item);
+  }
+  return out;
+}
+
+ordered Configs(const std::vector<std::pair<std::string, ParamConfig>>& configs) {
+  ordered out = ordered::object();
+  for (const auto& [name, config] : configs) {
+    ordered params = ordered::object();
+    for (const auto& [param, value] : config) params[param] = Number(value);
+    out[name] = params;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string FormatRigSpec(const RigSpec& spec) {
+  ordered root = {{"facies_rig", kRigSpecVersion}};
+  if (!spec.name.empty()) root["name"] = spec.name;
+  root["face_scale"] = {spec.scale_from, spec.scale_to};
+  root["linear_model"] = ToString(spec.linear_model);
+  root["combine"] = ToString(spec.combine);
+  root["jaw"] = {{"pivot_left", Point(spec.jaw.pivot_left)},
+                 {"pivot_right", Point(spec.jaw.pivot_right)},
+                 {"max_open_deg", Number(spec.jaw.max_open_deg)},
+                 {"max_forward", Number(spec.jaw.max_forward)},
+                 {"max_side", Number(spec.jaw.max_side)}};
+  root["muscles"] = Mirrored(spec.muscles, MuscleJson);
+  if (!spec.direct.empty()) root["direct"] = Mirrored(spec.direct, DirectJson);
+  root["action_units"] = Configs(spec.action_units);
+  root["arkit"] = Configs(spec.arkit);
+  root["visemes"] = Configs(spec.visemes);
+  ordered groups = ordered::object();
+  for (const auto& [name, members] : spec.groups) groups[name] = members;
+  root["groups"] = groups;
+  return root.dump(1) + "\n";
 }
 
 RigSpec DefaultRigSpec() { return ReadRigSpec(DataDir() / "rigs" / "ict_default.json"); }

@@ -75,6 +75,7 @@ void CoarticulationOptions::Check() const {
   positive(max_lip_speed, "max_lip_speed");
   positive(sample_rate, "sample_rate");
   if (!(hold >= 0)) throw Error("hold: must not be negative");
+  if (!(seal_hold >= 0 && seal_hold <= 0.2)) throw Error("seal_hold: expected 0..0.2 s");
   if (!(emphasis >= 0 && emphasis <= 2)) throw Error("emphasis: expected 0..2");
   if (!(key_tolerance >= 0)) throw Error("key_tolerance: must not be negative");
 }
@@ -220,21 +221,24 @@ Layer Coarticulate(const VisemeSequence& visemes, const Audio& audio, const Rig&
         // Beyond the parameter's range over the speed an envelope cannot bind: only the
         // samples within that reach of the centre are visited.
         const RigParam& param = rig.params()[p];
-        const double reach = (param.max - param.min) / speed;
+        const double hold = bilabial ? options.seal_hold : 0.0;
+        const double reach = hold + (param.max - param.min) / speed;
         const size_t from =
             std::lower_bound(times.begin(), times.end(), centre - reach) - times.begin();
         const size_t to =
             std::upper_bound(times.begin(), times.end(), centre + reach) - times.begin();
         if (goal > 0.0f && p != jaw) {
           for (size_t i = from; i < to; ++i) {
-            const float floor = static_cast<float>(goal - speed * std::abs(times[i] - centre));
+            const float floor = static_cast<float>(
+                goal - speed * std::max(0.0, std::abs(times[i] - centre) - hold));
             curves[k][i] = std::max(curves[k][i], floor);
           }
         }
         // ... and at most (what parts the lips: all of it for a bilabial, the jaw for f/v).
         if ((bilabial && opens_lips[p]) || p == jaw) {
           for (size_t i = from; i < to; ++i) {
-            const float ceiling = static_cast<float>(goal + speed * std::abs(times[i] - centre));
+            const float ceiling = static_cast<float>(
+                goal + speed * std::max(0.0, std::abs(times[i] - centre) - hold));
             curves[k][i] = std::min(curves[k][i], ceiling);
           }
         }

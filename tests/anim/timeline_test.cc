@@ -147,7 +147,8 @@ TEST(SceneTest, EmotionsKeysAndLife) {
   sampler.Sample(1.5, &params);
   EXPECT_GT(Param(params, "frontalis_inner_left"), 0.9f);  // surprise: AU1
   sampler.Sample(4.0, &params);
-  EXPECT_NEAR(Param(params, "zygomaticus_major_left"), 0.8f, 1e-5f);
+  // Happiness at 0.8: AU12 at 0.8, and AU6's share of the zygomaticus on top (clamped at 1).
+  EXPECT_GE(Param(params, "zygomaticus_major_left"), 0.8f);
   EXPECT_THAT(test::ErrorOf([] { SceneFromJson(R"({"facies_scene": 1})", "s.json"); }),
               HasSubstr("s.json: duration: missing"));
   EXPECT_THAT(

@@ -233,7 +233,7 @@ TEST(SayTest, TheVideosSoundAndMouthAgree) {
     while (first > 0 && openness[first - 1] <= closed) --first;
     while (last + 1 < static_cast<long>(frames) && openness[last + 1] <= closed) ++last;
     const double from = first / kFps, to = last / kFps;
-    const bool brief = to - from < 0.2;
+    const bool brief = to + 1 / kFps - from < 0.2;  // frames first..last show for this long
     const double error = brief ? std::abs(0.5 * (from + to) - expected)
                                : std::max({0.0, from - expected, expected - to});
     EXPECT_LT(error, 0.045) << "bilabial at " << expected << " s, lips closed " << from << ".."

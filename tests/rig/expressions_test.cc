@@ -55,15 +55,19 @@ TEST(ExpressionsTest, OneSidedUnitsMoveOneSide) {
     builder.AddActionUnit(ParseActionUnit(au, "1"));
     const Mesh posed = rig.Pose(builder.Finish());
     const float sign = au[0] == 'L' ? 1.0f : -1.0f;  // the subject's left is +x
-    float moved_own = 0.0f, moved_other = 0.0f;
+    // As in the kit's measured one-sided smile, the lips carry a little of the motion across
+    // the midline and to the other corner, hardly more.
+    float moved_own = 0.0f, moved_near = 0.0f, moved_far = 0.0f;
     for (int v = 0; v < posed.NumVertices(); ++v) {
       const float d = (posed.positions.row(v) - rig.rest().positions.row(v)).norm();
       const float x = sign * rig.rest().positions(v, 0);
       if (x > 0.5f) moved_own = std::max(moved_own, d);
-      if (x < -0.5f) moved_other = std::max(moved_other, d);
+      if (x < -0.5f && x > -2.0f) moved_near = std::max(moved_near, d);
+      if (x < -2.0f) moved_far = std::max(moved_far, d);
     }
     EXPECT_GT(moved_own, 0.1f) << au;
-    EXPECT_EQ(moved_other, 0.0f) << au;
+    EXPECT_LT(moved_near, 0.3f * moved_own) << au;
+    EXPECT_LT(moved_far, 0.1f * moved_own) << au;
   }
 }
 

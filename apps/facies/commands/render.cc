@@ -131,7 +131,7 @@ void AddRenderCommand(CLI::App& app) {
   command->add_flag("--clamp", o->clamp, "Clamp out-of-range pose values");
   command
       ->add_option("--camera", o->camera,
-                   "front, three-quarter[-left|-right], profile[-left|-right] or mouth")
+                   "front, three-quarter[-left|-right], profile[-left|-right], mouth or face")
       ->capture_default_str();
   command->add_option("--shading", o->shading, "flat, gouraud or phong")->capture_default_str();
   command->add_option("--size", o->size, "WIDTHxHEIGHT, up to 3840x2160")->capture_default_str();

@@ -1,10 +1,15 @@
-// facies rig info [--rig RIG] [MESH]: what a rig can move.
+// facies rig info | blendshapes | fit | calibrate: what a rig can move, its shapes, fitting it to
+// a head and calibrating it on measured shapes.
+#include <unistd.h>
+
 #include <cstdio>
 
 #include "commands/commands.h"
 #include "commands/common.h"
 #include "commands/rig_common.h"
+#include "facies/calibrate/rig_calibration.h"
 #include "facies/core/error.h"
+#include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
 #include "facies/core/io/mesh_io.h"
 #include "facies/rig/blendshapes.h"
@@ -94,10 +99,49 @@ void RunFit(const FitOptions& options) {
               moving, spec.muscles.size());
 }
 
+struct CalibrateOptions {
+  std::string mesh;
+  std::string rig;
+  std::string targets;
+  std::string output;
+  std::string report;
+  int iterations = RigCalibrationOptions{}.max_iterations;
+  int threads = 2;  // the result does not depend on it
+};
+
+void RunCalibrate(const CalibrateOptions& options) {
+  CheckNotAnInput(options.output, {options.mesh, options.rig, options.targets});
+  if (!options.report.empty()) {
+    CheckNotAnInput(options.report, {options.mesh, options.rig, options.targets, options.output});
+  }
+  const Mesh head = LoadMeshOrBuiltin(options.mesh);
+  const RigSpec seed = options.rig.empty() ? DefaultRigSpec() : ReadRigSpec(options.rig);
+  const std::vector<ExampleShape> examples = ReadExampleShapes(options.targets, head);
+  RigCalibrationOptions calibration;
+  calibration.max_iterations = options.iterations;
+  calibration.threads = options.threads;
+  const bool terminal = ::isatty(STDERR_FILENO) == 1;
+  calibration.progress = [&](int iteration, double cost) {
+    if (terminal) std::fprintf(stderr, "\rcalibrating: iteration %3d, cost %.4e", iteration, cost);
+  };
+  std::fprintf(stderr, "calibrating %s on %zu example shapes of %s\n",
+               options.rig.empty() ? "the default rig" : options.rig.c_str(), examples.size(),
+               options.targets.c_str());
+  const CalibratedRig result = CalibrateRig(seed, head, examples, calibration);
+  if (terminal) std::fprintf(stderr, "\n");
+  const std::string table = result.summary.Table();
+  WriteFileAtomically(options.output, FormatRigSpec(result.spec));
+  if (!options.report.empty())
+    WriteFileAtomically(options.report, result.summary.BriefReport() + "\n\n" + table);
+  std::printf("%s\n%s\n%s\nwrote %s\n", table.c_str(), result.summary.BriefReport().c_str(),
+              options.report.empty() ? "" : ("wrote " + options.report).c_str(),
+              options.output.c_str());
+}
+
 }  // namespace
 
 void AddRigCommand(CLI::App& app) {
-  CLI::App* rig = app.add_subcommand("rig", "Rigs: info, blendshapes, fit");
+  CLI::App* rig = app.add_subcommand("rig", "Rigs: info, blendshapes, fit, calibrate");
   rig->require_subcommand(1);
   auto options = std::make_shared<RigInfoOptions>();
   CLI::App* info = rig->add_subcommand(
@@ -133,6 +177,31 @@ void AddRigCommand(CLI::App& app) {
                    "The head with its landmarks (.glb keeps them, as do .obj/.ply)")
       ->required();
   fit_command->callback([fit] { RunFit(*fit); });
+
+  auto calibrate = std::make_shared<CalibrateOptions>();
+  CLI::App* calibrate_command = rig->add_subcommand(
+      "calibrate",
+      "Fit a rig's muscles and recipes to measured example shapes (nonlinear least squares)");
+  calibrate_command->add_option("mesh", calibrate->mesh, "Head (default: the built-in head)");
+  calibrate_command
+      ->add_option("--targets", calibrate->targets,
+                   "Example shapes: a shape index (.json beside its .f32, as the ICT-FaceKit's "
+                   "expression_shapes.json) or a folder of <label>.obj/.ply/.glb posed heads")
+      ->required();
+  calibrate_command->add_option("--rig", calibrate->rig,
+                                "Seed rig file (default: the built-in head's rig)");
+  calibrate_command->add_option("-o,--output", calibrate->output, "Calibrated rig file to write")
+      ->required();
+  calibrate_command->add_option("--report", calibrate->report,
+                                "Also write the per-shape report to this file");
+  calibrate_command->add_option("--iterations", calibrate->iterations, "Most solver iterations")
+      ->check(WholeNumber(1, 1000))
+      ->capture_default_str();
+  calibrate_command
+      ->add_option("-j,--threads", calibrate->threads, "Threads (the result does not depend on it)")
+      ->check(WholeNumber(1, limits::kMaxThreads))
+      ->capture_default_str();
+  calibrate_command->callback([calibrate] { RunCalibrate(*calibrate); });
 }
 
 }  // namespace facies::cli

@@ -8,9 +8,11 @@
 #include "commands/common.h"
 #include "commands/progress.h"
 #include "commands/rig_common.h"
+#include "facies/calibrate/rig_calibration.h"
 #include "facies/core/error.h"
 #include "facies/render/contact_sheet.h"
 #include "facies/render/renderer.h"
+#include "facies/rig/example_shapes.h"
 #include "facies/rig/expressions.h"
 
 namespace facies::cli {
@@ -18,7 +20,7 @@ namespace {
 
 struct SheetOptions {
   std::string mesh, rig;
-  std::string aus, emotions, arkit, visemes, params;
+  std::string aus, emotions, arkit, visemes, params, examples;
   std::string camera = "front";
   int size = 256;
   int columns = 6;
@@ -42,15 +44,32 @@ std::vector<std::string> Split(const std::string& list) {
 void RunSheet(const SheetOptions& o) {
   if (std::filesystem::path(o.output).extension() != ".png")
     throw Error(o.output + ": a contact sheet is a .png");
-  CheckNotAnInput(o.output, {o.mesh, o.rig});
+  CheckNotAnInput(o.output, {o.mesh, o.rig, o.examples});
   const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty() +
-                     !o.params.empty();
-  if (chosen != 1)
-    throw Error("choose one of --au, --emotion, --arkit, --viseme or --param (a list, or 'all')");
+                     !o.params.empty() + !o.examples.empty();
+  if (chosen != 1) {
+    throw Error(
+        "choose one of --au, --emotion, --arkit, --viseme, --param (a list, or 'all') or "
+        "--examples");
+  }
   const Rig rig = LoadRig(o.mesh, o.rig);
   std::vector<std::string> labels;
   std::vector<RigParams> poses;
-  if (!o.aus.empty()) {
+  std::vector<Mesh> meshes;  // posed directly (the examples), rendered after the poses
+  if (!o.examples.empty()) {
+    // Each measured example beside the rig's shape for its label.
+    for (const ExampleShape& example : ReadExampleShapes(o.examples, rig.rest())) {
+      const std::optional<Positions> made = RigShapeForLabel(rig, example.label);
+      if (!made) continue;
+      Mesh measured = rig.rest(), ours = rig.rest();
+      measured.positions += example.offsets;
+      ours.positions += *made;
+      meshes.push_back(std::move(measured));
+      labels.push_back(example.label);
+      meshes.push_back(std::move(ours));
+      labels.push_back("rig");
+    }
+  } else if (!o.aus.empty()) {
     std::vector<std::string> units = Split(o.aus);
     if (o.aus == "all") {
       units.clear();
@@ -127,9 +146,13 @@ void RunSheet(const SheetOptions& o) {
   options.Check();
   Renderer renderer;
   std::vector<Image> tiles;
-  Progress progress("sheet", static_cast<int>(poses.size()), "renders");
+  Progress progress("sheet", static_cast<int>(poses.size() + meshes.size()), "renders");
   for (const RigParams& pose : poses) {
     tiles.push_back(renderer.Render(rig.Pose(pose), options));
+    progress.Update(static_cast<int>(tiles.size()));
+  }
+  for (const Mesh& mesh : meshes) {
+    tiles.push_back(renderer.Render(mesh, options));
     progress.Update(static_cast<int>(tiles.size()));
   }
   const Image sheet = ContactSheet(tiles, labels, std::max(1, o.columns));
@@ -155,6 +178,9 @@ void AddSheetCommand(CLI::App& app) {
   command->add_option("--param", o->params,
                       "Rig parameters at their limits: 'all', a group (direct, brows, mouth, "
                       "...) or a list of names");
+  command->add_option("--examples", o->examples,
+                      "Measured example shapes (as for rig calibrate), each beside the rig's "
+                      "shape for its label");
   command->add_option("--camera", o->camera, "Camera preset (as for render)")
       ->capture_default_str();
   command->add_option("--size", o->size, "Size of each render, pixels")

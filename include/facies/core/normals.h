@@ -13,4 +13,10 @@ void ComputeVertexNormals(const Positions& positions, const Triangles& triangles
                           Positions* normals);
 Positions ComputeVertexNormals(const Positions& positions, const Triangles& triangles);
 
+struct Mesh;
+// Area-weighted vertex normals of the mesh's polygons: each polygon adds its vector area to
+// every one of its corners. Unlike the normals of a triangulation, these do not depend on
+// which diagonal splits a quad, so a mirror-symmetric mesh has mirror-symmetric normals.
+Positions ComputePolygonVertexNormals(const Mesh& mesh);
+
 }  // namespace facies

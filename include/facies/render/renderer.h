@@ -28,7 +28,8 @@ enum class CameraPreset {
   kThreeQuarterRight,
   kProfileLeft,
   kProfileRight,
-  kMouth
+  kMouth,
+  kFace  // brows to chin filling the frame (the "narrow_face" part), to read expressions
 };
 const char* ToString(CameraPreset camera);  // "front", "three-quarter-left", ...
 // Also accepts "three-quarter" (left) and "profile" (left). Throws facies::Error.

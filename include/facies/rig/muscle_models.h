@@ -16,13 +16,19 @@ struct LinearMuscleGeometry {
   float omega = 0.5f;  // zone half-angle, radians
   float rs = 1.0f;     // fall-off start radius (mesh units)
   float rf = 2.0f;     // fall-off finish radius (mesh units), rf > rs
+  // Exponents of the angular and radial fall-offs: 1 is Waters' 1987 formula, whose cosines
+  // reach 0 at the cone edge and at rf with a non-zero slope (a crease in the shading); any
+  // power above 1 makes the factor C1 there, 2 is the rig files' default.
+  float angular_power = 1.0f;
+  float radial_power = 1.0f;
 };
 
-// A * R for a point p at distance D from the bony end and angle mu from the axis:
+// A^pa * R^pr for a point p at distance D from the bony end and angle mu from the axis:
 //   A = cos(mu / omega * pi/2),
 //   R = cos((1 - D / rs) * pi/2)           for D < rs,
 //   R = cos((D - rs) / (rf - rs) * pi/2)   for rs <= D <= rf,
-// and 0 outside the cone (mu > omega) or beyond rf.
+// and 0 outside the cone (mu > omega) or beyond rf; pa and pr are the geometry's powers (1 and
+// 1: Waters 1987).
 float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p);
 
 // The displacement of p: toward the bony end by K * A * R * max_pull, where K in [0, 1] is the
@@ -30,6 +36,17 @@ float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p);
 // (with max_pull = 1 this is Waters' K * A * R).
 Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
                                float contraction, float max_pull);
+
+// Skin that slides and bulges (facies' extension of the linear muscle, after the bulging
+// muscles of K. Kähler, J. Haber, H.-P. Seidel, "Geometry-based Muscle Modeling for Facial
+// Animation", Graphics Interface 2001): a pull toward a bony point deeper in the head would
+// sink the skin into the face, while real skin slides over the fat and the contracting belly
+// thickens and pushes it out (the cheeks in a smile). From a muscle's pull `pull` at a skin
+// point with unit normal n and fall-off factor f: the fraction `slide` in [0, 1] of the pull's
+// normal part is removed, and `bulge` * f (mesh units at full contraction, negative sinks) is
+// added along n, both scaled by the contraction k.
+Vec3f SlideAndBulge(const Vec3f& pull, const Vec3f& normal, float factor, float contraction,
+                    float slide, float bulge);
 
 // Waters' sphincter muscle (Waters 1987; Parke and Waters, "Computer Facial Animation", 2nd
 // ed., 2008): an elliptic zone with centre c, in-plane unit axes u and v and semi-axes a

@@ -43,6 +43,22 @@ inline constexpr std::string_view kJawForward = "jaw_forward";
 inline constexpr std::string_view kJawSide = "jaw_side";
 inline constexpr std::string_view kTongueOut = "tongue_out";
 
+// A muscle placed on a head: its points resolved on the rest mesh and its strengths in mesh
+// units, all its displacement needs besides the skin point (Rig::Place).
+struct PlacedMuscle {
+  MuscleType type = MuscleType::kLinear;
+  LinearModel model = LinearModel::kWaters;
+  LinearMuscleGeometry linear;
+  SphincterGeometry sphincter;
+  float pull = 0.0f;  // linear: displacement at full contraction where the factor is 1
+  float lee_spring = 1.0f;
+  float slide = 0.0f, bulge = 0.0f;  // linear: muscle_models.h SlideAndBulge (bulge in mesh units)
+  float squeeze = 0.0f, protrusion = 0.0f;  // sphincter (protrusion in mesh units)
+};
+
+// The displacement of a skin point p with rest normal n at contraction k.
+Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f& n, float k);
+
 class Rig {
  public:
   // Fits `spec` to `mesh` (which needs the landmarks the spec names) and precomputes every
@@ -88,12 +104,18 @@ class Rig {
   // Number of (vertex, muscle) pairs that move: the work of one deformation.
   size_t NumInfluences() const;
 
+  // A muscle spec placed on this rig's head (what Build does for each of its muscles; the
+  // calibration places candidates). Throws facies::Error naming `where` for an unknown
+  // landmark or a zero-length muscle.
+  PlacedMuscle Place(const MuscleSpec& muscle, const std::string& where) const;
+  // Per vertex, how far a muscle on these parts and this skin region may move it (0 to 1).
+  std::vector<float> Mask(const std::vector<std::string>& parts, MuscleRegion region) const;
+  // Area-weighted unit normals of the rest mesh, #V by 3.
+  const Positions& rest_normals() const { return rest_normals_; }
+
  private:
   Rig();
   Vec3f Resolve(const RigPoint& point, const std::string& where) const;
-  // Muscle m's displacement of a point at contraction k, by its type and the rig's linear
-  // model (the one place the formulas are dispatched: precomputing and sequential mode).
-  Vec3f MuscleDisplacement(size_t m, const Vec3f& p, float k) const;
   // Each stage over the vertices in [begin, end) only.
   void DeformRange(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const;
@@ -110,9 +132,8 @@ class Rig {
   std::vector<Influence> influences_;  // one per muscle
   std::vector<Influence> direct_;      // one per direct parameter
   int first_direct_param_ = 0;
-  // Fitted geometry per muscle (mesh units), for sequential mode.
-  std::vector<LinearMuscleGeometry> linear_;
-  std::vector<SphincterGeometry> sphincter_;
+  Positions rest_normals_;
+  std::vector<PlacedMuscle> placed_;  // per muscle, for sequential mode and the outlines
   Vec3f jaw_pivot_ = Vec3f::Zero();
   Vec3f jaw_axis_ = Vec3f::UnitX();
   std::vector<int32_t> jaw_vertices_;

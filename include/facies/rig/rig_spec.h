@@ -18,6 +18,7 @@ inline constexpr int kRigSpecVersion = 1;
 struct RigPoint {
   std::string landmark;
   Vec3f offset = Vec3f::Zero();
+  bool operator==(const RigPoint&) const = default;
 };
 
 enum class MuscleType { kLinear, kSphincter };
@@ -48,6 +49,11 @@ struct MuscleSpec {
   float rf = 1.4f;               // fall-off finish, in muscle lengths, > rs
   float max_pull = 0.05f;        // displacement at full contraction, face-scale units
   float lee_spring = 1.0f;       // k of Lee's f(x, k)
+  // Fall-off exponents (muscle_models.h): 1 and 1 is Waters' 1987 formula, the default 2 and 2
+  // is C1 at the cone edge and at rf. In [1, 8].
+  float angular_power = 2.0f, radial_power = 2.0f;
+  float slide = 0.0f;  // fraction of the pull's normal part the skin slides off, in [0, 1]
+  float bulge = 0.0f;  // motion along the skin normal at full contraction, face-scale units
 
   // Sphincter muscles.
   RigPoint centre;
@@ -56,6 +62,7 @@ struct MuscleSpec {
   float semi_a = 0.3f, semi_b = 0.2f;  // face-scale units
   float squeeze = 0.3f;     // fraction of the way to the centre at f = 1; negative pushes out
   float protrusion = 0.0f;  // face-scale units along axis_u x axis_v
+  bool operator==(const MuscleSpec&) const = default;
 };
 
 // A direct expression parameter (Parke's direct parametrization, the alternative to muscles):
@@ -75,6 +82,7 @@ struct DirectSpec {
   RigPoint pivot;                       // of the scaling (the centre when not given)
   Vec3f scale = Vec3f::Zero();          // relative change along x, y, z at value 1
   bool symmetric = false;  // also moves the mirror image of the region (mirrored), as one parameter
+  bool operator==(const DirectSpec&) const = default;
 };
 
 // The jaw: a rotation about the temporomandibular axis through the two pivots, plus forward
@@ -120,6 +128,10 @@ struct RigSpec {
 // outside (0, 90] degrees, an unknown type or region.
 RigSpec ParseRigSpec(std::string_view json_text, std::string_view source);
 RigSpec ReadRigSpec(const std::filesystem::path& path);
+// The rig file's text for a spec (what ParseRigSpec reads back to the same spec): a muscle or
+// direct parameter whose right twin is its exact mirror image is written once, with
+// "mirror": true; numbers as the shortest text that reads back to the same float.
+std::string FormatRigSpec(const RigSpec& spec);
 // The default rig of the built-in head (DataDir()/rigs/ict_default.json).
 RigSpec DefaultRigSpec();
 
@@ -127,6 +139,9 @@ RigSpec DefaultRigSpec();
 std::string MirrorName(std::string_view name);
 // A point's mirror image: the mirrored landmark (the same one on the midline), x flipped.
 RigPoint MirrorPoint(const RigPoint& point);
+// A muscle's mirror image: name and points mirrored, sphincter axes flipped so that u x v still
+// points out of the face.
+MuscleSpec Mirror(const MuscleSpec& m);
 // A direct parameter's mirror image: name, centre and pivot mirrored, translation x flipped.
 DirectSpec Mirror(const DirectSpec& d);
 

@@ -28,6 +28,9 @@ struct CoarticulationOptions {
   // (units of the parameter per second) near them; the jaw never moves faster than
   // max_jaw_speed anywhere (6 /s = 120 degrees per second for the default 20-degree jaw).
   bool constraints = true;
+  // A bilabial's seal is held this long each side of its centre (lips closed for 70 ms: at
+  // least two frames at 30 fps, so that a video shows it), then opens at those speeds.
+  double seal_hold = 0.035;
   float max_jaw_speed = 6.0f;
   float max_lip_speed = 12.0f;
   // Rig parameters that part the lips, held at the bilabial's value at its centre.

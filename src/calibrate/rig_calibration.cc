@@ -1,0 +1,885 @@
+#include "facies/calibrate/rig_calibration.h"
+
+#include <ceres/ceres.h>
+#include <ceres/dynamic_numeric_diff_cost_function.h>
+#include <ceres/normal_prior.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <set>
+
+#include "facies/core/error.h"
+
+namespace facies {
+namespace {
+
+bool HasSide(std::string_view name, char side) {
+  return name.find(side == 'L' ? "left" : "right") != std::string_view::npos;
+}
+bool IsMidline(std::string_view name) { return MirrorName(name).empty(); }
+
+const ParamConfig* Find(const std::vector<std::pair<std::string, ParamConfig>>& table,
+                        std::string_view key) {
+  for (const auto& [name, config] : table) {
+    if (name == key) return &config;
+  }
+  return nullptr;
+}
+
+// The entries of a recipe that move one side: that side's own, and half of the midline ones.
+ParamConfig OneSide(const ParamConfig& config, char side) {
+  ParamConfig out;
+  for (const auto& [param, value] : config) {
+    if (HasSide(param, side)) {
+      out.emplace_back(param, value);
+    } else if (IsMidline(param)) {
+      out.emplace_back(param, 0.5f * value);
+    }
+  }
+  return out;
+}
+
+// Where a label's recipe lives in the rig file: the table entry and the side it takes of it.
+struct RecipeKey {
+  bool arkit = true;
+  std::string key;
+  char side = 0;
+};
+
+std::optional<RecipeKey> FindRecipeKey(const RigSpec& spec, std::string_view label) {
+  const std::string arkit = ArkitLabel(label);
+  if (Find(spec.arkit, arkit)) return RecipeKey{true, arkit, 0};
+  std::string base(label);
+  char side = 0;
+  if (base.size() > 2 && (base.ends_with("_L") || base.ends_with("_R"))) {
+    side = base.back();
+    base.resize(base.size() - 2);
+  }
+  if (side != 0 && Find(spec.arkit, base)) return RecipeKey{true, base, side};
+  if (base == "cheekRaiser") base = "AU6";
+  if (base.starts_with("AU")) base = base.substr(2);
+  if (Find(spec.action_units, base)) return RecipeKey{false, base, side};
+  return std::nullopt;
+}
+
+// The action units that are an ARKit shape (both sides), which take its calibrated recipe.
+constexpr std::pair<const char*, const char*> kActionUnitShapes[] = {
+    {"1", "browInnerUp"},      {"4", "browDown"},      {"10", "mouthUpperUp"},
+    {"12", "mouthSmile"},      {"15", "mouthFrown"},   {"16", "mouthLowerDown"},
+    {"17", "mouthShrugLower"}, {"20", "mouthStretch"}, {"24", "mouthPress"}};
+
+// --- The fitted parameters of one muscle, as a vector ------------------------------------------
+
+// Linear: bone offset (3), skin offset (3), zone angle, rs, rf - rs, max_pull, slide, bulge,
+// the two fall-off powers. Sphincter: centre offset (3), semi_a, semi_b, squeeze, protrusion.
+constexpr int kLinearSize = 14;
+constexpr int kSphincterSize = 7;
+
+int BlockSize(const MuscleSpec& m) {
+  return m.type == MuscleType::kLinear ? kLinearSize : kSphincterSize;
+}
+
+std::vector<double> ToValues(const MuscleSpec& m) {
+  if (m.type == MuscleType::kLinear) {
+    return {m.bone.offset.x(), m.bone.offset.y(), m.bone.offset.z(), m.skin.offset.x(),
+            m.skin.offset.y(), m.skin.offset.z(), m.zone_angle_deg,  m.rs,
+            m.rf - m.rs,       m.max_pull,        m.slide,           m.bulge,
+            m.angular_power,   m.radial_power};
+  }
+  return {m.centre.offset.x(), m.centre.offset.y(), m.centre.offset.z(), m.semi_a, m.semi_b,
+          m.squeeze,           m.protrusion};
+}
+
+MuscleSpec FromValues(const MuscleSpec& seed, const double* x) {
+  MuscleSpec m = seed;
+  auto f = [&](int i) { return static_cast<float>(x[i]); };
+  if (m.type == MuscleType::kLinear) {
+    m.bone.offset = Vec3f(f(0), f(1), f(2));
+    m.skin.offset = Vec3f(f(3), f(4), f(5));
+    m.zone_angle_deg = f(6);
+    m.rs = f(7);
+    m.rf = f(7) + f(8);
+    m.max_pull = f(9);
+    m.slide = f(10);
+    m.bulge = f(11);
+    m.angular_power = f(12);
+    m.radial_power = f(13);
+  } else {
+    m.centre.offset = Vec3f(f(0), f(1), f(2));
+    m.semi_a = f(3);
+    m.semi_b = f(4);
+    m.squeeze = f(5);
+    m.protrusion = f(6);
+  }
+  return m;
+}
+
+// Physiological ranges of each parameter around the seed's.
+void Bounds(const MuscleSpec& seed, float travel, std::vector<double>* lower,
+            std::vector<double>* upper) {
+  const std::vector<double> x = ToValues(seed);
+  *lower = x;
+  *upper = x;
+  auto around = [&](int i, double half) {
+    (*lower)[i] = x[i] - half;
+    (*upper)[i] = x[i] + half;
+  };
+  auto range = [&](int i, double lo, double hi) {
+    (*lower)[i] = std::min(lo, x[i]);
+    (*upper)[i] = std::max(hi, x[i]);
+  };
+  if (seed.type == MuscleType::kLinear) {
+    for (int i = 0; i < 3; ++i) around(i, travel);
+    for (int i = 3; i < 6; ++i) around(i, 0.6 * travel);
+    range(6, 10.0, 60.0);    // zone half-angle, degrees
+    range(7, 0.6, 1.3);      // rs, in muscle lengths
+    range(8, 0.08, 1.0);     // rf - rs
+    range(9, 0.0, 0.3);      // max_pull, face-scale units (about 2.7 cm)
+    range(10, 0.0, 1.0);     // slide
+    range(11, -0.03, 0.08);  // bulge, face-scale units
+    range(12, 1.2, 4.0);     // C1 fall-offs
+    range(13, 1.2, 4.0);
+  } else {
+    for (int i = 0; i < 3; ++i) around(i, travel);
+    range(3, 0.6 * x[3], 2.5 * x[3]);
+    range(4, 0.6 * x[4], 2.5 * x[4]);
+    range(5, -0.3, 0.8);
+    range(6, -0.15, 0.25);
+  }
+}
+
+// --- The problem --------------------------------------------------------------------------------
+
+// One fitted muscle: the left twin of a pair (its right twin mirrors it) or a midline muscle.
+struct Block {
+  int muscle = -1, twin = -1;
+  std::vector<double> x;
+  std::vector<float> mask, twin_mask;
+};
+
+struct Problem {
+  const Rig* rig = nullptr;
+  std::vector<int32_t> vertices;       // residual vertices (the area)
+  std::vector<int32_t> landmark_rows;  // rows of `vertices` that are landmarks
+  std::vector<Block> blocks;
+  std::map<int, std::pair<int, bool>> block_of;  // muscle -> (block, is the twin)
+};
+
+// The displacement field (3 per residual vertex) of block b's muscle or twin at full
+// contraction, scaled by `scale` and added to `out`.
+void AddField(const Problem& problem, int b, bool twin, const double* x, double scale,
+              double* out) {
+  const Block& block = problem.blocks[b];
+  const Rig& rig = *problem.rig;
+  MuscleSpec spec = FromValues(rig.spec().muscles[block.muscle], x);
+  if (twin) spec = Mirror(spec);
+  const PlacedMuscle placed = rig.Place(spec, spec.name);
+  const std::vector<float>& mask = twin ? block.twin_mask : block.mask;
+  const Positions& rest = rig.rest().positions;
+  const Positions& normals = rig.rest_normals();
+  for (size_t i = 0; i < problem.vertices.size(); ++i) {
+    const int v = problem.vertices[i];
+    if (mask[v] == 0.0f) continue;
+    const Vec3f d = MuscleDisplacement(placed, rest.row(v), normals.row(v), 1.0f);
+    if (d.x() == 0.0f && d.y() == 0.0f && d.z() == 0.0f) continue;
+    for (int c = 0; c < 3; ++c) out[3 * i + c] += scale * mask[v] * d[c];
+  }
+}
+
+constexpr double kLandmarkWeight = 6.0;
+
+// The residuals of one example: weight * (sum_j a_j F_j + fixed - target) over the area's
+// vertices, then again over its landmarks times kLandmarkWeight. Parameter blocks: the muscle
+// blocks the recipe uses, then its activations. Jacobians by central differences.
+class ExampleCost : public ceres::CostFunction {
+ public:
+  struct Entry {
+    int block_slot;  // index among this cost's muscle blocks
+    int block;
+    bool twin;
+  };
+  ExampleCost(const Problem* problem, std::vector<Entry> entries, std::vector<int> blocks,
+              std::vector<double> fixed_minus_target, double weight)
+      : problem_(problem),
+        entries_(std::move(entries)),
+        blocks_(std::move(blocks)),
+        offset_(std::move(fixed_minus_target)),
+        weight_(weight) {
+    for (int b : blocks_) mutable_parameter_block_sizes()->push_back(problem_->blocks[b].x.size());
+    mutable_parameter_block_sizes()->push_back(static_cast<int>(entries_.size()));
+    set_num_residuals(
+        static_cast<int>(3 * (problem_->vertices.size() + problem_->landmark_rows.size())));
+  }
+
+  bool Evaluate(const double* const* params, double* residuals, double** jacobians) const override {
+    const size_t n = 3 * problem_->vertices.size();
+    const double* a = params[blocks_.size()];
+    std::vector<std::vector<double>> fields(entries_.size(), std::vector<double>(n, 0.0));
+    std::vector<double> sum = offset_;
+    for (size_t j = 0; j < entries_.size(); ++j) {
+      const Entry& e = entries_[j];
+      AddField(*problem_, e.block, e.twin, params[e.block_slot], 1.0, fields[j].data());
+      for (size_t r = 0; r < n; ++r) sum[r] += a[j] * fields[j][r];
+    }
+    Write(sum, residuals);
+    if (jacobians == nullptr) return true;
+    const int rows = num_residuals();
+    if (double* J = jacobians[blocks_.size()]) {
+      const int cols = static_cast<int>(entries_.size());
+      std::vector<double> column(rows);
+      for (int j = 0; j < cols; ++j) {
+        Write(fields[j], column.data());
+        for (int r = 0; r < rows; ++r) J[r * cols + j] = column[r];
+      }
+    }
+    for (size_t slot = 0; slot < blocks_.size(); ++slot) {
+      double* J = jacobians[slot];
+      if (J == nullptr) continue;
+      const int cols = static_cast<int>(problem_->blocks[blocks_[slot]].x.size());
+      std::vector<double> x(params[slot], params[slot] + cols);
+      std::vector<double> diff(n), column(rows);
+      for (int k = 0; k < cols; ++k) {
+        const double h = 1e-3 * std::max(1.0, std::abs(x[k]));
+        std::fill(diff.begin(), diff.end(), 0.0);
+        for (const Entry& e : entries_) {
+          if (e.block_slot != static_cast<int>(slot)) continue;
+          const double aj = a[&e - entries_.data()];
+          if (aj == 0.0) continue;
+          x[k] = params[slot][k] + h;
+          AddField(*problem_, e.block, e.twin, x.data(), aj / (2 * h), diff.data());
+          x[k] = params[slot][k] - h;
+          AddField(*problem_, e.block, e.twin, x.data(), -aj / (2 * h), diff.data());
+          x[k] = params[slot][k];
+        }
+        Write(diff, column.data(), /*with_offset=*/false);
+        for (int r = 0; r < rows; ++r) J[r * cols + k] = column[r];
+      }
+    }
+    return true;
+  }
+
+ private:
+  // Weighted vertex rows, then the landmark rows again with their extra weight.
+  void Write(const std::vector<double>& values, double* out, bool = true) const {
+    const size_t n = values.size();
+    for (size_t r = 0; r < n; ++r) out[r] = weight_ * values[r];
+    for (size_t l = 0; l < problem_->landmark_rows.size(); ++l) {
+      for (int c = 0; c < 3; ++c) {
+        out[n + 3 * l + c] = kLandmarkWeight * weight_ * values[3 * problem_->landmark_rows[l] + c];
+      }
+    }
+  }
+
+  const Problem* problem_;
+  std::vector<Entry> entries_;
+  std::vector<int> blocks_;
+  std::vector<double> offset_;
+  double weight_;
+};
+
+class Progress : public ceres::IterationCallback {
+ public:
+  explicit Progress(const std::function<void(int, double)>& callback) : callback_(callback) {}
+  ceres::CallbackReturnType operator()(const ceres::IterationSummary& summary) override {
+    if (callback_) callback_(summary.iteration, summary.cost);
+    return ceres::SOLVER_CONTINUE;
+  }
+
+ private:
+  const std::function<void(int, double)>& callback_;
+};
+
+bool IsMuscle(const RigSpec& spec, const std::string& name) {
+  for (const MuscleSpec& m : spec.muscles) {
+    if (m.name == name) return true;
+  }
+  return false;
+}
+
+float Round4(double value) { return static_cast<float>(std::round(value * 1e4) / 1e4); }
+
+// The rig's shape for a recipe: posed minus rest.
+Positions RecipeShape(const Rig& rig, const ParamConfig& recipe) {
+  RigParams params = rig.Neutral();
+  for (const auto& [name, value] : recipe) {
+    const int i = rig.FindParam(name);
+    if (i >= 0) {
+      params.values[i] =
+          std::clamp(params.values[i] + value, rig.params()[i].min, rig.params()[i].max);
+    }
+  }
+  Positions posed;
+  rig.Deform(params, &posed);
+  return posed - rig.rest().positions;
+}
+
+// ARKit's mouthClose is the lips closing over an open jaw: its example is an offset from
+// jawOpen, and it is compared (not fitted) as the difference it makes to jawOpen.
+const char* OnTopOf(std::string_view label) { return label == "mouthClose" ? "jawOpen" : nullptr; }
+
+// Muscles that may join a label's recipe (at 0, for the fit to set): those on the label's side
+// (or the midline) whose rest field points the target's way over the face (cosine > 0.15), the
+// best kMaxCandidates of them.
+constexpr int kMaxCandidates = 4;
+std::vector<std::string> Candidates(const Rig& rig, const Positions& target, const ShapeArea& area,
+                                    const std::string& label,
+                                    const std::vector<std::string>& have) {
+  const char side = label.ends_with("_L") || label.ends_with("Left")    ? 'L'
+                    : label.ends_with("_R") || label.ends_with("Right") ? 'R'
+                                                                        : 0;
+  std::vector<float> in_area(rig.rest().NumVertices(), 0.0f);
+  double target2 = 0.0;
+  for (int v : area.vertices) {
+    in_area[v] = 1.0f;
+    target2 += target.row(v).squaredNorm();
+  }
+  std::vector<std::pair<double, std::string>> scored;
+  const std::vector<MuscleSpec>& muscles = rig.spec().muscles;
+  for (size_t m = 0; m < muscles.size(); ++m) {
+    const std::string& name = muscles[m].name;
+    if (std::find(have.begin(), have.end(), name) != have.end()) continue;
+    if (side != 0 && !IsMidline(name) && !HasSide(name, side)) continue;
+    const Rig::Influence& influence = rig.influence(static_cast<int>(m));
+    double dot = 0.0, field2 = 0.0;
+    for (size_t i = 0; i < influence.vertices.size(); ++i) {
+      const int v = influence.vertices[i];
+      if (in_area[v] == 0.0f) continue;
+      dot += influence.displacement[i].cast<double>().dot(target.row(v).cast<double>());
+      field2 += influence.displacement[i].squaredNorm();
+    }
+    if (field2 == 0.0 || target2 == 0.0) continue;
+    const double cosine = dot / std::sqrt(field2 * target2);
+    if (cosine > 0.15) scored.emplace_back(-cosine, name);
+  }
+  std::sort(scored.begin(), scored.end());
+  std::vector<std::string> out;
+  for (size_t i = 0; i < scored.size() && i < kMaxCandidates; ++i) out.push_back(scored[i].second);
+  return out;
+}
+
+}  // namespace
+
+std::optional<ParamConfig> LabelRecipe(const RigSpec& spec, std::string_view label) {
+  const std::optional<RecipeKey> key = FindRecipeKey(spec, label);
+  if (!key) return std::nullopt;
+  const ParamConfig& config = *Find(key->arkit ? spec.arkit : spec.action_units, key->key);
+  return key->side ? OneSide(config, key->side) : config;
+}
+
+std::optional<Positions> RigShapeForLabel(const Rig& rig, std::string_view label) {
+  const std::optional<ParamConfig> recipe = LabelRecipe(rig.spec(), label);
+  if (!recipe) return std::nullopt;
+  const char* base = OnTopOf(label);
+  if (base == nullptr) return RecipeShape(rig, *recipe);
+  // Measured on another shape: the difference it makes to that one.
+  const ParamConfig under = *LabelRecipe(rig.spec(), base);
+  ParamConfig both = under;
+  both.insert(both.end(), recipe->begin(), recipe->end());
+  return Positions(RecipeShape(rig, both) - RecipeShape(rig, under));
+}
+
+std::vector<ShapeReport> CompareWithExamples(const Rig& rig,
+                                             const std::vector<ExampleShape>& examples,
+                                             const ShapeArea& area) {
+  std::vector<ShapeReport> reports;
+  for (const ExampleShape& example : examples) {
+    ShapeReport report;
+    report.label = example.label;
+    const std::optional<Positions> made = RigShapeForLabel(rig, example.label);
+    report.modelled = made.has_value();
+    if (made) {
+      const ParamConfig recipe = *LabelRecipe(rig.spec(), example.label);
+      for (const auto& [name, value] : recipe)
+        report.fitted |= IsMuscle(rig.spec(), name) && OnTopOf(example.label) == nullptr;
+    }
+    report.before =
+        CompareShapes(area, made ? *made : Positions(Positions::Zero(example.offsets.rows(), 3)),
+                      example.offsets);
+    reports.push_back(report);
+  }
+  return reports;
+}
+
+namespace {
+
+// The jaw's pivots (left, the right one mirrored), opening angle and slides, fitted to the
+// examples of jawOpen, jawForward, jawLeft and jawRight: each evaluation builds the rig, as the
+// jaw's vertex weights follow its pivot.
+class JawCost {
+ public:
+  JawCost(const RigSpec& seed, const Mesh& head, const std::vector<const ExampleShape*>& examples,
+          const ShapeArea& area)
+      : seed_(seed), head_(head), examples_(examples), area_(area) {}
+  int NumResiduals() const {
+    return static_cast<int>(examples_.size() * 3 * area_.vertices.size());
+  }
+  bool operator()(double const* const* params, double* residuals) const {
+    RigSpec spec = seed_;
+    Apply(params[0], &spec.jaw);
+    const Rig rig = Rig::Build(spec, head_);
+    int r = 0;
+    for (const ExampleShape* example : examples_) {
+      const Positions made = *RigShapeForLabel(rig, example->label);
+      double norm2 = 0.0;
+      for (int v : area_.vertices) norm2 += example->offsets.row(v).squaredNorm();
+      const double weight = 1.0 / std::sqrt(std::max(norm2 / area_.vertices.size(), 1e-12));
+      for (int v : area_.vertices) {
+        for (int c = 0; c < 3; ++c) residuals[r++] = weight * (made(v, c) - example->offsets(v, c));
+      }
+    }
+    return true;
+  }
+  // The spec's jaw from the parameters (rounded as the rig file keeps them, when `round`).
+  static void Apply(const double* x, JawSpec* jaw, bool round = false) {
+    auto f = [round](double value) { return round ? Round4(value) : static_cast<float>(value); };
+    jaw->pivot_left.offset = Vec3f(f(x[0]), f(x[1]), f(x[2]));
+    jaw->pivot_right.offset =
+        Vec3f(-jaw->pivot_left.offset.x(), jaw->pivot_left.offset.y(), jaw->pivot_left.offset.z());
+    jaw->max_open_deg = f(x[3]);
+    jaw->max_forward = f(x[4]);
+    jaw->max_side = f(x[5]);
+  }
+
+ private:
+  const RigSpec& seed_;
+  const Mesh& head_;
+  std::vector<const ExampleShape*> examples_;
+  const ShapeArea& area_;
+};
+
+JawSpec FitJaw(const RigSpec& seed, const Mesh& head, const std::vector<ExampleShape>& examples,
+               const ShapeArea& area, const RigCalibrationOptions& options) {
+  std::vector<const ExampleShape*> jaw_examples;
+  for (const ExampleShape& example : examples) {
+    const std::optional<ParamConfig> recipe = LabelRecipe(seed, example.label);
+    if (!recipe || OnTopOf(example.label) != nullptr) continue;
+    bool jaw_only = !recipe->empty();
+    for (const auto& [name, value] : *recipe) jaw_only &= name.starts_with("jaw_");
+    if (jaw_only) jaw_examples.push_back(&example);
+  }
+  if (jaw_examples.empty() || !options.fit_geometry) return seed.jaw;
+  const JawSpec& jaw = seed.jaw;
+  std::vector<double> x = {jaw.pivot_left.offset.x(), jaw.pivot_left.offset.y(),
+                           jaw.pivot_left.offset.z(), jaw.max_open_deg,
+                           jaw.max_forward,           jaw.max_side};
+  const JawCost* functor = new JawCost(seed, head, jaw_examples, area);
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<JawCost>(functor);
+  cost->AddParameterBlock(static_cast<int>(x.size()));
+  cost->SetNumResiduals(functor->NumResiduals());
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  const double travel = 2.0 * options.attachment_travel;  // the joint is deep and uncertain
+  for (int i = 0; i < 3; ++i) {
+    problem.SetParameterLowerBound(x.data(), i, x[i] - travel);
+    problem.SetParameterUpperBound(x.data(), i, x[i] + travel);
+  }
+  const double lower[] = {5.0, 0.0, 0.0}, upper[] = {40.0, 0.3, 0.3};
+  for (int i = 0; i < 3; ++i) {
+    problem.SetParameterLowerBound(x.data(), 3 + i, lower[i]);
+    problem.SetParameterUpperBound(x.data(), 3 + i, upper[i]);
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 30;
+  solver.num_threads = std::max(1, options.threads);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  JawSpec out = seed.jaw;
+  JawCost::Apply(x.data(), &out, /*round=*/true);
+  return out;
+}
+
+}  // namespace
+
+CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
+                           const std::vector<ExampleShape>& examples,
+                           const RigCalibrationOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const ShapeArea area = FaceShapeArea(head);
+  for (const ExampleShape& example : examples) {
+    if (example.offsets.rows() != head.NumVertices())
+      throw Error("example '" + example.label + "': not a shape of this head");
+  }
+  CalibratedRig out;
+  const std::vector<ShapeReport> before =
+      CompareWithExamples(Rig::Build(input, head), examples, area);
+  // The jaw first: the muscles' examples that open it then see the fitted jaw.
+  RigSpec seed = input;
+  seed.jaw = FitJaw(input, head, examples, area, options);
+  const Rig rig = Rig::Build(seed, head);
+  out.summary.shapes = CompareWithExamples(rig, examples, area);
+  for (size_t e = 0; e < before.size(); ++e) out.summary.shapes[e].before = before[e].before;
+
+  Problem problem;
+  problem.rig = &rig;
+  problem.vertices = area.vertices;
+  for (size_t i = 0; i < problem.vertices.size(); ++i) {
+    if (std::find(area.landmarks.begin(), area.landmarks.end(), problem.vertices[i]) !=
+        area.landmarks.end()) {
+      problem.landmark_rows.push_back(static_cast<int>(i));
+    }
+  }
+  auto muscle_index = [&](const std::string& name) {
+    for (size_t m = 0; m < seed.muscles.size(); ++m) {
+      if (seed.muscles[m].name == name) return static_cast<int>(m);
+    }
+    return -1;
+  };
+  // The block of a muscle, made on first use: a left twin or a midline muscle is fitted, a
+  // right twin follows its left one.
+  auto block_for = [&](int m) -> std::pair<int, bool> {
+    if (const auto it = problem.block_of.find(m); it != problem.block_of.end()) return it->second;
+    const std::string& name = seed.muscles[m].name;
+    const bool right = HasSide(name, 'R');
+    const int primary = right ? muscle_index(MirrorName(name)) : m;
+    const int twin = right ? m : muscle_index(MirrorName(name));
+    if (primary < 0) {  // a right muscle without a left one: fitted on its own
+      Block block{m,
+                  -1,
+                  ToValues(seed.muscles[m]),
+                  rig.Mask(seed.muscles[m].parts, seed.muscles[m].region),
+                  {}};
+      problem.blocks.push_back(std::move(block));
+      return problem.block_of[m] = {static_cast<int>(problem.blocks.size()) - 1, false};
+    }
+    const MuscleSpec& p = seed.muscles[primary];
+    Block block{primary, twin, ToValues(p), rig.Mask(p.parts, p.region), {}};
+    if (twin >= 0) block.twin_mask = rig.Mask(seed.muscles[twin].parts, seed.muscles[twin].region);
+    problem.blocks.push_back(std::move(block));
+    const int b = static_cast<int>(problem.blocks.size()) - 1;
+    problem.block_of[primary] = {b, false};
+    if (twin >= 0) problem.block_of[twin] = {b, true};
+    return problem.block_of[m];
+  };
+
+  // One activation block per fitted example; the right one of a left/right pair of examples
+  // shares its left twin's, mirrored, so the recipes stay symmetric.
+  struct Fitted {
+    size_t example;
+    RecipeKey key;
+    std::vector<std::string> names;  // the muscles of its recipe, in activation order
+    std::vector<double>* activations;
+  };
+  std::vector<Fitted> fitted;
+  std::map<std::string, std::vector<double>> activation_blocks;  // by the left label
+  std::map<std::string, std::vector<std::string>> activation_names;
+  ceres::Problem::Options problem_options;
+  problem_options.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem solver_problem(problem_options);
+  // Activations are keyed before any block is added, so their storage does not move.
+  for (size_t e = 0; e < examples.size(); ++e) {
+    if (!out.summary.shapes[e].fitted) continue;
+    const std::string& label = examples[e].label;
+    std::string left_label = label;
+    for (auto [from, to] : {std::pair<const char*, const char*>{"_R", "_L"}, {"Right", "Left"}}) {
+      if (label.ends_with(from))
+        left_label = label.substr(0, label.size() - std::strlen(from)) + to;
+    }
+    const bool mirrored = left_label != label &&
+                          std::any_of(examples.begin(), examples.end(),
+                                      [&](const ExampleShape& x) { return x.label == left_label; });
+    const std::string key = mirrored ? left_label : label;
+    const ParamConfig recipe = *LabelRecipe(seed, examples[e].label);
+    if (!activation_blocks.count(key)) {
+      const ParamConfig source = mirrored ? *LabelRecipe(seed, left_label) : recipe;
+      std::vector<double> a;
+      std::vector<std::string> names;
+      for (const auto& [name, value] : source) {
+        if (!IsMuscle(seed, name)) continue;
+        names.push_back(name);
+        a.push_back(value);
+      }
+      const auto key_example = std::find_if(examples.begin(), examples.end(),
+                                            [&](const ExampleShape& x) { return x.label == key; });
+      for (const std::string& name : Candidates(rig, key_example->offsets, area, key, names)) {
+        names.push_back(name);
+        a.push_back(0.05);  // off the lower bound, where a projected step could stall
+      }
+      activation_blocks[key] = a;
+      activation_names[key] = names;
+    }
+    std::vector<std::string> names = activation_names[key];
+    if (mirrored) {
+      for (std::string& name : names) {
+        if (!IsMidline(name)) name = MirrorName(name);
+      }
+    }
+    fitted.push_back({e, *FindRecipeKey(seed, label), names, &activation_blocks[key]});
+  }
+  for (const Fitted& f : fitted) {
+    const ExampleShape& example = examples[f.example];
+    const ParamConfig recipe = *LabelRecipe(seed, example.label);
+    ParamConfig others;
+    for (const auto& [name, value] : recipe) {
+      if (!IsMuscle(seed, name)) others.emplace_back(name, value);
+    }
+    const Positions fixed = RecipeShape(rig, others);
+    std::vector<double> offset(3 * problem.vertices.size());
+    double norm2 = 0.0;
+    for (size_t i = 0; i < problem.vertices.size(); ++i) {
+      const int v = problem.vertices[i];
+      for (int c = 0; c < 3; ++c) {
+        offset[3 * i + c] = fixed(v, c) - example.offsets(v, c);
+        norm2 += example.offsets(v, c) * example.offsets(v, c);
+      }
+    }
+    const double weight = 1.0 / std::sqrt(std::max(norm2 / problem.vertices.size(), 1e-12));
+    std::vector<ExampleCost::Entry> entries;
+    std::vector<int> blocks;
+    for (const std::string& name : f.names) {
+      const int m = muscle_index(name);
+      if (m < 0) throw Error("rig: recipe of '" + example.label + "': no muscle '" + name + "'");
+      const auto [b, twin] = block_for(m);
+      auto slot = std::find(blocks.begin(), blocks.end(), b);
+      if (slot == blocks.end()) {
+        blocks.push_back(b);
+        slot = blocks.end() - 1;
+      }
+      entries.push_back({static_cast<int>(slot - blocks.begin()), b, twin});
+    }
+    std::vector<double*> parameter_blocks;
+    for (int b : blocks) parameter_blocks.push_back(problem.blocks[b].x.data());
+    parameter_blocks.push_back(f.activations->data());
+    solver_problem.AddResidualBlock(
+        new ExampleCost(&problem, entries, blocks, std::move(offset), weight), nullptr,
+        parameter_blocks);
+  }
+  if (fitted.empty()) throw Error("no example has a recipe that moves a muscle of the rig");
+
+  // The muscles (by their fitted block's muscle) that some fitted example defines.
+  std::set<int> defined;
+  for (const Fitted& f : fitted) {
+    for (size_t j = 0; j < f.names.size(); ++j) {
+      if ((*f.activations)[j] != 1.0) continue;
+      const int m = muscle_index(f.names[j]);
+      defined.insert(problem.blocks[problem.block_of[m].first].muscle);
+    }
+  }
+  // Bounds, fixed parameters and priors.
+  for (Block& block : problem.blocks) {
+    const MuscleSpec& m = seed.muscles[block.muscle];
+    std::vector<double> lower, upper;
+    Bounds(m, options.attachment_travel, &lower, &upper);
+    double* x = block.x.data();
+    std::vector<int> constant;
+    for (size_t i = 0; i < block.x.size(); ++i) {
+      if (lower[i] == upper[i]) {
+        constant.push_back(static_cast<int>(i));
+        continue;
+      }
+      solver_problem.SetParameterLowerBound(x, static_cast<int>(i), lower[i]);
+      solver_problem.SetParameterUpperBound(x, static_cast<int>(i), upper[i]);
+    }
+    if (block.twin < 0 && IsMidline(m.name)) {
+      // A midline muscle stays on the midline: no sideways offset of its points.
+      constant.push_back(0);
+      if (m.type == MuscleType::kLinear) constant.push_back(3);
+    }
+    std::sort(constant.begin(), constant.end());
+    constant.erase(std::unique(constant.begin(), constant.end()), constant.end());
+    if (!options.fit_geometry || !defined.count(block.muscle)) {
+      // A muscle's geometry and strength are set by the shapes it defines (where its
+      // activation is 1): elsewhere its activation and strength would trade off freely.
+      solver_problem.SetParameterBlockConstant(x);
+    } else if (!constant.empty()) {
+      solver_problem.SetManifold(x, new ceres::SubsetManifold(block.x.size(), constant));
+    }
+    // A gentle pull of the attachments toward the seed's anatomy.
+    const int points = m.type == MuscleType::kLinear ? 6 : 3;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(points, block.x.size());
+    for (int i = 0; i < points; ++i) A(i, i) = 2.0;
+    const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(block.x.data(), block.x.size());
+    solver_problem.AddResidualBlock(new ceres::NormalPrior(A, b), nullptr, x);
+  }
+  for (auto& [key, a] : activation_blocks) {
+    const std::vector<std::string>& names = activation_names[key];
+    double* x = a.data();
+    if (a.empty()) continue;
+    std::vector<int> constant;
+    for (size_t j = 0; j < a.size(); ++j) {
+      const MuscleSpec& m = seed.muscles[muscle_index(names[j])];
+      if (a[j] == 1.0) {
+        constant.push_back(static_cast<int>(j));
+      } else {
+        solver_problem.SetParameterLowerBound(x, static_cast<int>(j), m.min);
+        solver_problem.SetParameterUpperBound(x, static_cast<int>(j), m.max);
+      }
+    }
+    // A small pull of every activation toward 0 keeps the recipes sparse.
+    solver_problem.AddResidualBlock(
+        new ceres::NormalPrior(10.0 * Eigen::MatrixXd::Identity(a.size(), a.size()),
+                               Eigen::VectorXd::Zero(a.size())),
+        nullptr, x);
+    if (constant.size() == a.size()) {
+      solver_problem.SetParameterBlockConstant(x);
+    } else if (!constant.empty()) {
+      solver_problem.SetManifold(x, new ceres::SubsetManifold(a.size(), constant));
+    }
+  }
+
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  solver.max_num_iterations = options.max_iterations;
+  solver.num_threads = std::max(1, options.threads);
+  solver.function_tolerance = 1e-9;
+  solver.parameter_tolerance = 1e-10;
+  Progress progress(options.progress);
+  if (options.progress) solver.callbacks.push_back(&progress);
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &solver_problem, &result);
+  out.summary.iterations = static_cast<int>(result.iterations.size()) - 1;
+  out.summary.initial_cost = result.initial_cost;
+  out.summary.final_cost = result.final_cost;
+  out.summary.num_parameters = result.num_parameters;
+  out.summary.num_residuals = result.num_residuals;
+  out.summary.termination = ceres::TerminationTypeToString(result.termination_type);
+  out.summary.message = result.message;
+
+  // The calibrated spec: fitted muscles (twins mirrored), refitted recipes.
+  out.spec = seed;
+  for (const Block& block : problem.blocks) {
+    std::vector<double> rounded(block.x.size());
+    for (size_t i = 0; i < rounded.size(); ++i) rounded[i] = Round4(block.x[i]);
+    MuscleSpec& m = out.spec.muscles[block.muscle];
+    m = FromValues(m, rounded.data());
+    if (block.twin >= 0) out.spec.muscles[block.twin] = Mirror(m);
+  }
+  // Each fitted example's recipe: its non-muscle entries as they were, its muscles' fitted
+  // activations (those below 0.02 dropped).
+  std::map<std::pair<bool, std::string>, std::map<std::string, float>> sided;
+  for (const Fitted& f : fitted) {
+    ParamConfig recipe;
+    const ParamConfig seed_recipe = *LabelRecipe(seed, examples[f.example].label);
+    for (const auto& [name, value] : seed_recipe) {
+      if (!IsMuscle(seed, name)) recipe.emplace_back(name, value);
+    }
+    for (size_t j = 0; j < f.names.size(); ++j) {
+      const float value = Round4((*f.activations)[j]);
+      if (std::abs(value) >= 0.02f) recipe.emplace_back(f.names[j], value);
+    }
+    auto& table = f.key.arkit ? out.spec.arkit : out.spec.action_units;
+    if (f.key.side == 0) {
+      for (auto& [name, config] : table) {
+        if (name == f.key.key) config = recipe;
+      }
+      continue;
+    }
+    // One side of an unsided entry: the two sides' fits make the whole entry (midline
+    // muscles, halved in each side's recipe, add up).
+    std::map<std::string, float>& whole = sided[{f.key.arkit, f.key.key}];
+    for (const auto& [name, value] : recipe) {
+      if (IsMuscle(seed, name) && IsMidline(name)) {
+        whole[name] += value;
+      } else if (IsMuscle(seed, name) || HasSide(name, f.key.side)) {
+        whole[name] = value;
+      } else if (!whole.count(name) || !IsMuscle(seed, name)) {
+        whole[name] = 2.0f * value;  // a halved midline non-muscle entry
+      }
+    }
+  }
+  for (const auto& [key, whole] : sided) {
+    auto& table = key.first ? out.spec.arkit : out.spec.action_units;
+    for (auto& [name, config] : table) {
+      if (name != key.second) continue;
+      ParamConfig recipe;
+      for (const auto& [param, seed_value] : config) {  // keep the file's order
+        if (const auto it = whole.find(param); it != whole.end())
+          recipe.emplace_back(param, it->second);
+      }
+      for (const auto& [param, value] : whole) {
+        if (std::none_of(recipe.begin(), recipe.end(),
+                         [&](const auto& entry) { return entry.first == param; })) {
+          recipe.emplace_back(param, value);
+        }
+      }
+      config = recipe;
+    }
+  }
+  // Action units that are an ARKit shape take its calibrated recipe, both sides.
+  for (const auto& [unit, shape] : kActionUnitShapes) {
+    ParamConfig both;
+    // Both sides' recipes: a midline muscle in each adds up.
+    auto add = [&](const ParamConfig* config) {
+      if (config == nullptr) return;
+      for (const auto& [name, value] : *config) {
+        if (!IsMuscle(seed, name)) continue;
+        const auto it = std::find_if(both.begin(), both.end(),
+                                     [&](const auto& entry) { return entry.first == name; });
+        if (it == both.end()) {
+          both.emplace_back(name, value);
+        } else {
+          it->second = Round4(it->second + value);
+        }
+      }
+    };
+    const ParamConfig* whole = Find(out.spec.arkit, shape);
+    if (whole != nullptr) {
+      add(whole);
+    } else {
+      add(Find(out.spec.arkit, std::string(shape) + "Left"));
+      add(Find(out.spec.arkit, std::string(shape) + "Right"));
+    }
+    bool calibrated = false;
+    for (const Fitted& f : fitted) {
+      calibrated |=
+          f.key.arkit && (f.key.key == shape || f.key.key == std::string(shape) + "Left" ||
+                          f.key.key == std::string(shape) + "Right");
+    }
+    if (!calibrated || both.empty()) continue;
+    for (auto& [name, config] : out.spec.action_units) {
+      if (name != unit) continue;
+      for (const auto& [param, value] : config) {
+        if (!IsMuscle(seed, param)) both.emplace_back(param, value);
+      }
+      config = both;
+    }
+  }
+
+  const Rig calibrated = Rig::Build(out.spec, head);
+  const std::vector<ShapeReport> after = CompareWithExamples(calibrated, examples, area);
+  for (size_t e = 0; e < after.size(); ++e) out.summary.shapes[e].after = after[e].before;
+  out.summary.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::string RigCalibrationSummary::BriefReport() const {
+  char line[512];
+  std::snprintf(line, sizeof(line),
+                "Rig calibration report: %d parameters, %d residuals; iterations: %d, initial "
+                "cost: %.4e, final cost: %.4e, termination: %s, %.1f s",
+                num_parameters, num_residuals, iterations, initial_cost, final_cost,
+                termination.c_str(), seconds);
+  return std::string(line) + (message.empty() ? "" : "\n  " + message);
+}
+
+std::string RigCalibrationSummary::Table() const {
+  std::string out =
+      "shape                 rms mm before/after  cosine before/after  magnitude  landmarks  "
+      "worst landmark (mm / tolerance)      normal sign  pass\n";
+  char line[512];
+  for (const ShapeReport& s : shapes) {
+    if (!s.modelled) {
+      std::snprintf(line, sizeof(line), "%-21s not modelled (the rig has no recipe for it)\n",
+                    s.label.c_str());
+      out += line;
+      continue;
+    }
+    const ShapeComparison& a = s.after;
+    std::snprintf(line, sizeof(line),
+                  "%-21s %6.2f / %-6.2f       %5.2f / %-5.2f        %5.2fx     %2d/%-2d      "
+                  "%-24s %4.1f / %-4.1f  %5.0f%%       %s\n",
+                  s.label.c_str(), s.before.rms_error_mm, a.rms_error_mm, s.before.cosine, a.cosine,
+                  a.magnitude, a.landmarks_within, a.landmarks_moved,
+                  a.worst_landmark.empty() ? "-" : a.worst_landmark.c_str(), a.worst_landmark_mm,
+                  a.worst_tolerance_mm, 100.0 * a.normal_agreement, a.Passes() ? "yes" : "no");
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace facies
