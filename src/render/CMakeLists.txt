@@ -2,6 +2,7 @@ facies_add_library(NAME render
   SOURCES
     contact_sheet.cc
     egl_context.cc
+    face_paint.cc
     renderer.cc
     video_writer.cc
   PUBLIC_DEPS facies::core

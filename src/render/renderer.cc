@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "egl_context.h"
+#include "face_paint.h"
 #include "facies/core/bounding_box.h"
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
@@ -18,9 +19,14 @@ namespace {
 constexpr float kPi = static_cast<float>(M_PI);
 
 constexpr const char* kShadingNames[] = {"flat", "gouraud", "phong"};
-constexpr const char* kCameraNames[] = {"front",        "three-quarter-left", "three-quarter-right",
-                                        "profile-left", "profile-right",      "mouth",
-                                        "face"};
+constexpr const char* kCameraNames[] = {"front",
+                                        "three-quarter-left",
+                                        "three-quarter-right",
+                                        "profile-left",
+                                        "profile-right",
+                                        "mouth",
+                                        "face",
+                                        "portrait"};
 
 // How the built-in head's materials look without textures. Other meshes use their own
 // material colours.
@@ -29,17 +35,21 @@ struct Look {
   float alpha = 1.0f;
   float specular = 0.1f;
   float shininess = 20.0f;
+  // Wrap lighting: light reaches this far past the terminator (0 is Lambert), as light
+  // scattered under the skin does; plastic has none.
+  float wrap = 0.0f;
 };
 
 Look LookOf(const Material& m) {
   const std::string& n = m.name;
-  if (n == "M_Face" || n == "M_BackHead") return {Vec3f(0.80f, 0.61f, 0.51f), 1.0f, 0.12f, 24.0f};
+  if (n == "M_Face" || n == "M_BackHead")
+    return {Vec3f(0.80f, 0.61f, 0.51f), 1.0f, 0.10f, 18.0f, 0.45f};
   if (n == "M_ScleraLeft" || n == "M_ScleraRight")
     return {Vec3f(0.93f, 0.91f, 0.88f), 1.0f, 0.5f, 80.0f};
   if (n == "M_IrisLeft" || n == "M_IrisRight")
     return {Vec3f(0.30f, 0.42f, 0.52f), 1.0f, 0.6f, 90.0f};
-  if (n == "M_Teeth") return {Vec3f(0.92f, 0.89f, 0.80f), 1.0f, 0.4f, 60.0f};
-  if (n == "M_GumsTongue") return {Vec3f(0.72f, 0.33f, 0.36f), 1.0f, 0.3f, 40.0f};
+  if (n == "M_Teeth") return {Vec3f(0.90f, 0.87f, 0.78f), 1.0f, 0.35f, 60.0f, 0.2f};
+  if (n == "M_GumsTongue") return {Vec3f(0.66f, 0.30f, 0.32f), 1.0f, 0.35f, 40.0f, 0.35f};
   if (n == "M_EyeLashes") return {Vec3f(0.10f, 0.07f, 0.05f), 0.6f, 0.05f, 10.0f};
   if (n == "M_EyeOcclusion") return {Vec3f(0.05f, 0.03f, 0.03f), 0.35f, 0.0f, 10.0f};
   if (n == "M_EyeBlend") return {Vec3f(0.8f, 0.6f, 0.5f), 0.0f, 0.0f, 10.0f};
@@ -84,8 +94,9 @@ void main() {
 const char* kLighting = R"(
 // One light's diffuse and Blinn-Phong specular terms (written out, no arrays or loops:
 // llvmpipe keeps straight-line code in registers).
+uniform float wrap;
 vec3 Lamp(vec3 n, vec3 v, vec3 l, float power, vec3 albedo, float ks, float shine) {
-  float diffuse = max(dot(n, l), 0.0);
+  float diffuse = max((dot(n, l) + wrap) / (1.0 + wrap), 0.0);
   float spec = pow(max(dot(n, normalize(l + v)), 0.0), shine) * step(1e-6, diffuse);
   return power * (diffuse * albedo + ks * spec);
 }
@@ -243,12 +254,13 @@ const char* ToString(CameraPreset camera) { return kCameraNames[static_cast<int>
 CameraPreset CameraPresetFromString(const std::string& name) {
   if (name == "three-quarter") return CameraPreset::kThreeQuarterLeft;
   if (name == "profile") return CameraPreset::kProfileLeft;
-  for (int i = 0; i < 7; ++i) {
+  for (int i = 0; i < 8; ++i) {
     if (name == kCameraNames[i]) return static_cast<CameraPreset>(i);
   }
   throw Error(
       "unknown camera '" + Excerpt(name) +
-      "' (expected front, three-quarter[-left|-right], profile[-left|-right], mouth or face)");
+      "' (expected portrait, front, three-quarter[-left|-right], profile[-left|-right], mouth or "
+      "face)");
 }
 
 void RenderOptions::Check() const {
@@ -266,7 +278,9 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
   // Frame the face when the mesh has one, else everything.
   Box3f box;
   const Part* narrow = mesh.FindPart("narrow_face");
-  if (options.camera == CameraPreset::kFace && narrow != nullptr) {
+  const bool face_framed =
+      options.camera == CameraPreset::kFace || options.camera == CameraPreset::kPortrait;
+  if (face_framed && narrow != nullptr) {
     for (int32_t v : narrow->vertices) box.extend(mesh.positions.row(v).transpose());
   } else if (const Part* face = mesh.FindPart("face")) {
     for (int32_t v : face->vertices) box.extend(mesh.positions.row(v).transpose());
@@ -302,8 +316,13 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
     case CameraPreset::kFace:
       height *= 0.92f;  // the box is the face itself
       break;
+    case CameraPreset::kPortrait:
+      // The face half the frame's height, a little above the middle, the shoulders below.
+      camera.target.y() -= 0.3f * size.y();
+      height *= 2.0f / 1.12f;
+      break;
   }
-  if (options.camera != CameraPreset::kMouth && options.camera != CameraPreset::kFace) {
+  if (options.camera != CameraPreset::kMouth && !face_framed) {
     camera.target.y() += 0.08f * size.y();  // the face, not the neck, at the centre
     height *= 0.75f;
   }
@@ -460,6 +479,7 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
       }
     }
   }
+  internal::PaintFaceDetails(mesh, &colors);
   for (Range& range : ranges) {
     for (GLsizei i = range.first; i < range.first + range.count && !range.alpha_test; ++i) {
       range.alpha_test = colors[4 * static_cast<size_t>(triangles.data()[i]) + 3] < 0.5f;
@@ -620,6 +640,7 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
     }
     glUniform1f(glGetUniformLocation(program, "specular"), range.look.specular);
     glUniform1f(glGetUniformLocation(program, "shininess"), range.look.shininess);
+    glUniform1f(glGetUniformLocation(program, "wrap"), range.look.wrap);
     glUniform1f(glGetUniformLocation(program, "alpha"), range.look.alpha);
     glDrawElements(GL_TRIANGLES, range.count, GL_UNSIGNED_INT,
                    reinterpret_cast<void*>(static_cast<uintptr_t>(range.first) * sizeof(int)));

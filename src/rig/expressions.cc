@@ -74,7 +74,7 @@ std::vector<ActionUnit> EmotionActionUnits(Emotion emotion, float k) {
   auto au = [k](int number, float intensity = 1.0f, char side = 0) {
     return ActionUnit{number, k * intensity, side};
   };
-  const float b = FacsIntensity("B"), a = FacsIntensity("A");
+  const float a = FacsIntensity("A");
   switch (emotion) {
     case Emotion::kNeutral:
       return {};
@@ -83,7 +83,7 @@ std::vector<ActionUnit> EmotionActionUnits(Emotion emotion, float k) {
     case Emotion::kSadness:
       return {au(1), au(4), au(15)};
     case Emotion::kSurprise:
-      return {au(1), au(2), au(5, b), au(26)};
+      return {au(1), au(2), au(5), au(26)};  // EMFACS lists 5B, and 1+2+5+26 as a variant
     case Emotion::kFear:
       return {au(1), au(2), au(4), au(5), au(7), au(20), au(26)};
     case Emotion::kAnger:

@@ -13,7 +13,7 @@ namespace {
 
 constexpr float kDegree = static_cast<float>(M_PI / 180.0);
 // How far each control turns, at 1 (radians), and how much the lids follow the gaze.
-constexpr float kWideAngle = 9.0f * kDegree;
+constexpr float kWideAngle = 12.0f * kDegree;  // as the kit's measured eyeWide: the lid up 3 mm
 constexpr float kMaxYaw = 30.0f * kDegree;
 constexpr float kMaxPitch = 25.0f * kDegree;
 constexpr float kLidFollow = 0.35f;

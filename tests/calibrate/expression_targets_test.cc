@@ -59,10 +59,22 @@ FaceMeasures Measure(const Rig& rig, const Positions& p) {
         kMm / 4 *
         ((at((eye + "upper_inner").c_str()) - at((eye + "lower_inner").c_str())).norm() +
          (at((eye + "upper_outer").c_str()) - at((eye + "lower_outer").c_str())).norm());
-    // The top of the iris: its highest vertex, posed.
+    // The top of the iris as it shows: the highest posed vertex of the iris' front cap (within
+    // 28 degrees of the eye's forward axis, as the renderer colours it).
+    const std::vector<int32_t>& sclera = rig.rest().GetPart(std::string("sclera_") + side).vertices;
+    Vec3f centre = Vec3f::Zero();
+    for (int32_t v : sclera) centre += Vec3f(p.row(v));
+    centre /= static_cast<float>(sclera.size());
+    Vec3f forward = Vec3f::Zero();  // the eye's axis: toward the mean of the iris' vertices
+    const std::vector<int32_t>& iris = rig.rest().GetPart(std::string("iris_") + side).vertices;
+    for (int32_t v : iris) forward += (Vec3f(p.row(v)) - centre).normalized();
+    forward.normalize();
     float iris_top = -1e9f;
-    for (int32_t v : rig.rest().GetPart(std::string("iris_") + side).vertices)
-      iris_top = std::max(iris_top, p(v, 1));
+    for (int32_t v : iris) {
+      if ((Vec3f(p.row(v)) - centre).normalized().dot(forward) >
+          std::cos(28.0f * 3.14159265f / 180))
+        iris_top = std::max(iris_top, p(v, 1));
+    }
     const float lid =
         0.5f * (at((eye + "upper_inner").c_str()).y() + at((eye + "upper_outer").c_str()).y());
     m.sclera_above_iris += kMm / 2 * (lid - iris_top);
@@ -104,7 +116,9 @@ TEST(ExpressionTargetsTest, ArkitShapesAgainstTheMeasuredOnes) {
     std::printf("%-18s cos %.2f mag %.2f landmarks %d/%d normal %.0f%% %s\n", r.label.c_str(),
                 c.cosine, c.magnitude, c.landmarks_within, c.landmarks_moved,
                 100 * c.normal_agreement, c.Passes() ? "PASS" : "");
-    if (passing.count(r.label)) EXPECT_TRUE(c.Passes()) << r.label;
+    if (passing.count(r.label)) {
+      EXPECT_TRUE(c.Passes()) << r.label;
+    }
     // Every modelled shape at least points the measured way.
     if (r.label.rfind("eyeLookIn", 0) != 0 && r.label.rfind("eyeLookOut", 0) != 0 &&
         r.label != "mouthClose") {
@@ -134,10 +148,50 @@ TEST(ExpressionTargetsTest, EmotionsMeetTheirGeometricCriteria) {
   std::printf("disgust: upper lip +%.1f mm, nose wings +%.1f mm\n",
               disgust.upper_lip_y - rest.upper_lip_y, disgust.ala_y - rest.ala_y);
   std::printf(
-      "fear: brows +%.1f mm, inner brow gap %.1f mm, eyes %.1f -> %.1f mm, mouth width "
+      "fear: brows +%.1f mm, inner brow gap %.1f mm, upper lids +%.1f mm, mouth width "
       "%+.1f mm\n",
-      fear.brow_y - rest.brow_y, fear.inner_brow_gap - rest.inner_brow_gap, rest.eye_aperture,
-      fear.eye_aperture, fear.mouth_width - rest.mouth_width);
+      fear.brow_y - rest.brow_y, fear.inner_brow_gap - rest.inner_brow_gap,
+      fear.sclera_above_iris - rest.sclera_above_iris, fear.mouth_width - rest.mouth_width);
+  // Happiness (a Duchenne smile): the lip corners up >= 8 mm, the eyes narrowed.
+  EXPECT_GE(happy.corner_y - rest.corner_y, 8.0f);
+  EXPECT_LT(happy.eye_aperture, rest.eye_aperture);
+  // Surprise: the brows up >= 8 mm, sclera above the irises (at rest the lids cover their tops).
+  EXPECT_GE(surprise.brow_y - rest.brow_y, 8.0f);
+  EXPECT_GT(surprise.sclera_above_iris, 0.0f);
+  EXPECT_LT(rest.sclera_above_iris, 0.0f);
+  // Sadness: the inner brows up, the lip corners down.
+  EXPECT_GT(sad.inner_brow_y - rest.inner_brow_y, 3.0f);
+  EXPECT_LT(sad.corner_y - rest.corner_y, -3.0f);
+  // Anger: the brows down and together, the lips pressed.
+  EXPECT_LT(anger.brow_y - rest.brow_y, -1.5f);
+  EXPECT_LT(anger.inner_brow_gap - rest.inner_brow_gap, -1.0f);
+  EXPECT_LE(anger.inner_gap, rest.inner_gap);
+  // Disgust: the upper lip up, the nose wrinkled (its wings up).
+  EXPECT_GT(disgust.upper_lip_y - rest.upper_lip_y, 2.0f);
+  EXPECT_GT(disgust.ala_y - rest.ala_y, 3.0f);
+  // Fear: the brows up and together, the upper lids raised, the lips stretched.
+  EXPECT_GT(fear.brow_y - rest.brow_y, 4.0f);
+  EXPECT_LT(fear.inner_brow_gap - rest.inner_brow_gap, -0.3f);  // -0.46 mm: together, but little
+  EXPECT_GT(fear.sclera_above_iris - rest.sclera_above_iris, 1.5f);
+  EXPECT_GT(fear.mouth_width - rest.mouth_width, 5.0f);
+}
+
+TEST(ExpressionTargetsTest, PuckerAndFunnelFromTheirDescriptions) {
+  // No measured example: built from ARKit's descriptions on the calibrated muscles.
+  const Rig& rig = test::DefaultRig();
+  const FaceMeasures rest = Rest(rig);
+  ExpressionBuilder pucker_builder(rig);
+  pucker_builder.AddArkit("mouthPucker", 1.0f);
+  const FaceMeasures pucker = Measure(rig, PoseOf(rig, pucker_builder.Finish()));
+  EXPECT_GE(pucker.lip_front_z - rest.lip_front_z, 8.0f);   // protruded >= 8 mm
+  EXPECT_LE(pucker.mouth_width, 0.75f * rest.mouth_width);  // narrowed >= 25%
+  EXPECT_LE(pucker.inner_gap, rest.inner_gap + 0.5f);       // closed
+  ExpressionBuilder funnel_builder(rig);
+  funnel_builder.AddArkit("mouthFunnel", 1.0f);
+  const FaceMeasures funnel = Measure(rig, PoseOf(rig, funnel_builder.Finish()));
+  EXPECT_GT(funnel.lip_front_z - rest.lip_front_z, 3.0f);   // forward,
+  EXPECT_LT(funnel.mouth_width, 0.92f * rest.mouth_width);  // rounded
+  EXPECT_GT(funnel.inner_gap, 5.0f);                        // and open
 }
 
 TEST(ExpressionTargetsTest, VisemesMeetTheirGeometricCriteria) {
@@ -152,6 +206,31 @@ TEST(ExpressionTargetsTest, VisemesMeetTheirGeometricCriteria) {
     std::printf("%-3s width %+5.1f%%  protrusion %+5.1f mm  lip gap %5.2f mm  chin %+5.1f mm\n",
                 name.c_str(), 100 * (m.mouth_width / rest.mouth_width - 1),
                 m.lip_front_z - rest.lip_front_z, m.inner_gap, m.chin_y - rest.chin_y);
+    if (name == "ou" || name == "oh") {  // rounded and protruded
+      EXPECT_LE(m.mouth_width, 0.75f * rest.mouth_width) << name;
+      EXPECT_GE(m.lip_front_z - rest.lip_front_z, 6.0f) << name;
+    }
+    if (name == "aa") {
+      EXPECT_LE(m.chin_y - rest.chin_y, -15.0f);  // the jaw open >= 1.5 cm
+    }
+    if (name == "PP") {
+      EXPECT_LE(m.inner_gap, rest.inner_gap);  // sealed
+    }
+    if (name == "FF") {
+      // The lower lip tucked under the upper incisors: its inner edge at their cutting edge.
+      const std::vector<int32_t>& teeth = rig.rest().GetPart("upper_teeth").vertices;
+      float front = -1e9f, edge = 1e9f;
+      for (int32_t v : teeth) front = std::max(front, poses.back()(v, 2));
+      for (int32_t v : teeth) {
+        if (poses.back()(v, 2) > front - 0.3f) edge = std::min(edge, poses.back()(v, 1));
+      }
+      const Vec3f lip = At(poses.back(), rig, "lower_lip_inner_center");
+      std::printf("FF: the lower lip's inner edge %+.1f mm above, %+.1f mm before the incisors\n",
+                  kMm * (lip.y() - edge), kMm * (lip.z() - front));
+      EXPECT_LT(std::abs(kMm * (lip.y() - edge)), 2.5f);
+      EXPECT_GT(kMm * (lip.z() - front), -3.0f);
+      EXPECT_LT(kMm * (lip.z() - front), 1.0f);
+    }
   }
   // Every pair of the 15 differs by at least 2 mm somewhere on the lips (or is reported).
   std::vector<int32_t> lips;
@@ -179,6 +258,7 @@ TEST(ExpressionTargetsTest, VisemesMeetTheirGeometricCriteria) {
     }
   }
   std::printf("%d of 105 viseme pairs differ by less than 2 mm on the lips\n", alike);
+  EXPECT_EQ(alike, 0);
 }
 
 }  // namespace

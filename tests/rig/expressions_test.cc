@@ -79,7 +79,8 @@ TEST(ExpressionsTest, EmotionsAreTheirActionUnits) {
   units.AddActionUnit({12, 0.7f, 0});
   EXPECT_EQ(happy.Finish().values, units.Finish().values);
   EXPECT_EQ(EmotionActionUnits(Emotion::kSurprise, 1.0f).size(), 4u);
-  EXPECT_FLOAT_EQ(EmotionActionUnits(Emotion::kSurprise, 1.0f)[2].intensity, 0.4f);  // 5B
+  // AU5 at full: EMFACS also lists 1+2+5+26; with 5B the lids would still hide the irises' tops.
+  EXPECT_FLOAT_EQ(EmotionActionUnits(Emotion::kSurprise, 1.0f)[2].intensity, 1.0f);
   EXPECT_EQ(EmotionActionUnits(Emotion::kContempt, 1.0f)[0].side, 'R');
   EXPECT_TRUE(EmotionActionUnits(Emotion::kNeutral, 1.0f).empty());
   for (Emotion e : kEmotions) EXPECT_EQ(EmotionFromString(ToString(e)), e);

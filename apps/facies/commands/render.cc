@@ -25,7 +25,7 @@ struct RenderCommandOptions {
   std::string rig;
   std::vector<std::string> aus, emotions, arkit, muscles;
   bool clamp = false;
-  std::string camera = "front";
+  std::string camera = "portrait";
   std::string shading = "phong";
   std::string size = "512x512";
   float yaw = 0.0f, pitch = 0.0f;
@@ -131,7 +131,8 @@ void AddRenderCommand(CLI::App& app) {
   command->add_flag("--clamp", o->clamp, "Clamp out-of-range pose values");
   command
       ->add_option("--camera", o->camera,
-                   "front, three-quarter[-left|-right], profile[-left|-right], mouth or face")
+                   "portrait (head and shoulders), front, three-quarter[-left|-right], "
+                   "profile[-left|-right], mouth or face")
       ->capture_default_str();
   command->add_option("--shading", o->shading, "flat, gouraud or phong")->capture_default_str();
   command->add_option("--size", o->size, "WIDTHxHEIGHT, up to 3840x2160")->capture_default_str();

@@ -36,7 +36,7 @@ struct SayOptions {
   bool ssml = false;
   std::vector<std::string> emotions;
   std::string mesh, rig;
-  std::string camera = "front", shading = "phong", size = "1280x720";
+  std::string camera = "portrait", shading = "phong", size = "1280x720";
   double fps = 30.0;
   bool still = false;
   bool basic_shapes = false;

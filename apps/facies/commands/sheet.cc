@@ -21,7 +21,7 @@ namespace {
 struct SheetOptions {
   std::string mesh, rig;
   std::string aus, emotions, arkit, visemes, params, examples;
-  std::string camera = "front";
+  std::string camera = "face";
   int size = 256;
   int columns = 6;
   std::string output;

@@ -29,7 +29,8 @@ enum class CameraPreset {
   kProfileLeft,
   kProfileRight,
   kMouth,
-  kFace  // brows to chin filling the frame (the "narrow_face" part), to read expressions
+  kFace,     // brows to chin filling the frame (the "narrow_face" part), to read expressions
+  kPortrait  // head and shoulders, the face about half the frame's height (a talking head)
 };
 const char* ToString(CameraPreset camera);  // "front", "three-quarter-left", ...
 // Also accepts "three-quarter" (left) and "profile" (left). Throws facies::Error.
@@ -52,7 +53,7 @@ struct RenderOptions {
   int width = 512;
   int height = 512;
   Shading shading = Shading::kPhong;
-  CameraPreset camera = CameraPreset::kFront;
+  CameraPreset camera = CameraPreset::kPortrait;
   // Orbit around the framed target, degrees (yaw toward the subject's left, pitch up).
   float orbit_yaw = 0.0f;
   float orbit_pitch = 0.0f;

@@ -48,7 +48,7 @@ const char* ToString(Emotion emotion);  // "happiness"
 // Throws facies::Error listing the emotions, with close matches.
 Emotion EmotionFromString(std::string_view name);
 // The EMFACS prototype of an emotion at an intensity in [0, 1] (see docs/expressions.md):
-// happiness 6+12; sadness 1+4+15; surprise 1+2+5B+26; fear 1+2+4+5+7+20+26; anger 4+5+7+23;
+// happiness 6+12; sadness 1+4+15; surprise 1+2+5+26; fear 1+2+4+5+7+20+26; anger 4+5+7+23;
 // disgust 9+15+16; contempt R12A+R14A; neutral none.
 std::vector<ActionUnit> EmotionActionUnits(Emotion emotion, float intensity);
 
