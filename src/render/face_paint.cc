@@ -71,8 +71,9 @@ void PaintFaceDetails(const Mesh& mesh, std::vector<float>* rgba) {
   // The mouth's interior: little light reaches into it, the less the deeper (an ambient
   // occlusion by depth behind the lips: the front teeth bright, the molars and the back of
   // the tongue in shadow).
+  const Vec3f interior(0.24f, 0.08f, 0.08f);
   if (const Part* socket = mesh.FindPart("mouth_socket")) {
-    for (int32_t v : socket->vertices) Tint(rgba, v, Vec3f(0.24f, 0.08f, 0.08f), 1.0f);
+    for (int32_t v : socket->vertices) Tint(rgba, v, interior, 1.0f);
   }
   const Landmark* inner_lip = mesh.FindLandmark("upper_lip_inner_center");
   const Landmark* left_eye_corner = mesh.FindLandmark("left_eye_outer_corner");
@@ -92,8 +93,8 @@ void PaintFaceDetails(const Mesh& mesh, std::vector<float>* rgba) {
       if (part == nullptr) continue;
       for (int32_t v : part->vertices) {
         const float depth = std::max(0.0f, front - mesh.positions(v, 2));
-        const float light = 0.35f + 0.65f * std::exp(-depth / reach);
-        for (int c = 0; c < 3; ++c) (*rgba)[4 * v + c] *= light;
+        // Toward the mouth's shadowed red, not toward grey.
+        Tint(rgba, v, interior, 1.0f - std::exp(-depth / reach));
       }
     }
   }

@@ -309,17 +309,30 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
     case CameraPreset::kProfileRight:
       yaw = -90.0f;
       break;
-    case CameraPreset::kMouth:
-      camera.target = box.center() - Vec3f(0.0f, 0.22f * size.y(), 0.0f);
-      height = 0.3f * size.y();
+    case CameraPreset::kMouth: {
+      // Nose to chin, placed by points that hardly move (the nose's base, the outer eye
+      // corners) so that the framing does not follow the lips from pose to pose.
+      const Landmark* nose = mesh.FindLandmark("nose_base");
+      const Landmark* left = mesh.FindLandmark("left_eye_outer_corner");
+      const Landmark* right = mesh.FindLandmark("right_eye_outer_corner");
+      if (nose != nullptr && left != nullptr && right != nullptr) {
+        const float scale =
+            (mesh.positions.row(left->vertex) - mesh.positions.row(right->vertex)).norm();
+        camera.target = Vec3f(mesh.positions.row(nose->vertex)) - Vec3f(0.0f, 0.33f * scale, 0.0f);
+        height = 0.85f * scale;
+      } else {
+        camera.target = box.center() - Vec3f(0.0f, 0.22f * size.y(), 0.0f);
+        height = 0.3f * size.y();
+      }
       break;
+    }
     case CameraPreset::kFace:
       height *= 0.92f;  // the box is the face itself
       break;
     case CameraPreset::kPortrait:
       // The face half the frame's height, a little above the middle, the shoulders below.
-      camera.target.y() -= 0.3f * size.y();
-      height *= 2.0f / 1.12f;
+      camera.target.y() -= 0.2f * size.y();
+      height *= 1.7f / 1.12f;
       break;
   }
   if (options.camera != CameraPreset::kMouth && !face_framed) {
@@ -331,7 +344,9 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
   const Vec3f direction(std::sin(y) * std::cos(pitch), std::sin(pitch),
                         std::cos(y) * std::cos(pitch));
   const float aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
-  const float fit = std::max(0.5f * height, 0.5f * std::max(size.x(), size.z()) * 0.8f / aspect);
+  // The mouth's framing is its own; the others also fit the face's width.
+  const float width = options.camera == CameraPreset::kMouth ? 0.0f : std::max(size.x(), size.z());
+  const float fit = std::max(0.5f * height, 0.5f * width * 0.8f / aspect);
   const float distance = fit * 1.12f / std::tan(camera.fov_deg * kPi / 360.0f) + 0.5f * size.z();
   camera.eye = camera.target + distance * direction;
   return camera;

@@ -199,8 +199,8 @@ TEST(SayTest, TheVideosSoundAndMouthAgree) {
   const double audio_offset = best_lag / 22050.0;
   EXPECT_LT(std::abs(audio_offset), 0.010);
 
-  // The picture: how many pixels of each frame differ clearly from the closed mouth of the
-  // first frame (the dark of an open mouth, not the shading of pressed lips).
+  // The picture: how many pixels of each frame turn dark where the closed mouth of the first
+  // frame is not (the mouth's interior showing, not the shading of pressed or pursed lips).
   const std::string pixels = test::ReadBytes(dir / "g.raw");
   const size_t frame_size = static_cast<size_t>(width) * height;
   const size_t frames = pixels.size() / frame_size;
@@ -208,8 +208,8 @@ TEST(SayTest, TheVideosSoundAndMouthAgree) {
   std::vector<double> openness(frames, 0.0);
   for (size_t f = 0; f < frames; ++f) {
     for (size_t p = 0; p < frame_size; ++p) {
-      openness[f] += std::abs(static_cast<uint8_t>(pixels[f * frame_size + p]) -
-                              static_cast<uint8_t>(pixels[p])) > 40;
+      openness[f] += static_cast<uint8_t>(pixels[f * frame_size + p]) < 70 &&
+                     static_cast<uint8_t>(pixels[p]) >= 70;
     }
   }
   const double widest = *std::max_element(openness.begin(), openness.end());
