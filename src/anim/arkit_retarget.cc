@@ -9,6 +9,14 @@ namespace facies {
 namespace {
 constexpr double kLambda = 1e-4;
 constexpr int kSweeps = 60;
+// The lips' geometric term: vertices within this many face scales of a lip landmark (48-67),
+// the inner-lip points (60-67) weighted kContactWeight times, and the term's weight per square
+// face scale against the parameter-space fit.
+constexpr float kLipReach = 0.15f;
+constexpr float kContactWeight = 100.0f;
+constexpr double kLipTerm = 300.0;
+constexpr double kGapTerm = 1e4;  // the inner lips' gaps, per square face scale
+constexpr size_t kShapes = 52;
 }  // namespace
 
 ArkitRetargeter::ArkitRetargeter(const Rig& rig) : rig_(&rig) {
@@ -26,16 +34,119 @@ ArkitRetargeter::ArkitRetargeter(const Rig& rig) : rig_(&rig) {
       gram_[i * n + j] = dot + (i == j ? kLambda : 0.0);
     }
   }
+  // The lips, when the mesh has the 68 landmarks.
+  const Mesh& rest = rig.rest();
+  if (rest.landmarks.size() < 68) {
+    pose_gram_ = gram_;
+    return;
+  }
+  for (int v = 0; v < rest.NumVertices(); ++v) {
+    float weight = 0.0f;
+    for (int l = 48; l < 68; ++l) {
+      const int at = rest.landmarks[l].vertex;
+      if (v == at && l >= 60) weight = std::max(weight, kContactWeight);
+      if ((rest.positions.row(v) - rest.positions.row(at)).norm() < kLipReach * rig.face_scale())
+        weight = std::max(weight, 1.0f);
+    }
+    if (weight > 0.0f) {
+      lip_vertices_.push_back(v);
+      lip_weights_.push_back(weight);
+    }
+  }
+  const size_t m = lip_vertices_.size();
+  lip_deltas_.assign(m * n * 3, 0.0f);
+  Positions posed;
+  for (size_t i = 0; i < n; ++i) {
+    ExpressionBuilder builder(rig);
+    builder.AddArkit(ArkitBlendshapeNames()[i], 1.0f);
+    rig.Deform(builder.Finish(), &posed);  // as the exported morph target is made
+    for (size_t k = 0; k < m; ++k) {
+      for (int c = 0; c < 3; ++c) {
+        lip_deltas_[(k * n + i) * 3 + c] =
+            posed(lip_vertices_[k], c) - rest.positions(lip_vertices_[k], c);
+      }
+    }
+  }
+  // The contact pairs: upper and lower inner-lip points facing each other.
+  for (const auto& [upper, lower] : {std::pair{61, 67}, {62, 66}, {63, 65}}) {
+    gap_pairs_.emplace_back(rest.landmarks[upper].vertex, rest.landmarks[lower].vertex);
+  }
+  const size_t pairs = gap_pairs_.size();
+  gap_deltas_.assign(pairs * n, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    ExpressionBuilder builder(rig);
+    builder.AddArkit(ArkitBlendshapeNames()[i], 1.0f);
+    rig.Deform(builder.Finish(), &posed);
+    for (size_t q = 0; q < pairs; ++q) {
+      const auto [a, b] = gap_pairs_[q];
+      gap_deltas_[q * n + i] =
+          (posed(a, 1) - rest.positions(a, 1)) - (posed(b, 1) - rest.positions(b, 1));
+    }
+  }
+  const double scale = kLipTerm / (rig.face_scale() * rig.face_scale());
+  const double gap_scale = kGapTerm / (rig.face_scale() * rig.face_scale());
+  pose_gram_ = gram_;
+  for (size_t q = 0; q < pairs; ++q) {
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j)
+        pose_gram_[i * n + j] += gap_scale * gap_deltas_[q * n + i] * gap_deltas_[q * n + j];
+    }
+  }
+  for (size_t k = 0; k < m; ++k) {
+    const float* d = &lip_deltas_[k * n * 3];
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = 0; j < n; ++j) {
+        double dot = 0.0;
+        for (int c = 0; c < 3; ++c) dot += d[i * 3 + c] * d[j * 3 + c];
+        pose_gram_[i * n + j] += scale * lip_weights_[k] * dot;
+      }
+    }
+  }
 }
 
 void ArkitRetargeter::Fit(const RigParams& params, std::array<float, 52>* weights) const {
-  constexpr size_t n = 52;
-  std::array<double, n> rhs{}, w{};
+  std::array<double, kShapes> rhs{};
+  for (size_t i = 0; i < kShapes; ++i) {
+    double dot = 0.0;
+    for (size_t p = 0; p < params.values.size(); ++p) dot += shapes_[i][p] * params.values[p];
+    rhs[i] = dot;
+  }
+  Solve(rhs, gram_, weights);
+}
+
+void ArkitRetargeter::FitPose(const RigParams& params, const Positions& posed,
+                              std::array<float, 52>* weights) const {
+  constexpr size_t n = kShapes;
+  std::array<double, n> rhs{};
   for (size_t i = 0; i < n; ++i) {
     double dot = 0.0;
     for (size_t p = 0; p < params.values.size(); ++p) dot += shapes_[i][p] * params.values[p];
     rhs[i] = dot;
   }
+  const double scale = kLipTerm / (rig_->face_scale() * rig_->face_scale());
+  const Positions& rest = rig_->rest().positions;
+  for (size_t k = 0; k < lip_vertices_.size(); ++k) {
+    const int v = lip_vertices_[k];
+    const float* d = &lip_deltas_[k * n * 3];
+    for (int c = 0; c < 3; ++c) {
+      const double g = scale * lip_weights_[k] * (posed(v, c) - rest(v, c));
+      for (size_t i = 0; i < n; ++i) rhs[i] += d[i * 3 + c] * g;
+    }
+  }
+  const double gap_scale = kGapTerm / (rig_->face_scale() * rig_->face_scale());
+  for (size_t q = 0; q < gap_pairs_.size(); ++q) {
+    const auto [a, b] = gap_pairs_[q];
+    const double change = (posed(a, 1) - rest(a, 1)) - (posed(b, 1) - rest(b, 1));
+    for (size_t i = 0; i < n; ++i) rhs[i] += gap_scale * gap_deltas_[q * n + i] * change;
+  }
+  Solve(rhs, pose_gram_, weights);
+}
+
+void ArkitRetargeter::Solve(const std::array<double, 52>& rhs, const std::vector<double>& gram,
+                            std::array<float, 52>* weights) const {
+  constexpr size_t n = kShapes;
+  std::array<double, n> w{};
+  const std::vector<double>& gram_ = gram;  // the normal equations' matrix of this fit
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     double change = 0.0;
     for (size_t i = 0; i < n; ++i) {
@@ -65,13 +176,15 @@ Timeline RetargetToArkit(const Timeline& timeline, const Rig& rig, double fps) {
   std::vector<Track> tracks(names.size());
   for (size_t i = 0; i < names.size(); ++i) tracks[i].name = "arkit:" + names[i];
   RigParams params;
+  Positions posed;
   std::array<float, 52> weights{};
   const int frames = sampler.NumFrames(fps);
   for (int f = 0; f < frames; ++f) {
     const double t = std::min(timeline.duration, f / fps);
     if (!tracks[0].keys.empty() && t <= tracks[0].keys.back().time) break;
     sampler.Sample(t, &params);
-    retargeter.Fit(params, &weights);
+    rig.Deform(params, &posed);
+    retargeter.FitPose(params, posed, &weights);
     for (size_t i = 0; i < names.size(); ++i) tracks[i].keys.push_back(MakeKey(t, weights[i]));
   }
   Timeline out;

@@ -3,6 +3,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+
+#include "facies/anim/animation_export.h"
 #include "facies/anim/arkit_retarget.h"
 #include "facies/anim/timeline_sampler.h"
 #include "facies/model/ict_head.h"
@@ -68,6 +72,66 @@ TEST(CoarticulationTest, BilabialsCloseTheLips) {
       EXPECT_LT(InnerLipGapMm(PoseAt(s.timeline, t)), 1.0f) << text << " at " << t << " s";
     }
   }
+}
+
+// The mean vertical gap of the three inner-lip pairs (61-67, 62-66, 63-65), in mm.
+float InnerLipGapVerticalMm(const Positions& p) {
+  const std::pair<IctLandmark, IctLandmark> pairs[] = {
+      {IctLandmark::kUpperLipInnerLeft, IctLandmark::kLowerLipInnerLeft},
+      {IctLandmark::kUpperLipInnerCenter, IctLandmark::kLowerLipInnerCenter},
+      {IctLandmark::kUpperLipInnerRight, IctLandmark::kLowerLipInnerRight}};
+  float sum = 0.0f;
+  for (const auto& [upper, lower] : pairs)
+    sum += p(IctLandmarkVertex(upper), 1) - p(IctLandmarkVertex(lower), 1);
+  return 10.0f * sum / 3.0f;
+}
+
+// Positions of a morph-target animation at t: base + sum_k w_k(t) target_k, the weights
+// interpolated linearly between keys (as an engine plays a LINEAR glTF channel).
+Positions MorphPoseAt(const GltfScene& scene, double t) {
+  const MorphAnimation& a = scene.animations.at(0);
+  const auto next = std::upper_bound(a.times.begin(), a.times.end(), static_cast<float>(t));
+  const size_t i =
+      std::min<size_t>(std::max<ptrdiff_t>(next - a.times.begin(), 1), a.times.size() - 1);
+  const float t0 = a.times[i - 1], t1 = a.times[i];
+  const float u = std::clamp(static_cast<float>((t - t0) / (t1 - t0)), 0.0f, 1.0f);
+  Positions p = scene.mesh.positions;
+  for (size_t k = 0; k < scene.mesh.morph_targets.size(); ++k) {
+    const float w = (1 - u) * a.weights(i - 1, k) + u * a.weights(i, k);
+    if (w != 0.0f) p += w * scene.mesh.morph_targets[k].deltas;
+  }
+  return p;
+}
+
+TEST(CoarticulationTest, BilabialsSealInTheRigAndInTheArkitExport) {
+  // At each bilabial's core the inner lips are at most at their rest gap: in the rig (from half
+  // a 30 fps frame before the centre to half a frame after), and in the ARKit morph-target
+  // animation as an engine plays it.
+  const float rest_gap = InnerLipGapVerticalMm(DefaultRig().rest().positions);
+  int bilabials = 0, sealed_rig = 0, sealed_arkit = 0;
+  for (const char* text : {"Bob bought a big blue balloon.", "Maybe my baby premieres in Bombay.",
+                           "mama, bob, papa.", "apple pie"}) {
+    const Spoken s = Say(text);
+    const Timeline arkit = RetargetToArkit(s.timeline, DefaultRig(), 30.0);
+    const GltfScene scene = MakeArkitAnimation(DefaultRig(), arkit, 30.0);
+    for (double centre : CentresOf(s.visemes, Viseme::kPP)) {
+      float rig = -1e9f, exported = -1e9f;
+      // The rig holds the seal for a 30 fps frame either way; the export, keyed at 30 fps,
+      // interpolates between the frames around the centre.
+      for (double t : {centre - 1.0 / 60, centre, centre + 1.0 / 60})
+        rig = std::max(rig, InnerLipGapVerticalMm(PoseAt(s.timeline, t)));
+      exported = InnerLipGapVerticalMm(MorphPoseAt(scene, centre));
+      std::printf("%s at %.3f s: rig %.2f mm, ARKit GLB %.2f mm (rest %.2f)\n", text, centre, rig,
+                  exported, rest_gap);
+      ++bilabials;
+      sealed_rig += rig <= rest_gap + 0.05f;
+      sealed_arkit += exported <= rest_gap + 0.05f;
+    }
+  }
+  std::printf("sealed: rig %d of %d, ARKit GLB %d of %d\n", sealed_rig, bilabials, sealed_arkit,
+              bilabials);
+  EXPECT_GE(sealed_rig, 0.95 * bilabials);
+  EXPECT_GE(sealed_arkit, 0.95 * bilabials);
 }
 
 TEST(CoarticulationTest, WithoutTheConstraintBilabialsBetweenOpenVowelsStayOpen) {

@@ -18,13 +18,31 @@ class ArkitRetargeter {
   // least-squares problem, solved by projected coordinate descent; lambda = 1e-4 picks the
   // smallest weights among equal fits). Allocates nothing.
   void Fit(const RigParams& params, std::array<float, 52>* weights) const;
+  // The same fit, with the lips' geometry too: the weights also minimise how far the 52
+  // shapes' linear blend puts the lip vertices from where the rig puts them (`posed`, the rig's
+  // positions for `params`), the inner-lip contact points weighted most, so that lips the rig
+  // closes stay closed when an engine blends the exported shapes.
+  void FitPose(const RigParams& params, const Positions& posed,
+               std::array<float, 52>* weights) const;
   // The rig parameters the weights give (for measuring the fit).
   RigParams Apply(const std::array<float, 52>& weights) const;
 
  private:
   const Rig* rig_;
+  void Solve(const std::array<double, 52>& rhs, const std::vector<double>& gram,
+             std::array<float, 52>* weights) const;
   std::vector<std::vector<float>> shapes_;  // 52 x #params
   std::vector<double> gram_;                // 52 x 52, shapes . shapes + lambda I
+  // The lips: their vertices, each one's weight, each shape's displacement of them at weight 1
+  // (52 x 3 per vertex), and gram_ plus the geometric term.
+  std::vector<int32_t> lip_vertices_;
+  std::vector<float> lip_weights_;
+  std::vector<float> lip_deltas_;  // [vertex][shape][xyz]
+  // The inner lips' three vertical gaps (61-67, 62-66, 63-65): each shape's change of them
+  // (52 per pair), matched hard so that a closed mouth stays closed.
+  std::vector<std::pair<int32_t, int32_t>> gap_pairs_;
+  std::vector<double> gap_deltas_;  // [pair][shape]
+  std::vector<double> pose_gram_;
 };
 
 // The timeline sampled at `fps` and refitted as "arkit:" tracks (linear keys per frame; tracks
