@@ -105,3 +105,50 @@ TEST(LeeModelTest, MatchesTheFormula) {
 
 }  // namespace
 }  // namespace facies
+
+namespace facies {
+namespace {
+
+// The factor's slope across the zone edge (angle) and across Rf (distance), by one-sided
+// differences just inside: Waters' 1987 cosines reach 0 with a slope (a crease in the
+// shading), any power above 1 with none (C1).
+float EdgeSlope(float power, bool radial) {
+  LinearMuscleGeometry m;
+  m.bone = Vec3f::Zero();
+  m.skin = Vec3f(1, 0, 0);
+  m.omega = static_cast<float>(M_PI) / 6;
+  m.rs = 1.0f;
+  m.rf = 2.0f;
+  m.angular_power = m.radial_power = power;
+  const float h = 1e-3f;
+  auto at = [&](float t) {
+    return radial ? Vec3f(m.rf - t, 0, 0)
+                  : Vec3f(std::cos(m.omega - t), std::sin(m.omega - t), 0);  // at D = rs
+  };
+  return (WatersLinearFactor(m, at(2 * h)) - WatersLinearFactor(m, at(h))) / h;
+}
+
+TEST(WatersLinearTest, DefaultFallOffIsC1WhereWaters1987Creases) {
+  for (bool radial : {false, true}) {
+    EXPECT_GT(std::abs(EdgeSlope(1.0f, radial)), 0.5f) << radial;   // Waters 1987: a crease
+    EXPECT_LT(std::abs(EdgeSlope(2.0f, radial)), 0.05f) << radial;  // the rig files' default
+  }
+  // The powers leave the factor at 1 on the axis at Rs and 0 outside.
+  LinearMuscleGeometry m;
+  m.skin = Vec3f(1, 0, 0);
+  m.angular_power = m.radial_power = 2.0f;
+  EXPECT_NEAR(WatersLinearFactor(m, Vec3f(1, 0, 0)), 1.0f, 1e-6f);
+  EXPECT_EQ(WatersLinearFactor(m, Vec3f(3, 0, 0)), 0.0f);
+}
+
+TEST(SlideAndBulgeTest, SlidesOffTheNormalAndBulgesOut) {
+  const Vec3f n = Vec3f::UnitZ();
+  const Vec3f pull(1.0f, 0.0f, -0.5f);  // toward a bone deeper in the head
+  EXPECT_TRUE(SlideAndBulge(pull, n, 0.5f, 1.0f, 0.0f, 0.0f).isApprox(pull));
+  EXPECT_TRUE(SlideAndBulge(pull, n, 0.5f, 1.0f, 1.0f, 0.0f).isApprox(Vec3f(1.0f, 0.0f, 0.0f)));
+  // The bulge: contraction * factor * bulge along the normal.
+  EXPECT_TRUE(SlideAndBulge(pull, n, 0.5f, 0.8f, 1.0f, 0.2f).isApprox(Vec3f(1.0f, 0.0f, 0.08f)));
+}
+
+}  // namespace
+}  // namespace facies
