@@ -76,19 +76,26 @@ constexpr std::pair<const char*, const char*> kActionUnitShapes[] = {
 
 // Linear: bone offset (3), skin offset (3), zone angle, rs, rf - rs, max_pull, slide, bulge,
 // the two fall-off powers. Sphincter: centre offset (3), semi_a, semi_b, squeeze, protrusion.
-constexpr int kLinearSize = 14;
-constexpr int kSphincterSize = 7;
-
-int BlockSize(const MuscleSpec& m) {
-  return m.type == MuscleType::kLinear ? kLinearSize : kSphincterSize;
-}
-
+// Sheet: bone offset (3), skin offset (3), semi_a, semi_b, max_pull, slide, bulge.
 std::vector<double> ToValues(const MuscleSpec& m) {
   if (m.type == MuscleType::kLinear) {
     return {m.bone.offset.x(), m.bone.offset.y(), m.bone.offset.z(), m.skin.offset.x(),
             m.skin.offset.y(), m.skin.offset.z(), m.zone_angle_deg,  m.rs,
             m.rf - m.rs,       m.max_pull,        m.slide,           m.bulge,
             m.angular_power,   m.radial_power};
+  }
+  if (m.type == MuscleType::kSheet) {
+    return {m.bone.offset.x(),
+            m.bone.offset.y(),
+            m.bone.offset.z(),
+            m.skin.offset.x(),
+            m.skin.offset.y(),
+            m.skin.offset.z(),
+            m.semi_a,
+            m.semi_b,
+            m.max_pull,
+            m.slide,
+            m.bulge};
   }
   return {m.centre.offset.x(), m.centre.offset.y(), m.centre.offset.z(), m.semi_a, m.semi_b,
           m.squeeze,           m.protrusion};
@@ -108,6 +115,14 @@ MuscleSpec FromValues(const MuscleSpec& seed, const double* x) {
     m.bulge = f(11);
     m.angular_power = f(12);
     m.radial_power = f(13);
+  } else if (m.type == MuscleType::kSheet) {
+    m.bone.offset = Vec3f(f(0), f(1), f(2));
+    m.skin.offset = Vec3f(f(3), f(4), f(5));
+    m.semi_a = f(6);
+    m.semi_b = f(7);
+    m.max_pull = f(8);
+    m.slide = f(9);
+    m.bulge = f(10);
   } else {
     m.centre.offset = Vec3f(f(0), f(1), f(2));
     m.semi_a = f(3);
@@ -143,6 +158,14 @@ void Bounds(const MuscleSpec& seed, float travel, std::vector<double>* lower,
     range(11, -0.03, 0.08);  // bulge, face-scale units
     range(12, 1.2, 4.0);     // C1 fall-offs
     range(13, 1.2, 4.0);
+  } else if (seed.type == MuscleType::kSheet) {
+    for (int i = 0; i < 3; ++i) around(i, travel);  // the direction
+    for (int i = 3; i < 6; ++i) around(i, travel);  // the zone's centre
+    range(6, 0.6 * x[6], 1.6 * x[6]);
+    range(7, 0.6 * x[7], 1.6 * x[7]);
+    range(8, 0.0, 0.3);
+    range(9, 0.0, 1.0);
+    range(10, -0.03, 0.08);
   } else {
     for (int i = 0; i < 3; ++i) around(i, travel);
     range(3, 0.6 * x[3], 2.5 * x[3]);
@@ -677,7 +700,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
     if (block.twin < 0 && IsMidline(m.name)) {
       // A midline muscle stays on the midline: no sideways offset of its points.
       constant.push_back(0);
-      if (m.type == MuscleType::kLinear) constant.push_back(3);
+      if (m.type != MuscleType::kSphincter) constant.push_back(3);
     }
     std::sort(constant.begin(), constant.end());
     constant.erase(std::unique(constant.begin(), constant.end()), constant.end());
@@ -689,7 +712,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       solver_problem.SetManifold(x, new ceres::SubsetManifold(block.x.size(), constant));
     }
     // A gentle pull of the attachments toward the seed's anatomy.
-    const int points = m.type == MuscleType::kLinear ? 6 : 3;
+    const int points = m.type == MuscleType::kSphincter ? 3 : 6;
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(points, block.x.size());
     for (int i = 0; i < points; ++i) A(i, i) = 2.0;
     const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(block.x.data(), block.x.size());

@@ -59,6 +59,22 @@ Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& 
   return contraction * f * (-squeeze * in_plane + protrusion * normal);
 }
 
+float WatersSheetFactor(const SheetMuscleGeometry& muscle, const Vec3f& p) {
+  const Vec3f offset = p - muscle.centre;
+  const float along = offset.dot(muscle.direction);
+  const float across = (offset - along * muscle.direction).norm();
+  const float e =
+      std::sqrt(along * along / (muscle.b * muscle.b) + across * across / (muscle.a * muscle.a));
+  if (e >= 1.0f) return 0.0f;
+  const float c = std::cos(e * kHalfPi);
+  return c * c;
+}
+
+Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p, float contraction,
+                              float max_pull) {
+  return contraction * WatersSheetFactor(muscle, p) * max_pull * muscle.direction;
+}
+
 Vec3f LeeDisplacement(const Vec3f& fixed_end, const Vec3f& attachment, const Vec3f& x, float spring,
                       float max_length, float membership, float contraction) {
   const float length = (attachment - fixed_end).norm();

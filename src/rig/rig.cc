@@ -75,6 +75,18 @@ PlacedMuscle Rig::Place(const MuscleSpec& muscle, const std::string& where) cons
     placed.lee_spring = muscle.lee_spring;
     placed.slide = muscle.slide;
     placed.bulge = muscle.bulge * face_scale_;
+  } else if (muscle.type == MuscleType::kSheet) {
+    SheetMuscleGeometry& sheet = placed.sheet;
+    sheet.centre = Resolve(muscle.skin, where + ": skin");
+    const Vec3f toward = Resolve(muscle.bone, where + ": bone") - sheet.centre;
+    if (toward.norm() < 1e-6f * face_scale_)
+      throw Error(where + ": skin: the muscle has no direction");
+    sheet.direction = toward.normalized();
+    sheet.a = muscle.semi_a * face_scale_;
+    sheet.b = muscle.semi_b * face_scale_;
+    placed.pull = muscle.max_pull * face_scale_;
+    placed.slide = muscle.slide;
+    placed.bulge = muscle.bulge * face_scale_;
   } else {
     SphincterGeometry& sphincter = placed.sphincter;
     sphincter.centre = Resolve(muscle.centre, where + ": centre");
@@ -256,6 +268,14 @@ std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
     const Vec3f u = axis.unitOrthogonal(), v = axis.cross(u);
     const float radius = g.rs * std::sin(g.omega);
     ring(g.bone + g.rs * std::cos(g.omega) * axis, u, v, radius, radius);
+  } else if (spec_.muscles[m].type == MuscleType::kSheet) {
+    // The zone's outline in the face's plane, and the pull from its centre.
+    const SheetMuscleGeometry& g = placed_[m].sheet;
+    const Vec3f across = g.direction.cross(Vec3f::UnitZ()).squaredNorm() > 1e-6f
+                             ? g.direction.cross(Vec3f::UnitZ()).normalized()
+                             : g.direction.unitOrthogonal();
+    ring(g.centre, across, g.direction, g.a, g.b);
+    segments.emplace_back(g.centre, g.centre + placed_[m].pull * g.direction);
   } else {
     const SphincterGeometry& g = placed_[m].sphincter;
     ring(g.centre, g.axis_u, g.axis_v, g.a, g.b);
@@ -277,6 +297,12 @@ size_t Rig::NumInfluences() const {
 Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f& n, float k) {
   if (muscle.type == MuscleType::kSphincter) {
     return WatersSphincterDisplacement(muscle.sphincter, p, k, muscle.squeeze, muscle.protrusion);
+  }
+  if (muscle.type == MuscleType::kSheet) {
+    const float factor = WatersSheetFactor(muscle.sheet, p);
+    if (factor == 0.0f) return Vec3f::Zero();
+    return SlideAndBulge(k * factor * muscle.pull * muscle.sheet.direction, n, factor, k,
+                         muscle.slide, muscle.bulge);
   }
   const float factor = WatersLinearFactor(muscle.linear, p);
   if (factor == 0.0f) return Vec3f::Zero();

@@ -98,7 +98,8 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
   MuscleSpec m;
   m.name = f.String("name");
   const Fields named(object, context + " (muscle '" + m.name + "')");
-  m.type = EnumFromString(named.String("type"), {MuscleType::kLinear, MuscleType::kSphincter},
+  m.type = EnumFromString(named.String("type"),
+                          {MuscleType::kLinear, MuscleType::kSphincter, MuscleType::kSheet},
                           named.Where("type"));
   if (named.Has("region")) m.region = Region(named);
   if (named.Has("parts")) m.parts = PartNames(named);
@@ -143,6 +144,28 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
       throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
     if (!(std::abs(m.max_pull) <= 1.0f))
       throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
+  } else if (m.type == MuscleType::kSheet) {
+    m.bone = named.Point("bone");
+    m.skin = named.Point("skin");
+    m.semi_a = named.Number("semi_a");
+    m.semi_b = named.Number("semi_b");
+    m.max_pull = named.Number("max_pull");
+    m.slide = named.Number("slide", 0.0f);
+    m.bulge = named.Number("bulge", 0.0f);
+    if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
+      throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
+    if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
+      throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
+    if (!(std::abs(m.max_pull) <= 1.0f))
+      throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
+    if (!(m.slide >= 0.0f && m.slide <= 1.0f))
+      throw Error(named.Where("slide") + ": expected 0 to 1");
+    if (!(std::abs(m.bulge) <= 0.5f))
+      throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
+    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
+      throw Error(named.Where("skin") +
+                  ": the muscle has no direction (bone and skin are the same point)");
+    }
   } else {
     m.centre = named.Point("centre");
     m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
@@ -241,7 +264,15 @@ std::vector<Spec> ParseMirrored(const Fields& root, const char* field, const std
 }  // namespace
 
 const char* ToString(MuscleType value) {
-  return value == MuscleType::kLinear ? "linear" : "sphincter";
+  switch (value) {
+    case MuscleType::kLinear:
+      return "linear";
+    case MuscleType::kSphincter:
+      return "sphincter";
+    case MuscleType::kSheet:
+      return "sheet";
+  }
+  return "linear";
 }
 const char* ToString(LinearModel value) { return value == LinearModel::kWaters ? "waters" : "lee"; }
 const char* ToString(CombineMode value) {
@@ -409,6 +440,14 @@ ordered MuscleJson(const MuscleSpec& m) {
     out["max_pull"] = Number(m.max_pull);
     if (m.lee_spring != 1.0f) out["lee_spring"] = Number(m.lee_spring);
     out["falloff_power"] = {Number(m.angular_power), Number(m.radial_power)};
+    if (m.slide != 0.0f) out["slide"] = Number(m.slide);
+    if (m.bulge != 0.0f) out["bulge"] = Number(m.bulge);
+  } else if (m.type == MuscleType::kSheet) {
+    out["bone"] = Point(m.bone);
+    out["skin"] = Point(m.skin);
+    out["semi_a"] = Number(m.semi_a);
+    out["semi_b"] = Number(m.semi_b);
+    out["max_pull"] = Number(m.max_pull);
     if (m.slide != 0.0f) out["slide"] = Number(m.slide);
     if (m.bulge != 0.0f) out["bulge"] = Number(m.bulge);
   } else {

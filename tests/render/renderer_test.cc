@@ -105,7 +105,8 @@ TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
   RenderOptions options = Small();
   for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
     const auto outline = rig.MuscleOutline(static_cast<int>(m));
-    EXPECT_EQ(outline.size(), rig.spec().muscles[m].type == MuscleType::kLinear ? 25u : 26u);
+    // A ring of 24 segments, and the axis (linear), the pull (sheet) or the two semi-axes.
+    EXPECT_EQ(outline.size(), rig.spec().muscles[m].type == MuscleType::kSphincter ? 26u : 25u);
     for (const auto& [from, to] : outline)
       options.overlay.push_back({from, to, Vec3f(0.0f, 1.0f, 0.0f)});
   }

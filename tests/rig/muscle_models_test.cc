@@ -152,3 +152,24 @@ TEST(SlideAndBulgeTest, SlidesOffTheNormalAndBulgesOut) {
 
 }  // namespace
 }  // namespace facies
+
+namespace facies {
+namespace {
+
+TEST(WatersSheetTest, MovesItsWholeZoneOneWay) {
+  SheetMuscleGeometry s;
+  s.centre = Vec3f(0, 0, 0);
+  s.direction = Vec3f(0, 1, 0);
+  s.a = 2.0f;  // across (x) and in depth (z)
+  s.b = 1.0f;  // along (y)
+  EXPECT_EQ(WatersSheetFactor(s, s.centre), 1.0f);
+  EXPECT_NEAR(WatersSheetFactor(s, Vec3f(1, 0, 0)), 0.5f, 1e-6f);     // e = 0.5 across
+  EXPECT_NEAR(WatersSheetFactor(s, Vec3f(0, 0.5f, 0)), 0.5f, 1e-6f);  // e = 0.5 along
+  EXPECT_EQ(WatersSheetFactor(s, Vec3f(0, 1.01f, 0)), 0.0f);
+  // Every point moves along the fibres, by K * f * max_pull.
+  const Vec3f d = WatersSheetDisplacement(s, Vec3f(1, 0, 0), 0.5f, 2.0f);
+  EXPECT_TRUE(d.isApprox(Vec3f(0, 0.5f, 0), 1e-6f)) << d.transpose();
+}
+
+}  // namespace
+}  // namespace facies

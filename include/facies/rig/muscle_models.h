@@ -71,6 +71,23 @@ float WatersSphincterFactor(const SphincterGeometry& muscle, const Vec3f& p);
 Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& p,
                                   float contraction, float squeeze, float protrusion);
 
+// Waters' sheet muscle (Waters 1987: a sheet of parallel fibres, as the frontalis or the
+// platysma, pulls its skin one way): the skin within an ellipsoid around the insertion centre
+// c (semi-axes a across the fibres, b along them, a in depth) moves along the fibres' unit
+// direction m (toward the bony end) by K * f * max_pull, f = cos^2(e * pi/2) of the ellipsoidal
+// radius e (0 outside): C1 at the zone's edge, and the same direction everywhere, so a sheet
+// carries a whole region (a lip, the chin) where a linear muscle would converge on its bone.
+struct SheetMuscleGeometry {
+  Vec3f centre = Vec3f::Zero();
+  Vec3f direction = Vec3f::UnitY();  // unit, toward the bony end
+  float a = 1.0f;                    // across the fibres and in depth
+  float b = 1.0f;                    // along the fibres
+};
+
+float WatersSheetFactor(const SheetMuscleGeometry& muscle, const Vec3f& p);
+Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p, float contraction,
+                              float max_pull);
+
 // The simplified Lee model (Y. Lee, D. Terzopoulos, K. Waters, "Realistic Modeling for Facial
 // Animation", SIGGRAPH 1995, as simplified for direct deformation):
 //   x' = x + f(x, k) * l * g(x) * m,   f = (|m_F - x| / |m_A - m_F|)^k,

@@ -50,9 +50,10 @@ struct PlacedMuscle {
   LinearModel model = LinearModel::kWaters;
   LinearMuscleGeometry linear;
   SphincterGeometry sphincter;
-  float pull = 0.0f;  // linear: displacement at full contraction where the factor is 1
+  SheetMuscleGeometry sheet;
+  float pull = 0.0f;  // linear, sheet: displacement at full contraction where the factor is 1
   float lee_spring = 1.0f;
-  float slide = 0.0f, bulge = 0.0f;  // linear: muscle_models.h SlideAndBulge (bulge in mesh units)
+  float slide = 0.0f, bulge = 0.0f;         // linear, sheet: SlideAndBulge (bulge in mesh units)
   float squeeze = 0.0f, protrusion = 0.0f;  // sphincter (protrusion in mesh units)
 };
 

@@ -21,7 +21,7 @@ struct RigPoint {
   bool operator==(const RigPoint&) const = default;
 };
 
-enum class MuscleType { kLinear, kSphincter };
+enum class MuscleType { kLinear, kSphincter, kSheet };
 // Which linear-muscle model the rig uses (muscle_models.h).
 enum class LinearModel { kWaters, kLee };
 // How contractions combine: each from the rest pose and summed (order does not matter), or
@@ -54,6 +54,10 @@ struct MuscleSpec {
   float angular_power = 2.0f, radial_power = 2.0f;
   float slide = 0.0f;  // fraction of the pull's normal part the skin slides off, in [0, 1]
   float bulge = 0.0f;  // motion along the skin normal at full contraction, face-scale units
+
+  // Sheet muscles (and sphincters, for their size): `skin` is the insertion zone's centre,
+  // `bone` gives the fibres' direction (from skin toward bone), semi_a across the fibres and in
+  // depth, semi_b along them (face-scale units); max_pull, slide and bulge as for a linear one.
 
   // Sphincter muscles.
   RigPoint centre;
