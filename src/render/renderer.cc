@@ -470,9 +470,13 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
     Vec3f centre = Vec3f::Zero();
     for (int32_t v : sclera->vertices) centre += mesh.positions.row(v).transpose();
     centre /= static_cast<float>(sclera->vertices.size());
+    // The eye's axis: toward the iris (so a mesh first seen looking sideways is coloured right).
+    Vec3f forward = Vec3f::Zero();
+    for (int32_t v : iris->vertices) forward += Vec3f(mesh.positions.row(v)) - centre;
+    forward = forward.squaredNorm() > 0.0f ? Vec3f(forward.normalized()) : Vec3f::UnitZ();
     auto angle = [&](int32_t v) {
       const Vec3f d = (Vec3f(mesh.positions.row(v)) - centre).normalized();
-      return std::acos(std::clamp(d.z(), -1.0f, 1.0f)) * 180.0f / kPi;
+      return std::acos(std::clamp(d.dot(forward), -1.0f, 1.0f)) * 180.0f / kPi;
     };
     for (int32_t v : iris->vertices) {
       const float a = angle(v);

@@ -17,6 +17,9 @@ constexpr float kWideAngle = 12.0f * kDegree;  // as the kit's measured eyeWide:
 constexpr float kMaxYaw = 30.0f * kDegree;
 constexpr float kMaxPitch = 25.0f * kDegree;
 constexpr float kLidFollow = 0.35f;
+// The lids also follow a sideways gaze (the kit's measured eyeLookIn/Out move them 2.5 mm): they
+// turn with the eye about its vertical axis by this share of its yaw.
+constexpr float kLidFollowYaw = 0.3f;
 constexpr float kBlinkUpperShare = 0.8f;  // the upper lid travels 80% of the gap in a blink
 
 Vec3f LandmarkPosition(const Mesh& mesh, IctLandmark landmark) {
@@ -195,6 +198,10 @@ void ApplyEye(const EyeRig& eye, const EyeControls& k, int begin, int end, Posit
         (kBlinkUpperShare * k.blink + kSquintUpper * k.squint) * eye.upper_blink[i] -
         (k.wide * kWideAngle + kLidFollow * k.pitch * kMaxPitch) * eye.upper_weight[i];
     if (down != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(down, axis), positions, eye.upper[i]);
+    const float side = kLidFollowYaw * k.yaw * kMaxYaw * eye.upper_weight[i];
+    if (side != 0.0f) {
+      Rotate(eye.centre, Eigen::AngleAxisf(side, Vec3f::UnitY()), positions, eye.upper[i]);
+    }
   }
   const auto [l0, l1] = range(eye.lower);
   for (size_t i = l0; i < l1; ++i) {
@@ -202,6 +209,10 @@ void ApplyEye(const EyeRig& eye, const EyeControls& k, int begin, int end, Posit
         ((1.0f - kBlinkUpperShare) * k.blink + kSquintLower * k.squint) * eye.lower_blink[i] +
         kLidFollow * k.pitch * kMaxPitch * eye.lower_weight[i];
     if (up != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(-up, axis), positions, eye.lower[i]);
+    const float side = kLidFollowYaw * k.yaw * kMaxYaw * eye.lower_weight[i];
+    if (side != 0.0f) {
+      Rotate(eye.centre, Eigen::AngleAxisf(side, Vec3f::UnitY()), positions, eye.lower[i]);
+    }
   }
   if (k.yaw != 0.0f || k.pitch != 0.0f) {
     // Yaw about +y turns +z toward +x (the subject's left); pitch up turns +z toward +y.
