@@ -77,12 +77,17 @@ constexpr std::pair<const char*, const char*> kActionUnitShapes[] = {
 // Linear: bone offset (3), skin offset (3), zone angle, rs, rf - rs, max_pull, slide, bulge,
 // the two fall-off powers. Sphincter: centre offset (3), semi_a, semi_b, squeeze, protrusion.
 // Sheet: bone offset (3), skin offset (3), semi_a, semi_b, max_pull, slide, bulge.
+// Roll: centre offset (3), semi_a, semi_b, roll_deg.
 std::vector<double> ToValues(const MuscleSpec& m) {
   if (m.type == MuscleType::kLinear) {
     return {m.bone.offset.x(), m.bone.offset.y(), m.bone.offset.z(), m.skin.offset.x(),
             m.skin.offset.y(), m.skin.offset.z(), m.zone_angle_deg,  m.rs,
             m.rf - m.rs,       m.max_pull,        m.slide,           m.bulge,
             m.angular_power,   m.radial_power};
+  }
+  if (m.type == MuscleType::kRoll) {
+    return {m.centre.offset.x(), m.centre.offset.y(), m.centre.offset.z(), m.semi_a, m.semi_b,
+            m.roll_deg};
   }
   if (m.type == MuscleType::kSheet) {
     return {m.bone.offset.x(),
@@ -115,6 +120,11 @@ MuscleSpec FromValues(const MuscleSpec& seed, const double* x) {
     m.bulge = f(11);
     m.angular_power = f(12);
     m.radial_power = f(13);
+  } else if (m.type == MuscleType::kRoll) {
+    m.centre.offset = Vec3f(f(0), f(1), f(2));
+    m.semi_a = f(3);
+    m.semi_b = f(4);
+    m.roll_deg = f(5);
   } else if (m.type == MuscleType::kSheet) {
     m.bone.offset = Vec3f(f(0), f(1), f(2));
     m.skin.offset = Vec3f(f(3), f(4), f(5));
@@ -158,6 +168,11 @@ void Bounds(const MuscleSpec& seed, float travel, std::vector<double>* lower,
     range(11, -0.03, 0.08);  // bulge, face-scale units
     range(12, 1.2, 4.0);     // C1 fall-offs
     range(13, 1.2, 4.0);
+  } else if (seed.type == MuscleType::kRoll) {
+    for (int i = 0; i < 3; ++i) around(i, travel);
+    range(3, 0.6 * x[3], 1.6 * x[3]);
+    range(4, 0.6 * x[4], 1.6 * x[4]);
+    range(5, std::min(0.0, 2.0 * x[5]), std::max(0.0, 2.0 * x[5]));  // the seed's way, up to twice
   } else if (seed.type == MuscleType::kSheet) {
     for (int i = 0; i < 3; ++i) around(i, travel);  // the direction
     for (int i = 3; i < 6; ++i) around(i, travel);  // the zone's centre
@@ -700,7 +715,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
     if (block.twin < 0 && IsMidline(m.name)) {
       // A midline muscle stays on the midline: no sideways offset of its points.
       constant.push_back(0);
-      if (m.type != MuscleType::kSphincter) constant.push_back(3);
+      if (m.type == MuscleType::kLinear || m.type == MuscleType::kSheet) constant.push_back(3);
     }
     std::sort(constant.begin(), constant.end());
     constant.erase(std::unique(constant.begin(), constant.end()), constant.end());
@@ -712,7 +727,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       solver_problem.SetManifold(x, new ceres::SubsetManifold(block.x.size(), constant));
     }
     // A gentle pull of the attachments toward the seed's anatomy.
-    const int points = m.type == MuscleType::kSphincter ? 3 : 6;
+    const int points = m.type == MuscleType::kLinear || m.type == MuscleType::kSheet ? 6 : 3;
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(points, block.x.size());
     for (int i = 0; i < points; ++i) A(i, i) = 2.0;
     const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(block.x.data(), block.x.size());

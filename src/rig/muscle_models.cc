@@ -1,5 +1,6 @@
 #include "facies/rig/muscle_models.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 
@@ -73,6 +74,25 @@ float WatersSheetFactor(const SheetMuscleGeometry& muscle, const Vec3f& p) {
 Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p, float contraction,
                               float max_pull) {
   return contraction * WatersSheetFactor(muscle, p) * max_pull * muscle.direction;
+}
+
+float RollFactor(const RollMuscleGeometry& muscle, const Vec3f& p) {
+  const Vec3f offset = p - muscle.centre;
+  const float along = offset.dot(muscle.axis);
+  const float around = (offset - along * muscle.axis).norm();
+  const float e =
+      std::sqrt(along * along / (muscle.a * muscle.a) + around * around / (muscle.b * muscle.b));
+  if (e >= 1.0f) return 0.0f;
+  const float c = std::cos(e * kHalfPi);
+  return c * c;
+}
+
+Vec3f RollDisplacement(const RollMuscleGeometry& muscle, const Vec3f& p, float contraction,
+                       float angle) {
+  const float f = RollFactor(muscle, p);
+  if (f == 0.0f) return Vec3f::Zero();
+  const Eigen::AngleAxisf turn(contraction * f * angle, muscle.axis);
+  return muscle.centre + turn * (p - muscle.centre) - p;
 }
 
 Vec3f LeeDisplacement(const Vec3f& fixed_end, const Vec3f& attachment, const Vec3f& x, float spring,

@@ -87,6 +87,13 @@ PlacedMuscle Rig::Place(const MuscleSpec& muscle, const std::string& where) cons
     placed.pull = muscle.max_pull * face_scale_;
     placed.slide = muscle.slide;
     placed.bulge = muscle.bulge * face_scale_;
+  } else if (muscle.type == MuscleType::kRoll) {
+    RollMuscleGeometry& roll = placed.roll;
+    roll.centre = Resolve(muscle.centre, where + ": centre");
+    roll.axis = muscle.axis_u.normalized();
+    roll.a = muscle.semi_a * face_scale_;
+    roll.b = muscle.semi_b * face_scale_;
+    placed.roll_angle = muscle.roll_deg * kDegrees;
   } else {
     SphincterGeometry& sphincter = placed.sphincter;
     sphincter.centre = Resolve(muscle.centre, where + ": centre");
@@ -268,6 +275,14 @@ std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
     const Vec3f u = axis.unitOrthogonal(), v = axis.cross(u);
     const float radius = g.rs * std::sin(g.omega);
     ring(g.bone + g.rs * std::cos(g.omega) * axis, u, v, radius, radius);
+  } else if (spec_.muscles[m].type == MuscleType::kRoll) {
+    // The zone around the roll axis, seen from the front, and the axis.
+    const RollMuscleGeometry& g = placed_[m].roll;
+    const Vec3f up = g.axis.cross(Vec3f::UnitZ()).squaredNorm() > 1e-6f
+                         ? Vec3f(Vec3f::UnitZ().cross(g.axis).normalized())
+                         : g.axis.unitOrthogonal();
+    ring(g.centre, g.axis, up, g.a, g.b);
+    segments.emplace_back(g.centre - g.a * g.axis, g.centre + g.a * g.axis);
   } else if (spec_.muscles[m].type == MuscleType::kSheet) {
     // The zone's outline in the face's plane, and the pull from its centre.
     const SheetMuscleGeometry& g = placed_[m].sheet;
@@ -298,6 +313,8 @@ Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f
   if (muscle.type == MuscleType::kSphincter) {
     return WatersSphincterDisplacement(muscle.sphincter, p, k, muscle.squeeze, muscle.protrusion);
   }
+  if (muscle.type == MuscleType::kRoll)
+    return RollDisplacement(muscle.roll, p, k, muscle.roll_angle);
   if (muscle.type == MuscleType::kSheet) {
     const float factor = WatersSheetFactor(muscle.sheet, p);
     if (factor == 0.0f) return Vec3f::Zero();

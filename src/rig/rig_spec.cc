@@ -98,9 +98,10 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
   MuscleSpec m;
   m.name = f.String("name");
   const Fields named(object, context + " (muscle '" + m.name + "')");
-  m.type = EnumFromString(named.String("type"),
-                          {MuscleType::kLinear, MuscleType::kSphincter, MuscleType::kSheet},
-                          named.Where("type"));
+  m.type = EnumFromString(
+      named.String("type"),
+      {MuscleType::kLinear, MuscleType::kSphincter, MuscleType::kSheet, MuscleType::kRoll},
+      named.Where("type"));
   if (named.Has("region")) m.region = Region(named);
   if (named.Has("parts")) m.parts = PartNames(named);
   m.min = named.Number("min", 0.0f);
@@ -166,6 +167,20 @@ MuscleSpec ParseMuscle(const json& object, const std::string& context) {
       throw Error(named.Where("skin") +
                   ": the muscle has no direction (bone and skin are the same point)");
     }
+  } else if (m.type == MuscleType::kRoll) {
+    m.centre = named.Point("centre");
+    m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
+    m.semi_a = named.Number("semi_a");
+    m.semi_b = named.Number("semi_b");
+    m.roll_deg = named.Number("roll_deg");
+    if (!(m.axis_u.norm() >= 1e-6f) || !m.axis_u.allFinite())
+      throw Error(named.Where("axis_u") + ": must be a non-zero direction");
+    if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
+      throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
+    if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
+      throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
+    if (!(std::abs(m.roll_deg) <= 90.0f))
+      throw Error(named.Where("roll_deg") + ": expected -90 to 90 degrees");
   } else {
     m.centre = named.Point("centre");
     m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
@@ -271,6 +286,8 @@ const char* ToString(MuscleType value) {
       return "sphincter";
     case MuscleType::kSheet:
       return "sheet";
+    case MuscleType::kRoll:
+      return "roll";
   }
   return "linear";
 }
@@ -450,6 +467,12 @@ ordered MuscleJson(const MuscleSpec& m) {
     out["max_pull"] = Number(m.max_pull);
     if (m.slide != 0.0f) out["slide"] = Number(m.slide);
     if (m.bulge != 0.0f) out["bulge"] = Number(m.bulge);
+  } else if (m.type == MuscleType::kRoll) {
+    out["centre"] = Point(m.centre);
+    out["axis_u"] = Vector(m.axis_u);
+    out["semi_a"] = Number(m.semi_a);
+    out["semi_b"] = Number(m.semi_b);
+    out["roll_deg"] = Number(m.roll_deg);
   } else {
     out["centre"] = Point(m.centre);
     out["axis_u"] = Vector(m.axis_u);

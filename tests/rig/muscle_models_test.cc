@@ -173,3 +173,27 @@ TEST(WatersSheetTest, MovesItsWholeZoneOneWay) {
 
 }  // namespace
 }  // namespace facies
+
+namespace facies {
+namespace {
+
+TEST(RollMuscleTest, TurnsItsZoneAboutTheAxis) {
+  RollMuscleGeometry r;
+  r.centre = Vec3f::Zero();
+  r.axis = Vec3f::UnitX();
+  r.a = 2.0f;
+  r.b = 1.0f;
+  EXPECT_NEAR(RollFactor(r, Vec3f(1, 0, 0)), 0.5f, 1e-6f);  // e = 0.5 along the axis
+  EXPECT_EQ(RollFactor(r, Vec3f(0, 0, 1.0f)), 0.0f);        // on the rim
+  // A point 0.5 in front of the axis (f = 0.5) turns by half the angle, keeping its distance.
+  const Vec3f p(0, 0, 0.5f);
+  const Vec3f moved = p + RollDisplacement(r, p, 1.0f, static_cast<float>(M_PI) / 2);
+  EXPECT_NEAR(moved.norm(), 0.5f, 1e-6f);
+  // +x by the right-hand rule turns +z toward -y (the front down).
+  EXPECT_NEAR(moved.y(), -0.5f * std::sin(static_cast<float>(M_PI) / 4), 1e-5f);
+  EXPECT_NEAR(moved.z(), 0.5f * std::cos(static_cast<float>(M_PI) / 4), 1e-5f);
+  EXPECT_EQ(RollDisplacement(r, p, 0.0f, 1.0f), Vec3f::Zero());
+}
+
+}  // namespace
+}  // namespace facies

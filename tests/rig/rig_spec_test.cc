@@ -71,7 +71,7 @@ TEST(RigSpecTest, ErrorsNameTheMuscleAndField) {
   type["muscles"][1]["type"] = "spiral";
   EXPECT_EQ(ErrorOf(type),
             "r.json: muscles[1] (muscle 'ring'): type: unknown value 'spiral' (expected linear, "
-            "sphincter, sheet)");
+            "sphincter, sheet, roll)");
 
   json twice = MinimalRig();
   twice["muscles"][1]["name"] = "zyg_right";

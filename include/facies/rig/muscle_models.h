@@ -88,6 +88,24 @@ float WatersSheetFactor(const SheetMuscleGeometry& muscle, const Vec3f& p);
 Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p, float contraction,
                               float max_pull);
 
+// A lip-rolling muscle (the orbicularis oris pars marginalis, which curls the red of the lip in
+// or out about its own root, as in mouthRollUpper and the lips' press; Parke and Waters 2008
+// describe the fibres): the skin within an ellipsoidal zone around an axis through `centre`
+// along unit `axis` (semi-axis a along it, b around it) turns about that axis by
+// K * f * angle, f = cos^2(e * pi/2) of the ellipsoidal radius e, 0 outside. A positive angle
+// turns by the right-hand rule about the axis.
+struct RollMuscleGeometry {
+  Vec3f centre = Vec3f::Zero();
+  Vec3f axis = Vec3f::UnitX();  // unit
+  float a = 1.0f;               // along the axis
+  float b = 1.0f;               // around it
+};
+
+float RollFactor(const RollMuscleGeometry& muscle, const Vec3f& p);
+// `angle` in radians at full contraction.
+Vec3f RollDisplacement(const RollMuscleGeometry& muscle, const Vec3f& p, float contraction,
+                       float angle);
+
 // The simplified Lee model (Y. Lee, D. Terzopoulos, K. Waters, "Realistic Modeling for Facial
 // Animation", SIGGRAPH 1995, as simplified for direct deformation):
 //   x' = x + f(x, k) * l * g(x) * m,   f = (|m_F - x| / |m_A - m_F|)^k,

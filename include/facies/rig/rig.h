@@ -51,7 +51,9 @@ struct PlacedMuscle {
   LinearMuscleGeometry linear;
   SphincterGeometry sphincter;
   SheetMuscleGeometry sheet;
-  float pull = 0.0f;  // linear, sheet: displacement at full contraction where the factor is 1
+  RollMuscleGeometry roll;
+  float roll_angle = 0.0f;  // roll: the turn at full contraction, radians
+  float pull = 0.0f;        // linear, sheet: displacement at full contraction where the factor is 1
   float lee_spring = 1.0f;
   float slide = 0.0f, bulge = 0.0f;         // linear, sheet: SlideAndBulge (bulge in mesh units)
   float squeeze = 0.0f, protrusion = 0.0f;  // sphincter (protrusion in mesh units)

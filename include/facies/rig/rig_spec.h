@@ -21,7 +21,7 @@ struct RigPoint {
   bool operator==(const RigPoint&) const = default;
 };
 
-enum class MuscleType { kLinear, kSphincter, kSheet };
+enum class MuscleType { kLinear, kSphincter, kSheet, kRoll };
 // Which linear-muscle model the rig uses (muscle_models.h).
 enum class LinearModel { kWaters, kLee };
 // How contractions combine: each from the rest pose and summed (order does not matter), or
@@ -66,6 +66,10 @@ struct MuscleSpec {
   float semi_a = 0.3f, semi_b = 0.2f;  // face-scale units
   float squeeze = 0.3f;     // fraction of the way to the centre at f = 1; negative pushes out
   float protrusion = 0.0f;  // face-scale units along axis_u x axis_v
+
+  // Roll muscles: `centre` on the roll axis (the lip's root), `axis_u` its direction, semi_a
+  // along it and semi_b around it (face-scale units), and the turn at full contraction.
+  float roll_deg = 0.0f;
   bool operator==(const MuscleSpec&) const = default;
 };
 
