@@ -7,7 +7,22 @@
 namespace facies {
 namespace {
 constexpr float kHalfPi = static_cast<float>(M_PI / 2);
+
+// cos^2(e * pi/2) inside an ellipse or ellipsoid of radius e < 1, else 0: 1 at the centre, 0 at
+// the rim with zero slope (the sphincter, sheet and roll zones).
+float CosSquaredFalloff(float e) {
+  if (e >= 1.0f) return 0.0f;
+  const float c = std::cos(e * kHalfPi);
+  return c * c;
 }
+
+// The ellipsoidal radius of `offset` about a unit axis: semi-axis `along` on it, `around` off it.
+float AxialRadius(const Vec3f& offset, const Vec3f& axis, float along, float around) {
+  const float a = offset.dot(axis);
+  const float r = (offset - a * axis).norm();
+  return std::sqrt(a * a / (along * along) + r * r / (around * around));
+}
+}  // namespace
 
 float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p) {
   const Vec3f axis = muscle.skin - muscle.bone;
@@ -34,7 +49,11 @@ Vec3f SlideAndBulge(const Vec3f& pull, const Vec3f& normal, float factor, float 
 
 Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
                                float contraction, float max_pull) {
-  const float factor = WatersLinearFactor(muscle, p);
+  return WatersLinearPull(muscle, p, WatersLinearFactor(muscle, p), contraction, max_pull);
+}
+
+Vec3f WatersLinearPull(const LinearMuscleGeometry& muscle, const Vec3f& p, float factor,
+                       float contraction, float max_pull) {
   if (factor == 0.0f) return Vec3f::Zero();
   return contraction * factor * max_pull * (muscle.bone - p).normalized();
 }
@@ -43,10 +62,7 @@ float WatersSphincterFactor(const SphincterGeometry& muscle, const Vec3f& p) {
   const Vec3f offset = p - muscle.centre;
   const float x = offset.dot(muscle.axis_u) / muscle.a;
   const float y = offset.dot(muscle.axis_v) / muscle.b;
-  const float e = std::sqrt(x * x + y * y);
-  if (e >= 1.0f) return 0.0f;
-  const float c = std::cos(e * kHalfPi);
-  return c * c;
+  return CosSquaredFalloff(std::sqrt(x * x + y * y));
 }
 
 Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& p,
@@ -61,14 +77,7 @@ Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& 
 }
 
 float WatersSheetFactor(const SheetMuscleGeometry& muscle, const Vec3f& p) {
-  const Vec3f offset = p - muscle.centre;
-  const float along = offset.dot(muscle.direction);
-  const float across = (offset - along * muscle.direction).norm();
-  const float e =
-      std::sqrt(along * along / (muscle.b * muscle.b) + across * across / (muscle.a * muscle.a));
-  if (e >= 1.0f) return 0.0f;
-  const float c = std::cos(e * kHalfPi);
-  return c * c;
+  return CosSquaredFalloff(AxialRadius(p - muscle.centre, muscle.direction, muscle.b, muscle.a));
 }
 
 Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p, float contraction,
@@ -77,14 +86,7 @@ Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p,
 }
 
 float RollFactor(const RollMuscleGeometry& muscle, const Vec3f& p) {
-  const Vec3f offset = p - muscle.centre;
-  const float along = offset.dot(muscle.axis);
-  const float around = (offset - along * muscle.axis).norm();
-  const float e =
-      std::sqrt(along * along / (muscle.a * muscle.a) + around * around / (muscle.b * muscle.b));
-  if (e >= 1.0f) return 0.0f;
-  const float c = std::cos(e * kHalfPi);
-  return c * c;
+  return CosSquaredFalloff(AxialRadius(p - muscle.centre, muscle.axis, muscle.a, muscle.b));
 }
 
 Vec3f RollDisplacement(const RollMuscleGeometry& muscle, const Vec3f& p, float contraction,

@@ -268,6 +268,11 @@ std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
                             centre + a * std::cos(t1) * u + b * std::sin(t1) * v);
     }
   };
+  // A unit vector across `d` in the face's plane (the head looks along +z).
+  auto across = [](const Vec3f& d) {
+    const Vec3f c = d.cross(Vec3f::UnitZ());
+    return c.squaredNorm() > 1e-6f ? Vec3f(c.normalized()) : d.unitOrthogonal();
+  };
   if (spec_.muscles[m].type == MuscleType::kLinear) {
     const LinearMuscleGeometry& g = placed_[m].linear;
     segments.emplace_back(g.bone, g.skin);
@@ -278,18 +283,12 @@ std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
   } else if (spec_.muscles[m].type == MuscleType::kRoll) {
     // The zone around the roll axis, seen from the front, and the axis.
     const RollMuscleGeometry& g = placed_[m].roll;
-    const Vec3f up = g.axis.cross(Vec3f::UnitZ()).squaredNorm() > 1e-6f
-                         ? Vec3f(Vec3f::UnitZ().cross(g.axis).normalized())
-                         : g.axis.unitOrthogonal();
-    ring(g.centre, g.axis, up, g.a, g.b);
+    ring(g.centre, g.axis, across(g.axis), g.a, g.b);
     segments.emplace_back(g.centre - g.a * g.axis, g.centre + g.a * g.axis);
   } else if (spec_.muscles[m].type == MuscleType::kSheet) {
     // The zone's outline in the face's plane, and the pull from its centre.
     const SheetMuscleGeometry& g = placed_[m].sheet;
-    const Vec3f across = g.direction.cross(Vec3f::UnitZ()).squaredNorm() > 1e-6f
-                             ? g.direction.cross(Vec3f::UnitZ()).normalized()
-                             : g.direction.unitOrthogonal();
-    ring(g.centre, across, g.direction, g.a, g.b);
+    ring(g.centre, across(g.direction), g.direction, g.a, g.b);
     segments.emplace_back(g.centre, g.centre + placed_[m].pull * g.direction);
   } else {
     const SphincterGeometry& g = placed_[m].sphincter;
@@ -325,7 +324,7 @@ Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f
   if (factor == 0.0f) return Vec3f::Zero();
   const Vec3f pull =
       muscle.model == LinearModel::kWaters
-          ? WatersLinearDisplacement(muscle.linear, p, k, muscle.pull)
+          ? WatersLinearPull(muscle.linear, p, factor, k, muscle.pull)
           : LeeDisplacement(muscle.linear.bone, muscle.linear.skin, p, muscle.lee_spring,
                             muscle.pull, 1.0f, k);  // Lee: g = 1 inside the zone of influence
   return SlideAndBulge(pull, n, factor, k, muscle.slide, muscle.bulge);

@@ -36,6 +36,10 @@ float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p);
 // (with max_pull = 1 this is Waters' K * A * R).
 Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
                                float contraction, float max_pull);
+// The same with p's factor already known (WatersLinearFactor), as the rig has it for the skin's
+// bulge too.
+Vec3f WatersLinearPull(const LinearMuscleGeometry& muscle, const Vec3f& p, float factor,
+                       float contraction, float max_pull);
 
 // Skin that slides and bulges (facies' extension of the linear muscle, after the bulging
 // muscles of K. Kähler, J. Haber, H.-P. Seidel, "Geometry-based Muscle Modeling for Facial
