@@ -67,29 +67,23 @@ ArkitRetargeter::ArkitRetargeter(const Rig& rig) : rig_(&rig) {
       }
     }
   }
-  // The contact pairs: upper and lower inner-lip points facing each other.
-  for (const auto& [upper, lower] : {std::pair{61, 67}, {62, 66}, {63, 65}}) {
-    gap_pairs_.emplace_back(rest.landmarks[upper].vertex, rest.landmarks[lower].vertex);
-  }
+  // The contact pairs: upper and lower inner-lip points facing each other (landmarks, so
+  // among the lip vertices).
+  auto lip_index = [&](int landmark) {
+    const int32_t v = rest.landmarks[landmark].vertex;
+    return static_cast<size_t>(std::find(lip_vertices_.begin(), lip_vertices_.end(), v) -
+                               lip_vertices_.begin());
+  };
+  for (const auto& [upper, lower] : {std::pair{61, 67}, {62, 66}, {63, 65}})
+    gap_pairs_.emplace_back(lip_index(upper), lip_index(lower));
   const size_t pairs = gap_pairs_.size();
-  gap_deltas_.assign(pairs * n, 0.0);
-  for (size_t i = 0; i < n; ++i) {
-    ExpressionBuilder builder(rig);
-    builder.AddArkit(ArkitBlendshapeNames()[i], 1.0f);
-    rig.Deform(builder.Finish(), &posed);
-    for (size_t q = 0; q < pairs; ++q) {
-      const auto [a, b] = gap_pairs_[q];
-      gap_deltas_[q * n + i] =
-          (posed(a, 1) - rest.positions(a, 1)) - (posed(b, 1) - rest.positions(b, 1));
-    }
-  }
   const double scale = kLipTerm / (rig.face_scale() * rig.face_scale());
   const double gap_scale = kGapTerm / (rig.face_scale() * rig.face_scale());
   pose_gram_ = gram_;
   for (size_t q = 0; q < pairs; ++q) {
     for (size_t i = 0; i < n; ++i) {
       for (size_t j = 0; j < n; ++j)
-        pose_gram_[i * n + j] += gap_scale * gap_deltas_[q * n + i] * gap_deltas_[q * n + j];
+        pose_gram_[i * n + j] += gap_scale * GapDelta(q, i) * GapDelta(q, j);
     }
   }
   for (size_t k = 0; k < m; ++k) {
@@ -104,25 +98,29 @@ ArkitRetargeter::ArkitRetargeter(const Rig& rig) : rig_(&rig) {
   }
 }
 
-void ArkitRetargeter::Fit(const RigParams& params, std::array<float, 52>* weights) const {
+std::array<double, 52> ArkitRetargeter::ParamRhs(const RigParams& params) const {
   std::array<double, kShapes> rhs{};
   for (size_t i = 0; i < kShapes; ++i) {
     double dot = 0.0;
     for (size_t p = 0; p < params.values.size(); ++p) dot += shapes_[i][p] * params.values[p];
     rhs[i] = dot;
   }
-  Solve(rhs, gram_, weights);
+  return rhs;
+}
+
+double ArkitRetargeter::GapDelta(size_t q, size_t i) const {
+  const auto [upper, lower] = gap_pairs_[q];
+  return lip_deltas_[(upper * kShapes + i) * 3 + 1] - lip_deltas_[(lower * kShapes + i) * 3 + 1];
+}
+
+void ArkitRetargeter::Fit(const RigParams& params, std::array<float, 52>* weights) const {
+  Solve(ParamRhs(params), gram_, weights);
 }
 
 void ArkitRetargeter::FitPose(const RigParams& params, const Positions& posed,
                               std::array<float, 52>* weights) const {
   constexpr size_t n = kShapes;
-  std::array<double, n> rhs{};
-  for (size_t i = 0; i < n; ++i) {
-    double dot = 0.0;
-    for (size_t p = 0; p < params.values.size(); ++p) dot += shapes_[i][p] * params.values[p];
-    rhs[i] = dot;
-  }
+  std::array<double, n> rhs = ParamRhs(params);
   const double scale = kLipTerm / (rig_->face_scale() * rig_->face_scale());
   const Positions& rest = rig_->rest().positions;
   for (size_t k = 0; k < lip_vertices_.size(); ++k) {
@@ -135,9 +133,9 @@ void ArkitRetargeter::FitPose(const RigParams& params, const Positions& posed,
   }
   const double gap_scale = kGapTerm / (rig_->face_scale() * rig_->face_scale());
   for (size_t q = 0; q < gap_pairs_.size(); ++q) {
-    const auto [a, b] = gap_pairs_[q];
+    const int32_t a = lip_vertices_[gap_pairs_[q].first], b = lip_vertices_[gap_pairs_[q].second];
     const double change = (posed(a, 1) - rest(a, 1)) - (posed(b, 1) - rest(b, 1));
-    for (size_t i = 0; i < n; ++i) rhs[i] += gap_scale * gap_deltas_[q * n + i] * change;
+    for (size_t i = 0; i < n; ++i) rhs[i] += gap_scale * GapDelta(q, i) * change;
   }
   Solve(rhs, pose_gram_, weights);
 }
@@ -146,13 +144,12 @@ void ArkitRetargeter::Solve(const std::array<double, 52>& rhs, const std::vector
                             std::array<float, 52>* weights) const {
   constexpr size_t n = kShapes;
   std::array<double, n> w{};
-  const std::vector<double>& gram_ = gram;  // the normal equations' matrix of this fit
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     double change = 0.0;
     for (size_t i = 0; i < n; ++i) {
       double gradient = -rhs[i];
-      for (size_t j = 0; j < n; ++j) gradient += gram_[i * n + j] * w[j];
-      const double next = std::clamp(w[i] - gradient / gram_[i * n + i], 0.0, 1.0);
+      for (size_t j = 0; j < n; ++j) gradient += gram[i * n + j] * w[j];
+      const double next = std::clamp(w[i] - gradient / gram[i * n + i], 0.0, 1.0);
       change = std::max(change, std::abs(next - w[i]));
       w[i] = next;
     }

@@ -29,6 +29,10 @@ class ArkitRetargeter {
 
  private:
   const Rig* rig_;
+  // shapes . params, the parameter-space fit's right-hand side.
+  std::array<double, 52> ParamRhs(const RigParams& params) const;
+  // Shape i's change of inner-lip gap q (from the lip deltas of its two points).
+  double GapDelta(size_t q, size_t i) const;
   void Solve(const std::array<double, 52>& rhs, const std::vector<double>& gram,
              std::array<float, 52>* weights) const;
   std::vector<std::vector<float>> shapes_;  // 52 x #params
@@ -38,10 +42,9 @@ class ArkitRetargeter {
   std::vector<int32_t> lip_vertices_;
   std::vector<float> lip_weights_;
   std::vector<float> lip_deltas_;  // [vertex][shape][xyz]
-  // The inner lips' three vertical gaps (61-67, 62-66, 63-65): each shape's change of them
-  // (52 per pair), matched hard so that a closed mouth stays closed.
-  std::vector<std::pair<int32_t, int32_t>> gap_pairs_;
-  std::vector<double> gap_deltas_;  // [pair][shape]
+  // The inner lips' three vertical gaps (61-67, 62-66, 63-65), as indices into lip_vertices_
+  // of the upper and the lower point, matched hard so that a closed mouth stays closed.
+  std::vector<std::pair<size_t, size_t>> gap_pairs_;
   std::vector<double> pose_gram_;
 };
 
