@@ -13,6 +13,7 @@
 #include <set>
 
 #include "facies/core/error.h"
+#include "facies/rig/expressions.h"
 
 namespace facies {
 namespace {
@@ -30,15 +31,12 @@ const ParamConfig* Find(const std::vector<std::pair<std::string, ParamConfig>>& 
   return nullptr;
 }
 
-// The entries of a recipe that move one side: that side's own, and half of the midline ones.
+// The entries of a recipe that move one side (expressions.h OneSideOf), without those it sets
+// to 0 (they are no activation of this side's shape).
 ParamConfig OneSide(const ParamConfig& config, char side) {
   ParamConfig out;
-  for (const auto& [param, value] : config) {
-    if (HasSide(param, side)) {
-      out.emplace_back(param, value);
-    } else if (IsMidline(param)) {
-      out.emplace_back(param, 0.5f * value);
-    }
+  for (const auto& entry : OneSideOf(config, side)) {
+    if (entry.second != 0.0f) out.push_back(entry);
   }
   return out;
 }
@@ -293,7 +291,7 @@ class ExampleCost : public ceres::CostFunction {
           AddField(*problem_, e.block, e.twin, x.data(), -aj / (2 * h), diff.data());
           x[k] = params[slot][k];
         }
-        Write(diff, column.data(), /*with_offset=*/false);
+        Write(diff, column.data());
         for (int r = 0; r < rows; ++r) J[r * cols + k] = column[r];
       }
     }
@@ -302,7 +300,7 @@ class ExampleCost : public ceres::CostFunction {
 
  private:
   // Weighted vertex rows, then the landmark rows again with their extra weight.
-  void Write(const std::vector<double>& values, double* out, bool = true) const {
+  void Write(const std::vector<double>& values, double* out) const {
     const size_t n = values.size();
     for (size_t r = 0; r < n; ++r) out[r] = weight_ * values[r];
     for (size_t l = 0; l < problem_->landmark_rows.size(); ++l) {
@@ -342,16 +340,10 @@ float Round4(double value) { return static_cast<float>(std::round(value * 1e4) /
 
 // The rig's shape for a recipe: posed minus rest.
 Positions RecipeShape(const Rig& rig, const ParamConfig& recipe) {
-  RigParams params = rig.Neutral();
-  for (const auto& [name, value] : recipe) {
-    const int i = rig.FindParam(name);
-    if (i >= 0) {
-      params.values[i] =
-          std::clamp(params.values[i] + value, rig.params()[i].min, rig.params()[i].max);
-    }
-  }
+  ExpressionBuilder builder(rig);  // sums, then clamps to each parameter's range
+  for (const auto& [name, value] : recipe) builder.AddParam(name, value);
   Positions posed;
-  rig.Deform(params, &posed);
+  rig.Deform(builder.Finish(), &posed);
   return posed - rig.rest().positions;
 }
 

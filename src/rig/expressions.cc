@@ -121,32 +121,39 @@ const std::vector<std::string>& ArkitBlendshapeNames() {
 
 ExpressionBuilder::ExpressionBuilder(const Rig& rig) : rig_(rig), params_(rig.Neutral()) {}
 
-void ExpressionBuilder::AddConfig(const ParamConfig& config, float scale, char side,
-                                  const std::string& what) {
+ParamConfig OneSideOf(const ParamConfig& config, char side) {
   auto has = [&config](const std::string& name) {
     return std::any_of(config.begin(), config.end(),
                        [&](const auto& entry) { return entry.first == name; });
   };
+  ParamConfig out;
   for (const auto& [config_name, value] : config) {
     std::string name = config_name;
     float share = 1.0f;
-    if (side != 0) {
-      const bool left = name.find("left") != std::string::npos,
-                 right = name.find("right") != std::string::npos;
-      const bool wanted = (left && side == 'L') || (right && side == 'R');
-      if (left || right) {
-        // A one-sided table entry (a wink) serves the other side through its mirror.
-        if (!wanted && !has(MirrorName(name)))
-          name = MirrorName(name);
-        else if (!wanted)
-          share = 0.0f;
-      } else {
-        share = 0.5f;  // an unpaired muscle serves both sides
-      }
+    const bool left = name.find("left") != std::string::npos,
+               right = name.find("right") != std::string::npos;
+    const bool wanted = (left && side == 'L') || (right && side == 'R');
+    if (left || right) {
+      // A one-sided table entry (a wink) serves the other side through its mirror.
+      if (!wanted && !has(MirrorName(name)))
+        name = MirrorName(name);
+      else if (!wanted)
+        share = 0.0f;
+    } else {
+      share = 0.5f;  // an unpaired muscle serves both sides
     }
+    out.emplace_back(name, share * value);
+  }
+  return out;
+}
+
+void ExpressionBuilder::AddConfig(const ParamConfig& config, float scale, char side,
+                                  const std::string& what) {
+  const ParamConfig sided = side != 0 ? OneSideOf(config, side) : ParamConfig();
+  for (const auto& [name, value] : side != 0 ? sided : config) {
     const int index = rig_.FindParam(name);
     if (index < 0) throw Error(what + " names unknown rig parameter '" + name + "'");
-    params_.values[index] += scale * share * value;
+    params_.values[index] += scale * value;
   }
 }
 

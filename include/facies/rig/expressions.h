@@ -64,6 +64,12 @@ const std::vector<std::string>& VisemeNames();
 // facies::Error with close matches for an unknown name.
 std::vector<std::pair<int, float>> ResolveExpression(const Rig& rig, std::string_view name);
 
+// One side of a recipe ('L' or 'R', the subject's own), as a one-sided action unit uses it:
+// that side's entries, the unpaired ones (no "left" or "right" in the name) at half weight, a
+// one-sided entry of the other side (a wink) through its mirror image, and the other side's
+// paired entries at 0.
+ParamConfig OneSideOf(const ParamConfig& config, char side);
+
 // Builds rig parameters from expressions: contributions add up, and Finish() clamps every
 // parameter to its range. Unknown names throw facies::Error with close matches.
 class ExpressionBuilder {
