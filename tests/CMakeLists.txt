@@ -41,16 +41,17 @@ facies_add_test(NAME rig
 
 facies_add_test(NAME anim
   SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc anim/key_states_test.cc
+    anim/animation_io_test.cc
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME render
-  SOURCES render/renderer_test.cc render/video_writer_test.cc
+  SOURCES render/renderer_test.cc render/video_writer_test.cc render/animation_video_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
-    speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc
+    speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc speech/speak_test.cc
   DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
 facies_add_test(NAME say
   SOURCES apps/say_test.cc

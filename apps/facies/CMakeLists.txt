@@ -1,5 +1,6 @@
 add_executable(facies
   main.cc
+  commands/animation_output.cc
   commands/animate.cc
   commands/capture.cc
   commands/common.cc
@@ -13,7 +14,6 @@ add_executable(facies
   commands/say.cc
   commands/sheet.cc
   commands/surface.cc
-  commands/video_job.cc
   commands/voices.cc
   commands/rig_common.cc)
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

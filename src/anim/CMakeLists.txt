@@ -1,8 +1,10 @@
 facies_add_library(NAME anim
   SOURCES
     animation_export.cc
+    animation_io.cc
     arkit_retarget.cc
     key_states.cc
+    life.cc
     procedural.cc
     scene.cc
     timeline.cc

@@ -177,13 +177,6 @@ Timeline ReadSceneOrTimeline(const std::filesystem::path& path) {
   return SceneFromJson(text, path.string());
 }
 
-Timeline ReadAnimation(const std::filesystem::path& path) {
-  const std::string extension = path.extension().string();
-  if (extension == ".csv") return ReadArkitCsv(path);
-  if (extension == ".glb" || extension == ".gltf") return TimelineFromGltf(path);
-  return ReadSceneOrTimeline(path);
-}
-
 std::filesystem::path AnimationFolder(const std::filesystem::path& path) {
   return path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
 }

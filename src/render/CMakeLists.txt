@@ -1,9 +1,10 @@
 facies_add_library(NAME render
   SOURCES
+    animation_video.cc
     contact_sheet.cc
     egl_context.cc
     face_paint.cc
     renderer.cc
     video_writer.cc
-  PUBLIC_DEPS facies::core
+  PUBLIC_DEPS facies::core facies::rig facies::anim
   PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::STB)

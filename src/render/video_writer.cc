@@ -6,10 +6,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <bit>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <vector>
 
 #include "facies/core/error.h"
@@ -68,12 +70,31 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, const Vide
   std::vector<std::string> args = {
       ffmpeg.string(), "-y", "-nostdin", "-loglevel", "error", "-f", "rawvideo", "-pix_fmt",
       "rgb24",         "-s", size,       "-r",        fps,     "-i", "-"};
-  if (!options.audio.empty()) args.insert(args.end(), {"-i", options.audio.string()});
+  if (!options.audio.empty()) {
+    args.insert(args.end(), {"-i", options.audio.string()});
+  } else if (!options.sound.empty()) {
+    // The samples as they are, little-endian float32 (what x86 and ARM hold in memory): no WAV
+    // writer needed, and nothing lost to 16-bit quantisation before the AAC encoder.
+    static_assert(std::endian::native == std::endian::little);
+    sound_ =
+        folder / ("." + path.filename().string() + ".sound" + std::to_string(::getpid()) + ".f32");
+    std::ofstream out(sound_, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(options.sound.samples.data()),
+              static_cast<std::streamsize>(options.sound.samples.size() * sizeof(float)));
+    if (!out.flush()) {
+      std::error_code ignored;
+      fs::remove(sound_, ignored);
+      throw Error("cannot write " + path.string() + ": no room for the sound track beside it");
+    }
+    args.insert(args.end(), {"-f", "f32le", "-ar", std::to_string(options.sound.sample_rate), "-ac",
+                             "1", "-i", sound_.string()});
+  }
+  const bool with_sound = !options.audio.empty() || !options.sound.empty();
   // yuv420p needs even sizes: pad by a pixel where needed.
   args.insert(args.end(), {"-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-c:v", "libx264", "-preset",
                            options.preset, "-crf", std::to_string(options.crf), "-pix_fmt",
                            "yuv420p", "-movflags", "+faststart"});
-  if (!options.audio.empty()) {
+  if (with_sound) {
     // Pad the sound with silence and stop at the picture's end: they end together.
     args.insert(args.end(), {"-map", "0:v:0", "-map", "1:a:0", "-c:a", "aac", "-b:a", "128k", "-af",
                              "apad", "-shortest"});
@@ -81,7 +102,11 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, const Vide
   args.push_back(temporary_.string());
 
   int fds[2];
-  if (::pipe(fds) != 0) throw Error("cannot start ffmpeg: " + std::string(std::strerror(errno)));
+  if (::pipe(fds) != 0) {
+    const int error = errno;
+    if (!sound_.empty()) fs::remove(sound_, ec);
+    throw Error("cannot start ffmpeg: " + std::string(std::strerror(error)));
+  }
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, fds[0], STDIN_FILENO);
@@ -98,6 +123,7 @@ VideoWriter::VideoWriter(const fs::path& path, int width, int height, const Vide
   ::close(fds[0]);
   if (spawned != 0) {
     ::close(fds[1]);
+    if (!sound_.empty()) fs::remove(sound_, ec);
     throw Error("cannot start ffmpeg: " + std::string(std::strerror(spawned)));
   }
   pid_ = pid;
@@ -114,6 +140,7 @@ VideoWriter::~VideoWriter() {
   std::error_code ec;
   if (!finished_) fs::remove(temporary_, ec);
   fs::remove(log_, ec);
+  if (!sound_.empty()) fs::remove(sound_, ec);
 }
 
 void VideoWriter::Write(const Image& frame) {

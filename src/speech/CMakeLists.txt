@@ -6,6 +6,8 @@ facies_add_library(NAME speech
     dialogue_table.cc
     mfcc.cc
     mouth_cues.cc
+    speak.cc
+    speech_formats.cc
     spoken_scene.cc
     ssml.cc
     synthesizer.cc

@@ -9,6 +9,7 @@
 #include "facies/core/file.h"
 #include "facies/core/json_text.h"
 #include "facies/core/limits.h"
+#include "facies/speech/speak.h"
 
 namespace facies {
 namespace {
@@ -90,12 +91,17 @@ Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* 
   size_t previous = 0;
   for (size_t k : order) {
     const SceneLine& line = lines[k];
-    Utterance u;
+    SpeakOptions speak;
+    speak.synthesis = line.synthesis;
+    speak.coarticulation = options;
+    speak.life = LifeOptions::Still();  // the scene has its own life
+    SpokenAnimation spoken;
     try {
-      u = Synthesize(line.text, line.synthesis);
+      spoken = Speak(line.text, rig, speak);
     } catch (const Error& e) {
       throw Error("say[" + std::to_string(k) + "]: " + e.what());
     }
+    const Utterance& u = spoken.utterance;
     const double end = line.start + u.Duration();
     if (end > limits::kMaxDurationSeconds) {
       throw Error("say[" + std::to_string(k) + "]: ends at " + FormatNumber(end) +
@@ -108,7 +114,7 @@ Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* 
                     k, line.start, previous, previous_end);
       throw Error(text);
     }
-    const Layer layer = Coarticulate(ToVisemes(u.phonemes), u.audio, rig, options);
+    const Layer& layer = spoken.timeline.layers.back();  // the speech
     for (const Track& track : layer.tracks) {
       auto it = std::find_if(tracks.begin(), tracks.end(),
                              [&](const Track& t) { return t.name == track.name; });
@@ -151,16 +157,6 @@ Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* 
   timeline->layers.push_back(std::move(speech));
   timeline->Validate("speech");
   return sound;
-}
-
-Timeline ReadSpokenAnimation(const std::filesystem::path& path, const Rig& rig, Audio* sound) {
-  Timeline timeline = ReadAnimation(path);
-  *sound = Audio{};
-  const std::string extension = path.extension().string();
-  if (extension != ".json") return timeline;
-  const std::vector<SceneLine> lines = ParseSceneLines(ReadFileToString(path), path.string());
-  if (!lines.empty()) *sound = SpeakLines(lines, rig, &timeline);
-  return timeline;
 }
 
 }  // namespace facies

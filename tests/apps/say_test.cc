@@ -68,7 +68,7 @@ TEST(SayTest, BadInputIsAClearErrorAndWritesNothing) {
       {"say hi --voice en-uss -o x.tsv", "did you mean 'en-us'"},
       {"say --audio nothing.wav -o x.tsv", "needs its transcript"},
       {"say --audio notes.txt --text hi -o x.tsv", "notes.txt: not an audio file"},
-      {"say hi -o x.avi", "unknown output format '.avi'"},
+      {"say hi -o x.avi", "unknown animation format '.avi'"},
       {"say hi -o missing/x.tsv", "the folder 'missing' does not exist"},
       {"say hi --text hi -o x.tsv", "give the text once"},
   };

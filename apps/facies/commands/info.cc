@@ -1,10 +1,12 @@
-// facies info [MESH]: what a mesh holds.
+// facies info [MESH]: what a mesh holds; --formats: what this build reads and writes.
 #include <cstdio>
 #include <map>
 
+#include "commands/animation_output.h"
 #include "commands/commands.h"
 #include "commands/common.h"
 #include "facies/core/bounding_box.h"
+#include "facies/core/error.h"
 #include "facies/core/triangulation.h"
 
 namespace facies::cli {
@@ -13,6 +15,7 @@ namespace {
 struct InfoOptions {
   std::string mesh;
   bool landmarks = false;
+  bool formats = false;
 };
 
 std::string Units(double meters_per_unit) {
@@ -24,6 +27,17 @@ std::string Units(double meters_per_unit) {
 }
 
 void RunInfo(const InfoOptions& options) {
+  if (options.formats) {
+    if (!options.mesh.empty()) throw Error("--formats: lists the formats; give no mesh");
+    std::printf("meshes      obj, ply, gltf, glb (read and written)\nanimations\n");
+    std::string table = CliAnimationFormats().Table();
+    for (size_t start = 0; start < table.size();) {
+      const size_t end = table.find('\n', start);
+      std::printf("  %s\n", table.substr(start, end - start).c_str());
+      start = end + 1;
+    }
+    return;
+  }
   const Mesh mesh = LoadMeshOrBuiltin(options.mesh);
   std::map<int, int> sizes;
   for (int f = 0; f < mesh.NumFaces(); ++f) ++sizes[mesh.FaceSize(f)];
@@ -83,6 +97,8 @@ void AddInfoCommand(CLI::App& app) {
   command->add_option("mesh", options->mesh,
                       "OBJ, PLY, glTF or GLB file (default: the built-in head)");
   command->add_flag("--landmarks", options->landmarks, "List every landmark with its position");
+  command->add_flag("--formats", options->formats,
+                    "List the mesh and animation formats this build reads and writes");
   command->callback([options] { RunInfo(*options); });
 }
 

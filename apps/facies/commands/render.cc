@@ -1,18 +1,12 @@
 // facies render [MESH] [pose options] [--camera C] [--shading S] [--size WxH] -o face.png
 #include <cstdio>
 
+#include "commands/animation_output.h"
 #include "commands/commands.h"
 #include "commands/common.h"
-#include "commands/progress.h"
 #include "commands/rig_common.h"
-#include "commands/video_job.h"
-#include "facies/anim/animation_export.h"
-#include "facies/anim/scene.h"
-#include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/render/renderer.h"
-#include "facies/render/video_writer.h"
-#include "facies/speech/spoken_scene.h"
 
 namespace facies::cli {
 namespace {
@@ -49,23 +43,15 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 // an MP4, with the sound track when given.
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
   const Rig rig = LoadRig(o.mesh, o.rig);
-  Audio lines;  // what a scene's "say" lines speak
-  const Timeline timeline = ReadSpokenAnimation(o.input, rig, &lines);
-  const KeyStates states(timeline, AnimationFolder(o.input), rig.rest().NumVertices());
-  VideoOptions video;
-  video.fps = o.fps > 0 ? o.fps : timeline.fps;
-  video.audio = o.audio;
-  std::unique_ptr<TemporaryWav> voice;
-  if (o.audio.empty() && !lines.samples.empty()) {
-    voice = std::make_unique<TemporaryWav>(lines);
-    video.audio = voice->path();
-  }
   Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
-  const int frames =
-      RenderTimelineVideo(timeline, rig, &states, options, video, o.output, &renderer, true);
-  std::printf("wrote %s (%d frames, %dx%d at %g fps%s; %s)\n", o.output.c_str(), frames,
-              options.width, options.height, video.fps, video.audio.empty() ? "" : ", with sound",
-              renderer.Description().c_str());
+  const AnimationFormats formats = CliAnimationFormats(options, &renderer);
+  Animation animation = ReadAnimation(o.input, rig, formats);
+  if (!o.audio.empty()) animation.sound_file = o.audio;  // the given sound instead of the lines'
+  AnimationWriteOptions write;
+  write.format = "mp4";
+  write.fps = o.fps;
+  WriteAnimationFile(animation, rig, o.output, write, formats, {o.input, o.mesh, o.rig, o.audio},
+                     true);
 }
 
 void RunRender(const RenderCommandOptions& o) {

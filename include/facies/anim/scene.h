@@ -17,9 +17,6 @@ Timeline ReadScene(const std::filesystem::path& path);
 
 // A scene file or a timeline file, by its first key ("facies_scene" or "facies_timeline").
 Timeline ReadSceneOrTimeline(const std::filesystem::path& path);
-// Any animation facies reads, by extension: a Live Link CSV (.csv), an animated glTF (.glb,
-// .gltf), else a scene or timeline.
-Timeline ReadAnimation(const std::filesystem::path& path);
 // The folder an animation's relative paths (key-state meshes) start from.
 std::filesystem::path AnimationFolder(const std::filesystem::path& path);
 

@@ -1,4 +1,4 @@
-// Writing frames (and optionally a WAV sound track) to an MP4 that plays in browsers: H.264,
+// Writing frames (and optionally a sound track) to an MP4 that plays in browsers: H.264,
 // yuv420p, AAC, through the ffmpeg program fed over a pipe (see docs/architecture.md for why
 // the program and not the libav* libraries).
 #pragma once
@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "facies/core/audio.h"
 #include "facies/core/image.h"
 
 namespace facies {
@@ -15,6 +16,7 @@ struct VideoOptions {
   double fps = 30.0;
   int crf = 20;                 // x264 quality: 0 lossless .. 51 worst; 18-23 look clean
   std::filesystem::path audio;  // a WAV (or anything ffmpeg reads) to mux, or empty
+  Audio sound;  // samples to mux when `audio` is empty (handed to ffmpeg as raw float PCM)
   std::string preset = "veryfast";
 
   void Check() const;  // throws facies::Error naming the field
@@ -39,7 +41,7 @@ class VideoWriter {
   int frames() const { return frames_; }
 
  private:
-  std::filesystem::path path_, temporary_, log_;
+  std::filesystem::path path_, temporary_, log_, sound_;
   int width_, height_, frames_ = 0;
   int pipe_ = -1;
   int pid_ = -1;

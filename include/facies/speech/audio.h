@@ -1,20 +1,14 @@
-// Mono audio as float samples: what speech synthesis makes, what recordings are read into,
-// and what the video writer muxes (through a WAV file).
+// Reading and writing sound files (libsndfile) and resampling (libsamplerate); the Audio type
+// itself is core's (core/audio.h).
 #pragma once
 
 #include <filesystem>
 #include <string_view>
 #include <vector>
 
-namespace facies {
+#include "facies/core/audio.h"
 
-struct Audio {
-  std::vector<float> samples;  // mono, nominally in [-1, 1]
-  int sample_rate = 22050;     // Hz
-  double Duration() const {
-    return sample_rate > 0 ? static_cast<double>(samples.size()) / sample_rate : 0.0;
-  }
-};
+namespace facies {
 
 // Reads any file libsndfile reads (WAV, FLAC, OGG/Vorbis, AIFF, ...), its channels averaged to
 // mono. Throws facies::Error naming the file when it is missing, not a regular file, not

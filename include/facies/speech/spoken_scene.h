@@ -32,8 +32,4 @@ std::vector<SceneLine> ParseSceneLines(std::string_view json_text, std::string_v
 Audio SpeakLines(const std::vector<SceneLine>& lines, const Rig& rig, Timeline* timeline,
                  const CoarticulationOptions& options = {});
 
-// ReadAnimation() (anim/scene.h), with a scene's lines spoken: *sound gets their voices (left
-// empty for animations without lines).
-Timeline ReadSpokenAnimation(const std::filesystem::path& path, const Rig& rig, Audio* sound);
-
 }  // namespace facies

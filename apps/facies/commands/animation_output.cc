@@ -1,0 +1,79 @@
+#include "commands/animation_output.h"
+
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string_view>
+
+#include "commands/common.h"
+#include "commands/progress.h"
+#include "facies/core/error.h"
+#include "facies/core/limits.h"
+#include "facies/render/animation_video.h"
+#include "facies/speech/speech_formats.h"
+
+namespace facies::cli {
+
+AnimationFormats CliAnimationFormats(const RenderOptions& video, Renderer* renderer) {
+  AnimationFormats formats = SpeechAnimationFormats();
+  AddVideoFormat(&formats, video, renderer);
+  return formats;
+}
+
+void WriteAnimationFile(const Animation& animation, const Rig& rig,
+                        const std::filesystem::path& path, AnimationWriteOptions options,
+                        const AnimationFormats& formats, const std::vector<std::string>& inputs,
+                        bool progress) {
+  const std::vector<std::filesystem::path> files =
+      AnimationOutputs(animation, rig, path, options, formats);
+  for (const std::filesystem::path& file : files) {
+    CheckNotAnInput(file, inputs);
+    CheckOutputFolder(file);
+  }
+  std::unique_ptr<Progress> bar;
+  const std::string label =
+      AnimationFormatFor(path, options, formats).name() == "mp4" ? "render" : "write";
+  if (progress) {
+    options.progress = [&bar, &label](int done, int total) {
+      if (!bar) bar = std::make_unique<Progress>(label, total);
+      bar->Update(done);
+    };
+  }
+  const AnimationWriteSummary summary = WriteAnimation(animation, rig, path, options, formats);
+  std::printf("wrote %s (%s)\n", path.c_str(), summary.description.c_str());
+  if (files.size() > 1 && files.back().extension() == ".wav" && path.extension() != ".wav") {
+    std::printf("wrote %s (the sound, %.2f s)\n", files.back().c_str(), animation.sound.Duration());
+  }
+}
+
+void ParseSize(const std::string& size, RenderOptions* options) {
+  // Strictly WIDTHxHEIGHT in digits: sscanf's %d would wrap 4294967360 to 64.
+  const size_t x = size.find('x');
+  int64_t width = 0, height = 0;
+  if (x == std::string::npos || !ParseWhole(std::string_view(size).substr(0, x), &width) ||
+      !ParseWhole(std::string_view(size).substr(x + 1), &height)) {
+    throw Error("--size: expected WIDTHxHEIGHT in pixels (e.g. 1280x720), got '" + Excerpt(size) +
+                "'");
+  }
+  // Beyond int, beyond any frame: said with the number as written.
+  constexpr int64_t kLargest = std::numeric_limits<int>::max();
+  if (width > kLargest || height > kLargest) {
+    throw Error(
+        "--size: " +
+        (width > kLargest ? "width " + std::to_string(width) : "height " + std::to_string(height)) +
+        " is far beyond any frame facies renders");
+  }
+  // The size's own limits, apart from the other options' (their errors name them).
+  RenderOptions size_only;
+  size_only.width = static_cast<int>(width);
+  size_only.height = static_cast<int>(height);
+  try {
+    size_only.Check();
+  } catch (const Error& e) {
+    throw Error(std::string("--size: ") + e.what());
+  }
+  options->width = size_only.width;
+  options->height = size_only.height;
+}
+
+}  // namespace facies::cli
