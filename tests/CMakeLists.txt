@@ -37,6 +37,7 @@ target_compile_definitions(facies_rig_test_support PRIVATE FACIES_TEST_DATA_DIR=
 
 facies_add_test(NAME rig
   SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc rig/blendshapes_test.cc
+    rig/pose_catalog_test.cc
   DEPS facies_rig_test_support nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME anim
@@ -46,6 +47,7 @@ facies_add_test(NAME anim
 
 facies_add_test(NAME render
   SOURCES render/renderer_test.cc render/video_writer_test.cc render/animation_video_test.cc
+    render/pose_sheet_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

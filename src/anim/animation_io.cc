@@ -93,6 +93,7 @@ int ForEachFrame(const Animation& animation, const Rig& rig, double fps,
   const int frames = sampler.NumFrames(fps);
   RigParams params;
   Positions positions;
+  if (options.progress) options.progress(0, frames);
   for (int f = 0; f < frames; ++f) {
     PoseAt(rig, sampler, StatesOf(animation), f / fps, &params, &positions);
     visit(f, positions);

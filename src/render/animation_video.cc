@@ -21,6 +21,7 @@ int RenderAnimationVideo(const Animation& animation, const Rig& rig, const Rende
   const KeyStates* states = animation.states.empty() ? nullptr : &animation.states;
   Mesh frame = rig.rest();
   RigParams params;
+  if (progress) progress(0, frames);
   for (int f = 0; f < frames; ++f) {
     PoseAt(rig, sampler, states, f / fps, &params, &frame.positions);
     writer.Write(renderer->Render(frame, options));

@@ -64,3 +64,39 @@ Image ContactSheet(const std::vector<Image>& tiles, const std::vector<std::strin
 }
 
 }  // namespace facies
+
+namespace facies {
+namespace {
+
+Image RenderTiles(int count, const std::function<Mesh(int)>& tile,
+                  const std::vector<std::string>& labels, const SheetOptions& options,
+                  Renderer* renderer) {
+  options.render.Check();
+  std::vector<Image> tiles;
+  tiles.reserve(count);
+  if (options.progress) options.progress(0, count);
+  for (int i = 0; i < count; ++i) {
+    tiles.push_back(renderer->Render(tile(i), options.render));
+    if (options.progress) options.progress(i + 1, count);
+  }
+  return ContactSheet(tiles, labels, std::max(1, options.columns));
+}
+
+}  // namespace
+
+Image RenderPoseSheet(const Rig& rig, const std::vector<NamedPose>& poses,
+                      const SheetOptions& options, Renderer* renderer) {
+  std::vector<std::string> labels;
+  for (const NamedPose& pose : poses) labels.push_back(pose.label);
+  return RenderTiles(
+      static_cast<int>(poses.size()), [&](int i) { return rig.Pose(poses[i].params); }, labels,
+      options, renderer);
+}
+
+Image RenderMeshSheet(const std::vector<Mesh>& meshes, const std::vector<std::string>& labels,
+                      const SheetOptions& options, Renderer* renderer) {
+  return RenderTiles(
+      static_cast<int>(meshes.size()), [&](int i) { return meshes[i]; }, labels, options, renderer);
+}
+
+}  // namespace facies

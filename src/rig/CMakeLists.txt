@@ -6,6 +6,7 @@ facies_add_library(NAME rig
     eye_rig.cc
     face_regions.cc
     landmark_fit.cc
+    pose_catalog.cc
     muscle_models.cc
     rig.cc
     rig_spec.cc

@@ -35,8 +35,10 @@ void WriteAnimationFile(const Animation& animation, const Rig& rig,
       AnimationFormatFor(path, options, formats).name() == "mp4" ? "render" : "write";
   if (progress) {
     options.progress = [&bar, &label](int done, int total) {
-      if (!bar) bar = std::make_unique<Progress>(label, total);
-      bar->Update(done);
+      if (done == 0)
+        bar = std::make_unique<Progress>(label, total);
+      else
+        bar->Update(done);
     };
   }
   const AnimationWriteSummary summary = WriteAnimation(animation, rig, path, options, formats);

@@ -3,6 +3,8 @@
 // sheet.png: a labelled grid of renders, one per shape, to check a rig at a glance.
 #include <algorithm>
 #include <cstdio>
+#include <memory>
+#include <tuple>
 
 #include "commands/commands.h"
 #include "commands/common.h"
@@ -13,12 +15,12 @@
 #include "facies/render/contact_sheet.h"
 #include "facies/render/renderer.h"
 #include "facies/rig/example_shapes.h"
-#include "facies/rig/expressions.h"
+#include "facies/rig/pose_catalog.h"
 
 namespace facies::cli {
 namespace {
 
-struct SheetOptions {
+struct SheetCommandOptions {
   std::string mesh, rig;
   std::string aus, emotions, arkit, visemes, params, examples;
   std::string camera = "face";
@@ -41,7 +43,7 @@ std::vector<std::string> Split(const std::string& list) {
   return out;
 }
 
-void RunSheet(const SheetOptions& o) {
+void RunSheet(const SheetCommandOptions& o) {
   if (std::filesystem::path(o.output).extension() != ".png")
     throw Error(o.output + ": a contact sheet is a .png");
   CheckNotAnInput(o.output, {o.mesh, o.rig, o.examples});
@@ -52,12 +54,28 @@ void RunSheet(const SheetOptions& o) {
         "choose one of --au, --emotion, --arkit, --viseme, --param (a list, or 'all') or "
         "--examples");
   }
+  RenderOptions render;
+  render.width = render.height = o.size;
+  render.camera = CameraPresetFromString(o.camera);
+  render.Check();
   const Rig rig = LoadRig(o.mesh, o.rig);
-  std::vector<std::string> labels;
-  std::vector<RigParams> poses;
-  std::vector<Mesh> meshes;  // posed directly (the examples), rendered after the poses
+  std::unique_ptr<Progress> progress;
+  SheetOptions options;
+  options.render = render;
+  options.columns = o.columns;
+  options.progress = [&progress](int done, int total) {
+    if (done == 0)
+      progress = std::make_unique<Progress>("sheet", total, "renders");
+    else
+      progress->Update(done);
+  };
+  Renderer renderer;
+  Image sheet;
+  size_t renders = 0;
   if (!o.examples.empty()) {
     // Each measured example beside the rig's shape for its label.
+    std::vector<Mesh> meshes;
+    std::vector<std::string> labels;
     for (const ExampleShape& example : ReadExampleShapes(o.examples, rig.rest())) {
       const std::optional<Positions> made = RigShapeForLabel(rig, example.label);
       if (!made) continue;
@@ -69,102 +87,33 @@ void RunSheet(const SheetOptions& o) {
       meshes.push_back(std::move(ours));
       labels.push_back("rig");
     }
-  } else if (!o.aus.empty()) {
-    std::vector<std::string> units = Split(o.aus);
-    if (o.aus == "all") {
-      units.clear();
-      for (int number : kFacsActionUnits) units.push_back(std::to_string(number));
-    }
-    for (const std::string& unit : units) {
-      ExpressionBuilder builder(rig);
-      builder.AddActionUnit(ParseActionUnit(unit, ""));
-      poses.push_back(builder.Finish());
-      labels.push_back("AU" + unit);
-    }
-  } else if (!o.emotions.empty()) {
-    std::vector<std::string> names = Split(o.emotions);
-    if (o.emotions == "all") {
-      names.clear();
-      for (Emotion e : kEmotions) names.push_back(ToString(e));
-    }
-    for (const std::string& name : names) {
-      ExpressionBuilder builder(rig);
-      builder.AddEmotion(EmotionFromString(name), 1.0f);
-      poses.push_back(builder.Finish());
-      labels.push_back(name);
-    }
-  } else if (!o.params.empty()) {
-    // Each parameter at its maximum, and those that go below zero at their minimum too.
-    std::vector<std::string> names;
-    if (o.params == "all") {
-      for (const RigParam& param : rig.params()) names.push_back(param.name);
-    } else {
-      for (const std::string& item : Split(o.params)) {
-        const auto group = std::find_if(rig.spec().groups.begin(), rig.spec().groups.end(),
-                                        [&](const auto& g) { return g.first == item; });
-        if (group != rig.spec().groups.end()) {
-          names.insert(names.end(), group->second.begin(), group->second.end());
-        } else {
-          names.push_back(item);
-        }
-      }
-    }
-    for (const std::string& name : names) {
-      const int index = rig.FindParam(name);
-      if (index < 0)
-        throw Error("--param: '" + name + "' is neither a parameter nor a group of the rig");
-      const RigParam& param = rig.params()[index];
-      for (float value : {param.max, param.min}) {
-        if (value == 0.0f) continue;
-        RigParams pose = rig.Neutral();
-        pose.values[index] = value;
-        poses.push_back(pose);
-        labels.push_back(param.min < 0.0f ? name + (value > 0 ? " +" : " -") : name);
-      }
-    }
-  } else if (!o.visemes.empty()) {
-    const std::vector<std::string> names = o.visemes == "all" ? VisemeNames() : Split(o.visemes);
-    for (const std::string& name : names) {
-      ExpressionBuilder builder(rig);
-      builder.AddViseme(name, 1.0f);
-      poses.push_back(builder.Finish());
-      labels.push_back(name);
-    }
+    sheet = RenderMeshSheet(meshes, labels, options, &renderer);
+    renders = meshes.size();
   } else {
-    const std::vector<std::string> names =
-        o.arkit == "all" ? ArkitBlendshapeNames() : Split(o.arkit);
-    for (const std::string& name : names) {
-      ExpressionBuilder builder(rig);
-      builder.AddArkit(name, 1.0f);
-      poses.push_back(builder.Finish());
-      labels.push_back(name);
+    const auto [catalog, list, option] =
+        !o.aus.empty()        ? std::tuple(PoseCatalog::kActionUnits, o.aus, "--au")
+        : !o.emotions.empty() ? std::tuple(PoseCatalog::kEmotions, o.emotions, "--emotion")
+        : !o.params.empty()   ? std::tuple(PoseCatalog::kParams, o.params, "--param")
+        : !o.visemes.empty()  ? std::tuple(PoseCatalog::kVisemes, o.visemes, "--viseme")
+                              : std::tuple(PoseCatalog::kArkit, o.arkit, "--arkit");
+    std::vector<NamedPose> poses;
+    try {
+      poses = CatalogPoses(rig, catalog, list == "all" ? std::vector<std::string>{} : Split(list));
+    } catch (const Error& e) {
+      throw Error(std::string(option) + ": " + e.what());
     }
+    sheet = RenderPoseSheet(rig, poses, options, &renderer);
+    renders = poses.size();
   }
-  RenderOptions options;
-  options.width = options.height = o.size;
-  options.camera = CameraPresetFromString(o.camera);
-  options.Check();
-  Renderer renderer;
-  std::vector<Image> tiles;
-  Progress progress("sheet", static_cast<int>(poses.size() + meshes.size()), "renders");
-  for (const RigParams& pose : poses) {
-    tiles.push_back(renderer.Render(rig.Pose(pose), options));
-    progress.Update(static_cast<int>(tiles.size()));
-  }
-  for (const Mesh& mesh : meshes) {
-    tiles.push_back(renderer.Render(mesh, options));
-    progress.Update(static_cast<int>(tiles.size()));
-  }
-  const Image sheet = ContactSheet(tiles, labels, std::max(1, o.columns));
   WritePng(sheet, o.output);
-  std::printf("wrote %s (%zu renders, %dx%d)\n", o.output.c_str(), tiles.size(), sheet.width,
+  std::printf("wrote %s (%zu renders, %dx%d)\n", o.output.c_str(), renders, sheet.width,
               sheet.height);
 }
 
 }  // namespace
 
 void AddSheetCommand(CLI::App& app) {
-  auto o = std::make_shared<SheetOptions>();
+  auto o = std::make_shared<SheetCommandOptions>();
   CLI::App* command =
       app.add_subcommand("sheet",
                          "A labelled grid of renders: every AU, emotion, ARKit shape, "

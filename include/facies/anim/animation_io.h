@@ -28,7 +28,8 @@ struct AnimationWriteOptions {
   // .wav), when it has one that is not a recording (sound_file: the user has that file) and a
   // "wav" format is registered.
   bool sound_beside = true;
-  // Called after each frame of a sampled format (frames done, frames in all); may be empty.
+  // Called before the first frame of a sampled format (0, frames in all) and after each
+  // (frames done, frames in all); may be empty.
   std::function<void(int, int)> progress;
 };
 

@@ -13,7 +13,8 @@
 namespace facies {
 
 // Renders `animation` on `rig` at `fps` into `path` (H.264, with the animation's sound: its
-// sound_file as it is, else its samples). Calls `progress` (when set) after each frame. Returns
+// sound_file as it is, else its samples). Calls `progress` (when set) with (0, frames) first and
+// after each frame. Returns
 // the number of frames. Throws facies::Error from the renderer or ffmpeg; nothing is left at
 // `path` then.
 int RenderAnimationVideo(const Animation& animation, const Rig& rig, const RenderOptions& options,
