@@ -51,7 +51,7 @@ TimelineSampler::TimelineSampler(const Timeline& timeline, ParamSpace space)
     const std::string where = "timeline: layer " + std::to_string(l) +
                               (layer.name.empty() ? "" : " ('" + layer.name + "')");
     ResolvedLayer resolved{
-        &layer, {}, std::vector<uint8_t>(num_params, layer.groups.empty() ? 1 : 0), {}};
+        l, {}, std::vector<uint8_t>(num_params, layer.groups.empty() ? 1 : 0), {}};
     for (const std::string& group : layer.groups) {
       const auto& groups = space_.groups;
       const auto it = std::find_if(groups.begin(), groups.end(),
@@ -67,8 +67,9 @@ TimelineSampler::TimelineSampler(const Timeline& timeline, ParamSpace space)
       }
     }
     std::vector<uint8_t> touched(num_params, 0);
-    for (const Track& track : layer.tracks) {
-      ResolvedTrack rt{&track, {}, 0};
+    for (size_t t = 0; t < layer.tracks.size(); ++t) {
+      const Track& track = layer.tracks[t];
+      ResolvedTrack rt{t, {}, 0};
       try {
         rt.params = space_.resolve(track.name);
       } catch (const Error& e) {
@@ -92,19 +93,20 @@ TimelineSampler::TimelineSampler(const Timeline& timeline, ParamSpace space)
 void TimelineSampler::Sample(double t, RigParams* params) const {
   const size_t n = space_.params.size();
   params->values.assign(n, 0.0f);  // no allocation once sized
-  for (const ResolvedLayer& layer : layers_) {
-    for (int p : layer.touched) scratch_[p] = 0.0f;
-    for (const ResolvedTrack& track : layer.tracks) {
-      const float value = track.track->Evaluate(t, &track.segment);
+  for (const ResolvedLayer& resolved : layers_) {
+    const Layer& layer = timeline_.layers[resolved.layer];
+    for (int p : resolved.touched) scratch_[p] = 0.0f;
+    for (const ResolvedTrack& track : resolved.tracks) {
+      const float value = layer.tracks[track.track].Evaluate(t, &track.segment);
       for (const auto& [index, weight] : track.params) scratch_[index] += value * weight;
     }
-    const Track& weight_keys = layer.layer->weight_keys;
+    const Track& weight_keys = layer.weight_keys;
     const float w =
-        layer.layer->weight *
-        (weight_keys.keys.empty() ? 1.0f : weight_keys.Evaluate(t, &layer.weight_segment));
-    for (int p : layer.touched) {
+        layer.weight *
+        (weight_keys.keys.empty() ? 1.0f : weight_keys.Evaluate(t, &resolved.weight_segment));
+    for (int p : resolved.touched) {
       float& out = params->values[p];
-      switch (layer.layer->mode) {
+      switch (layer.mode) {
         case LayerMode::kOverride:
           out = (1.0f - w) * out + w * scratch_[p];
           break;

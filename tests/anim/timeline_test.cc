@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include "facies/anim/procedural.h"
 #include "facies/anim/scene.h"
 #include "facies/anim/timeline_sampler.h"
@@ -39,6 +41,31 @@ TEST(TimelineSamplerTest, LayersCombineInOrder) {
   TimelineSampler(timeline, DefaultRig()).Sample(0.5, &params);
   // override: 0.75 * 0.5 + 0.25 = 0.625, then * 0.5 = 0.3125.
   EXPECT_NEAR(Param(params, "jaw_open"), 0.3125f, 1e-6f);
+}
+
+TEST(TimelineSamplerTest, ACopySamplesItsOwnTimeline) {
+  Timeline timeline;
+  timeline.duration = 1.0;
+  timeline.layers = {
+      {"base", LayerMode::kAdditive, 1.0f, {}, {{"jaw_open", {K(0, 0.2f), K(1, 0.6f)}}}, {}},
+      {"hold",
+       LayerMode::kOverride,
+       0.5f,
+       {},
+       {{"jaw_open", {K(0, 1.0f)}}},
+       {"", {K(0, 0.0f), K(1, 1.0f)}}},
+  };
+  auto original = std::make_unique<TimelineSampler>(timeline, DefaultRig());
+  RigParams expected;
+  original->Sample(0.5, &expected);
+  const TimelineSampler copy = *original;
+  TimelineSampler moved = std::move(*original);
+  original.reset();  // the copies must not point into it
+  RigParams params;
+  copy.Sample(0.5, &params);
+  EXPECT_EQ(params.values, expected.values);
+  moved.Sample(0.5, &params);
+  EXPECT_EQ(params.values, expected.values);
 }
 
 TEST(TimelineSamplerTest, ExpressionsAndGroups) {

@@ -11,6 +11,8 @@
 namespace facies {
 
 // Precomputes the ARKit shapes as vectors in rig-parameter space (the rig's arkit table).
+// Keeps a pointer to the rig (FitPose and Apply use it): `rig` must outlive the retargeter and
+// its copies.
 class ArkitRetargeter {
  public:
   explicit ArkitRetargeter(const Rig& rig);

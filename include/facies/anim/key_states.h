@@ -11,6 +11,7 @@
 
 namespace facies {
 
+// Keeps its own copies of the key meshes' positions (the timeline need not outlive it).
 class KeyStates {
  public:
   KeyStates() = default;

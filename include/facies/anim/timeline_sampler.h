@@ -20,11 +20,15 @@ struct ParamSpace {
   std::vector<std::pair<std::string, std::vector<std::string>>> groups;
 
   // A rig's parameters; tracks may name parameters, action units, emotions, ARKit shapes.
+  // `resolve` refers to `rig`: the rig must outlive the space (a TimelineSampler resolves only
+  // while it is constructed, so it does not need the rig afterwards).
   static ParamSpace ForRig(const Rig& rig);
   // ARKit's 52 weights in ARKit's order; tracks must be "arkit:<name>".
   static ParamSpace Arkit();
 };
 
+// Keeps its own copy of the timeline (it may be copied and moved freely; the timeline and the
+// rig it was given need not outlive it).
 class TimelineSampler {
  public:
   // Resolves every track name. Throws facies::Error naming the layer and track (with close
@@ -43,13 +47,14 @@ class TimelineSampler {
   const ParamSpace& space() const { return space_; }
 
  private:
+  // Indices into timeline_ rather than pointers, so that a copy samples its own timeline.
   struct ResolvedTrack {
-    const Track* track;
+    size_t track;                               // in its layer's tracks
     std::vector<std::pair<int, float>> params;  // (rig parameter, weight at value 1)
     mutable size_t segment = 0;                 // where the last sample's key was found
   };
   struct ResolvedLayer {
-    const Layer* layer;
+    size_t layer;  // in timeline_.layers
     std::vector<ResolvedTrack> tracks;
     std::vector<uint8_t> allowed;       // per rig parameter: in the layer's groups
     std::vector<int> touched;           // parameters its tracks move (and that are allowed)

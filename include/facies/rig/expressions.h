@@ -71,7 +71,8 @@ std::vector<std::pair<int, float>> ResolveExpression(const Rig& rig, std::string
 ParamConfig OneSideOf(const ParamConfig& config, char side);
 
 // Builds rig parameters from expressions: contributions add up, and Finish() clamps every
-// parameter to its range. Unknown names throw facies::Error with close matches.
+// parameter to its range. Unknown names throw facies::Error with close matches. Keeps a
+// reference to the rig: `rig` must outlive the builder.
 class ExpressionBuilder {
  public:
   explicit ExpressionBuilder(const Rig& rig);
