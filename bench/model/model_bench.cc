@@ -21,6 +21,7 @@
 #endif
 
 #include "facies/model/implicit.h"
+#include "facies/model/marching_cubes.h"
 #include "facies/model/nurbs.h"
 
 namespace {

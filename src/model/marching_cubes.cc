@@ -11,6 +11,8 @@
 // The sweep follows flying edges (Schroeder et al. 2015) in spirit: a first pass finds, for
 // every row of samples, where its sign changes, so that whole rows of cubes the surface does
 // not cross are skipped and the others are trimmed to where it can be.
+#include "facies/model/marching_cubes.h"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,7 +20,6 @@
 #include <vector>
 
 #include "facies/core/error.h"
-#include "facies/model/implicit.h"
 
 namespace facies {
 namespace {

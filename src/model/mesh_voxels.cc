@@ -7,6 +7,7 @@
 #include "closest_point.h"
 #include "facies/core/error.h"
 #include "facies/core/triangulation.h"
+#include "facies/model/marching_cubes.h"
 #include "facies/model/mesh_distance.h"
 
 namespace facies {

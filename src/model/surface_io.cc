@@ -12,6 +12,7 @@
 #include "facies/core/limits.h"
 #include "facies/model/adaptive_tessellation.h"
 #include "facies/model/hierarchical_surface.h"
+#include "facies/model/marching_cubes.h"
 #include "facies/model/nurbs.h"
 
 namespace facies {

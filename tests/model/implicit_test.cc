@@ -6,6 +6,7 @@
 #include <map>
 #include <random>
 
+#include "facies/model/marching_cubes.h"
 #include "support/test_meshes.h"
 
 namespace facies {

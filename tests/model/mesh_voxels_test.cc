@@ -6,6 +6,7 @@
 #include <random>
 
 #include "facies/model/ict_head.h"
+#include "facies/model/marching_cubes.h"
 #include "facies/model/mesh_distance.h"
 #include "facies/model/nurbs.h"
 #include "support/test_meshes.h"

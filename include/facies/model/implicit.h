@@ -1,5 +1,5 @@
 // Implicit surfaces: signed-distance primitives, transforms, CSG and smooth blends (Blinn's
-// "blobby" idea as a soft minimum), sampled into voxel grids and polygonised.
+// "blobby" idea as a soft minimum), sampled into voxel grids (polygonised by marching_cubes.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -60,23 +60,5 @@ struct VoxelGrid {
 VoxelGrid SampleField(const ImplicitField& field, const Eigen::Vector3d& min,
                       const Eigen::Vector3d& max, double spacing,
                       int64_t max_samples = limits::kMaxGridSamples);
-
-struct PolygoniseOptions {
-  double iso = 0.0;
-  // With a field, each vertex is moved onto its zero set by Newton steps along the gradient
-  // (the grid's linear interpolation is only first-order exact).
-  const ImplicitField* refine = nullptr;
-  int refine_steps = 8;
-  // If set, receives a unit normal per vertex: the field's gradient (with `refine`), else the
-  // grid's.
-  std::vector<Eigen::Vector3f>* normals = nullptr;
-};
-
-// The iso-surface of the grid as a triangle mesh, by marching cubes with the asymptotic
-// decider on ambiguous faces (src/model/marching_cubes.cc): watertight and manifold where it
-// does not touch the grid's border. Samples below the iso value are inside (one exactly at it
-// is outside, so no vertex sits on a sample); vertices on one grid edge are shared; triangles
-// face the positive side. Throws facies::Error for a grid under 2 samples in some direction.
-Mesh Polygonise(const VoxelGrid& grid, const PolygoniseOptions& options = {});
 
 }  // namespace facies

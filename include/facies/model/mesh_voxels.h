@@ -1,6 +1,6 @@
 // Meshes into voxel grids: the distance to the surface in a band around it (exact point-to-
 // triangle distances), signed by scan conversion (the parity of crossings along rays) for
-// closed meshes; Polygonise (implicit.h) turns a grid back into a mesh.
+// closed meshes; Polygonise (marching_cubes.h) turns a grid back into a mesh.
 #pragma once
 
 #include "facies/core/mesh.h"
@@ -27,7 +27,8 @@ struct VoxelsToMeshOptions {
   // mesh (both sides of it). Under sqrt(3) / 2 a thin part can fall between the samples.
   double shell = 0.9;
   // The mesh that was voxelised: each vertex is then put at the exact distance from it (its
-  // surface, or the shell's), which the grid's linear interpolation only approximates.
+  // surface, or the shell's), which the grid's linear interpolation only approximates. Not
+  // owned; used only during the call.
   const Mesh* refine_to = nullptr;
 };
 
