@@ -60,7 +60,7 @@ add_dependencies(say_test facies)
 add_library(facies_capture_test_support STATIC support/synthetic_capture.cc)
 target_link_libraries(facies_capture_test_support PUBLIC facies_rig_test_support facies::capture PRIVATE facies_flags)
 facies_add_test(NAME capture
-  SOURCES capture/camera_test.cc capture/calibration_test.cc capture/triangulation_test.cc
+  SOURCES capture/camera_test.cc capture/calibration_test.cc capture/point_triangulation_test.cc
     capture/bundle_adjustment_test.cc capture/face_fit_test.cc
   DEPS facies_capture_test_support)
 facies_add_test(NAME reconstruct

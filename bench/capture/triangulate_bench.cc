@@ -8,7 +8,7 @@
 #include <random>
 
 #include "facies/capture/calibration.h"
-#include "facies/capture/triangulation.h"
+#include "facies/capture/point_triangulation.h"
 
 namespace {
 

@@ -2,11 +2,13 @@ facies_add_library(NAME capture
   SOURCES
     bundle_adjustment.cc
     calibration.cc
-    camera.cc
+    capture_documents.cc
     capture_project.cc
     face_fit.cc
+    point_triangulation.cc
+    reconstruct_head.cc
     texture.cc
-    triangulation.cc
     two_photo.cc
   PUBLIC_DEPS facies::core facies::model Eigen3::Eigen
-  PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json)
+  # reconstruct_head.cc fits the default rig to the head (docs/architecture.md: capture uses rig)
+  PRIVATE_DEPS facies::rig Ceres::ceres nlohmann_json::nlohmann_json)

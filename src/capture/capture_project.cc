@@ -122,7 +122,7 @@ CaptureSolution SolveCapture(const CaptureProject& project) {
   }
   for (const auto& [name, observations] : seen) {
     if (observations.size() >= 2) {
-      out.points[name] = Triangulate(out.cameras, observations, project.triangulation);
+      out.points[name] = TriangulatePoint(out.cameras, observations, project.triangulation);
     } else {
       out.warnings.push_back("'" + name + "' is measured in only one photo ('" +
                              project.photos[observations[0].camera].name + "'): skipped");

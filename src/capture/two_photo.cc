@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "facies/core/error.h"
+#include "facies/core/names.h"
 
 namespace facies {
 
@@ -43,6 +44,26 @@ TwoPhotoResult TwoPhotoReconstruct(const std::vector<TwoPhotoPoint>& points) {
   for (Eigen::Vector3d& x : out.points) x -= centroid;
   out.y_rms = std::sqrt(sum / n);
   return out;
+}
+
+std::vector<TwoPhotoPoint> TwoPhotoPoints(const CaptureProject& project, std::string_view front,
+                                          std::string_view side) {
+  const CapturePhoto* front_photo = nullptr;
+  const CapturePhoto* side_photo = nullptr;
+  std::vector<std::string> names;
+  for (const CapturePhoto& photo : project.photos) {
+    names.push_back(photo.name);
+    if (photo.name == front) front_photo = &photo;
+    if (photo.name == side) side_photo = &photo;
+  }
+  if (front_photo == nullptr) throw Error(UnknownNameMessage("photo", front, names));
+  if (side_photo == nullptr) throw Error(UnknownNameMessage("photo", side, names));
+  std::vector<TwoPhotoPoint> points;
+  for (const auto& [name, pixel] : front_photo->pixels) {
+    const auto it = side_photo->pixels.find(name);
+    if (it != side_photo->pixels.end()) points.push_back({name, pixel, it->second});
+  }
+  return points;
 }
 
 }  // namespace facies

@@ -2,6 +2,7 @@ facies_add_library(NAME core
   SOURCES
     adjacency.cc
     bounding_box.cc
+    camera.cc
     check.cc
     data_dir.cc
     file.cc

@@ -211,32 +211,37 @@ GLuint Link(std::initializer_list<GLuint> shaders) {
   return program;
 }
 
-Eigen::Matrix4f LookAt(const Vec3f& eye, const Vec3f& target, const Vec3f& up) {
-  const Vec3f f = (target - eye).normalized();
-  const Vec3f s = f.cross(up).normalized();
-  const Vec3f u = s.cross(f);
-  Eigen::Matrix4f m = Eigen::Matrix4f::Identity();
-  m.block<1, 3>(0, 0) = s.transpose();
-  m.block<1, 3>(1, 0) = u.transpose();
-  m.block<1, 3>(2, 0) = -f.transpose();
-  m(0, 3) = -s.dot(eye);
-  m(1, 3) = -u.dot(eye);
-  m(2, 3) = f.dot(eye);
-  return m;
+// A camera and the depth range the renderer clips it to (mesh units).
+struct Framing {
+  Camera camera;
+  float near = 0.0f, far = 0.0f;
+};
+
+// The vision camera (x right, y down, z forward) as OpenGL's view (eye space: y up, z backward)
+// and projection: the intrinsics in pixels of a width x height window, whose y counts up from
+// the bottom row, so that NDC lands where Camera::Project puts the pixel.
+Eigen::Matrix4f GlView(const Camera& camera) {
+  Eigen::Matrix4f camera_from_world = Eigen::Matrix4f::Identity();
+  camera_from_world.topLeftCorner<3, 3>() = camera.rotation.cast<float>();
+  camera_from_world.topRightCorner<3, 1>() = camera.translation.cast<float>();
+  return Eigen::Vector4f(1, -1, -1, 1).asDiagonal() * camera_from_world;
 }
 
-Eigen::Matrix4f Perspective(float fov_deg, float aspect, float near, float far) {
-  const float f = 1.0f / std::tan(fov_deg * kPi / 360.0f);
-  Eigen::Matrix4f m = Eigen::Matrix4f::Zero();
-  m(0, 0) = f / aspect;
-  m(1, 1) = f;
-  m(2, 2) = (far + near) / (near - far);
-  m(2, 3) = 2.0f * far * near / (near - far);
-  m(3, 2) = -1.0f;
-  return m;
+Eigen::Matrix4f GlProjection(const Framing& framing, int width, int height) {
+  const Intrinsics& k = framing.camera.intrinsics;
+  const float w = static_cast<float>(width), h = static_cast<float>(height);
+  const float near = framing.near, far = framing.far;
+  Eigen::Matrix4f projection = Eigen::Matrix4f::Zero();
+  projection(0, 0) = 2.0f * static_cast<float>(k.fx) / w;
+  projection(0, 1) = -2.0f * static_cast<float>(k.skew) / w;
+  projection(0, 2) = 1.0f - 2.0f * static_cast<float>(k.cx) / w;
+  projection(1, 1) = 2.0f * static_cast<float>(k.fy) / h;
+  projection(1, 2) = 2.0f * static_cast<float>(k.cy) / h - 1.0f;
+  projection(2, 2) = -(far + near) / (far - near);
+  projection(2, 3) = -2.0f * far * near / (far - near);
+  projection(3, 2) = -1.0f;
+  return projection;
 }
-
-float Distance(const CameraPose& camera) { return (camera.eye - camera.target).norm(); }
 
 }  // namespace
 
@@ -272,9 +277,20 @@ void RenderOptions::Check() const {
     throw Error("samples " + std::to_string(samples) + " is outside 1..16");
   if (!std::isfinite(orbit_yaw) || !std::isfinite(orbit_pitch))
     throw Error("the orbit angles must be finite");
+  if (pinhole) {
+    const Intrinsics& k = pinhole->intrinsics;
+    if (!(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.fx) || !std::isfinite(k.fy))
+      throw Error("pinhole: the focal lengths must be positive (fx " + std::to_string(k.fx) +
+                  ", fy " + std::to_string(k.fy) + ")");
+    if (pinhole->distortion.k1 != 0.0 || pinhole->distortion.k2 != 0.0)
+      throw Error("pinhole: the renderer draws without lens distortion (k1 and k2 must be 0)");
+  }
 }
 
-CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
+namespace {
+
+// The preset (and orbit) framed around the mesh; its depth range from the distance to the target.
+Framing FramePreset(const Mesh& mesh, const RenderOptions& options) {
   // Frame the face when the mesh has one, else everything.
   Box3f box;
   const Part* narrow = mesh.FindPart("narrow_face");
@@ -288,8 +304,10 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
     box = BoundingBox(mesh.positions);
   }
   if (box.isEmpty()) box.extend(Vec3f::Zero());
-  CameraPose camera;
-  camera.up = Vec3f::UnitY();
+  constexpr float kFovDeg = 25.0f;  // vertical field of view
+  struct {
+    Vec3f eye, target, up = Vec3f::UnitY();
+  } camera;
   const Vec3f size = box.sizes();
   camera.target = box.center();
   float height = std::max(size.y(), 1e-6f);
@@ -347,19 +365,35 @@ CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options) {
   // The mouth's framing is its own; the others also fit the face's width.
   const float width = options.camera == CameraPreset::kMouth ? 0.0f : std::max(size.x(), size.z());
   const float fit = std::max(0.5f * height, 0.5f * width * 0.8f / aspect);
-  const float distance = fit * 1.12f / std::tan(camera.fov_deg * kPi / 360.0f) + 0.5f * size.z();
+  const float distance = fit * 1.12f / std::tan(kFovDeg * kPi / 360.0f) + 0.5f * size.z();
   camera.eye = camera.target + distance * direction;
-  return camera;
+  Intrinsics k;
+  k.fy = k.fx = 0.5 * options.height / std::tan(kFovDeg * kPi / 360.0);
+  k.cx = 0.5 * options.width;
+  k.cy = 0.5 * options.height;
+  return {Camera::LookAt(k, camera.eye.cast<double>(), camera.target.cast<double>(),
+                         camera.up.cast<double>()),
+          0.05f * distance, 5.0f * distance};
 }
 
-Vec2f ProjectToPixel(const CameraPose& camera, const RenderOptions& options, const Vec3f& point) {
-  const float aspect = static_cast<float>(options.width) / static_cast<float>(options.height);
-  const float distance = Distance(camera);
-  const Eigen::Vector4f clip =
-      Perspective(camera.fov_deg, aspect, 0.05f * distance, 5.0f * distance) *
-      LookAt(camera.eye, camera.target, camera.up) * point.homogeneous();
-  const Vec2f ndc = clip.head<2>() / clip.w();
-  return Vec2f((ndc.x() * 0.5f + 0.5f) * options.width, (0.5f - ndc.y() * 0.5f) * options.height);
+// The pinhole; its depth range from the mesh's bounding sphere.
+Framing FramePinhole(const Mesh& mesh, const Camera& camera) {
+  const Box3f box = BoundingBox(mesh.positions);
+  const float depth = static_cast<float>(camera.ToCamera(box.center().cast<double>()).z());
+  const float radius = 0.5f * box.diagonal().norm();
+  const float far = std::max(1e-3f, depth + 2.0f * radius);
+  const float near = std::max(1e-3f * far, depth - 2.0f * radius);
+  return {camera, near, far};
+}
+
+Framing Frame(const Mesh& mesh, const RenderOptions& options) {
+  return options.pinhole ? FramePinhole(mesh, *options.pinhole) : FramePreset(mesh, options);
+}
+
+}  // namespace
+
+Camera FrameCamera(const Mesh& mesh, const RenderOptions& options) {
+  return Frame(mesh, options).camera;
 }
 
 struct Renderer::Impl {
@@ -603,32 +637,9 @@ Image Renderer::Render(const Mesh& mesh, const RenderOptions& options) {
   };
   bool background_drawn = false;
 
-  const CameraPose camera = FrameCamera(mesh, options);
-  const float distance = Distance(camera);
-  Eigen::Matrix4f view = LookAt(camera.eye, camera.target, camera.up);
-  Eigen::Matrix4f projection = Perspective(
-      camera.fov_deg, static_cast<float>(options.width) / static_cast<float>(options.height),
-      0.05f * distance, 5.0f * distance);
-  if (options.pinhole) {
-    // Vision's camera (y down, z forward) to OpenGL's eye space (y up, z backward), and the
-    // intrinsics as a projection whose window y counts up from the bottom row.
-    const PinholeCamera& c = *options.pinhole;
-    view = Eigen::Vector4f(1, -1, -1, 1).asDiagonal() * c.camera_from_world;
-    const Box3f box = BoundingBox(mesh.positions);
-    const Eigen::Vector4f centre = view * box.center().homogeneous();
-    const float radius = 0.5f * box.diagonal().norm();
-    const float far = std::max(1e-3f, -centre.z() + 2.0f * radius);
-    const float near = std::max(1e-3f * far, -centre.z() - 2.0f * radius);
-    const float w = static_cast<float>(options.width), h = static_cast<float>(options.height);
-    projection.setZero();
-    projection(0, 0) = 2.0f * c.fx / w;
-    projection(0, 2) = 1.0f - 2.0f * c.cx / w;
-    projection(1, 1) = 2.0f * c.fy / h;
-    projection(1, 2) = 2.0f * c.cy / h - 1.0f;
-    projection(2, 2) = -(far + near) / (far - near);
-    projection(2, 3) = -2.0f * far * near / (far - near);
-    projection(3, 2) = -1.0f;
-  }
+  const Framing framing = Frame(mesh, options);
+  const Eigen::Matrix4f view = GlView(framing.camera);
+  const Eigen::Matrix4f projection = GlProjection(framing, options.width, options.height);
   auto setup = [&](GLuint program) {
     glUseProgram(program);
     glUniformMatrix4fv(glGetUniformLocation(program, "view"), 1, GL_FALSE, view.data());

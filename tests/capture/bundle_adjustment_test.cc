@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "facies/capture/triangulation.h"
+#include "facies/capture/point_triangulation.h"
 #include "support/default_rig.h"
 #include "support/synthetic_capture.h"
 #include "support/test_meshes.h"

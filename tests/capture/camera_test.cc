@@ -1,4 +1,4 @@
-#include "facies/capture/camera.h"
+#include "facies/core/camera.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -53,6 +53,17 @@ TEST(CameraTest, ProjectionConventions) {
   EXPECT_LT(c.Project({0, 1, 0}).y(), 240.0);
   EXPECT_GT(c.Project({1, 0, 0}).x(), 320.0);
   EXPECT_LT((c.Centre() - Eigen::Vector3d(0, 0, 10)).norm(), 1e-12);
+  // The pinhole with skew and radial distortion, worked by hand: the camera frame point
+  // (1, -2, 10) is (0.1, -0.2) normalised, r^2 = 0.05, factor 1 - 0.1 * 0.05 + 0.02 * 0.0025.
+  Camera d;
+  d.intrinsics = {800, 780, 300, 200, 2};
+  d.translation = {0, 0, 10};
+  d.distortion = {-0.1, 0.02};
+  const double f = 1 - 0.1 * 0.05 + 0.02 * 0.05 * 0.05;
+  EXPECT_LT((d.Project({1, -2, 0}) -
+             Eigen::Vector2d(800 * f * 0.1 + 2 * f * -0.2 + 300, 780 * f * -0.2 + 200))
+                .norm(),
+            1e-9);
 }
 
 TEST(TwoPhotoTest, OrthographicViewsGiveTheShapeBack) {

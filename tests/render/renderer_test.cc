@@ -28,11 +28,15 @@ RenderOptions Small(CameraPreset camera = CameraPreset::kFront, Shading shading 
   return options;
 }
 
+Vec2f PixelOf(const Camera& camera, const Vec3f& point) {
+  return camera.Project(point.cast<double>()).cast<float>();
+}
+
 // A tolerant comparison, so that llvmpipe and GPUs both pass: the mean difference and the share
 // of pixels that differ by more than a clear step.
 void ExpectSimilar(const Image& image, const std::filesystem::path& golden_path) {
   if (std::getenv("FACIES_UPDATE_GOLDEN") != nullptr) WritePng(image, golden_path);
-  const Image golden = ReadPng(golden_path);
+  const Image golden = ReadImage(golden_path);
   ASSERT_EQ(golden.width, image.width);
   ASSERT_EQ(golden.height, image.height);
   double total = 0.0;
@@ -67,9 +71,9 @@ TEST(RendererTest, EveryPartShowsWhereItProjects) {
   const Mesh& head = test::BuiltinHead();
   const RenderOptions options = Small();
   const Image image = SharedRenderer().Render(head, options);
-  const CameraPose camera = FrameCamera(head, options);
+  const Camera camera = FrameCamera(head, options);
   auto at = [&](const Vec3f& p) {
-    const Vec2f pixel = ProjectToPixel(camera, options, p);
+    const Vec2f pixel = PixelOf(camera, p);
     return image.Pixel(static_cast<int>(pixel.x()), static_cast<int>(pixel.y()));
   };
   // The pupils are dark, the irises bluish, the cheeks skin-coloured (red above blue).
@@ -80,7 +84,7 @@ TEST(RendererTest, EveryPartShowsWhereItProjects) {
       if (head.positions(v, 2) > best) best = head.positions(v, 2), front = head.positions.row(v);
     }
     // Around where the front of the eye projects: a dark pupil and bluish iris pixels.
-    const Vec2f centre = ProjectToPixel(camera, options, front);
+    const Vec2f centre = PixelOf(camera, front);
     int darkest = 765, bluish = 0;
     for (int dy = -6; dy <= 6; ++dy) {
       for (int dx = -6; dx <= 6; ++dx) {
@@ -98,6 +102,62 @@ TEST(RendererTest, EveryPartShowsWhereItProjects) {
   EXPECT_GT(cheek[0], cheek[2] + 20);
   // The background is its gradient, lighter at the top.
   EXPECT_GT(image.Pixel(2, 2)[2], image.Pixel(2, 253)[2]);
+}
+
+// A small square facing the camera, centred on `centre`, and four lone vertices (not drawn)
+// that make the preset frame the square off the image's centre.
+Mesh SmallSquare(const Vec3f& centre, float half) {
+  Mesh mesh;
+  mesh.positions.resize(8, 3);
+  mesh.positions << -half, -half, 0, half, -half, 0, half, half, 0, -half, half, 0, -1, -1, 0, 1,
+      -1, 0, 1, 1, 0, -1, 1, 0;
+  for (int v = 0; v < 4; ++v) mesh.positions.row(v) += centre.transpose();
+  mesh.AddFace({0, 1, 2, 3});  // counter-clockwise seen from +z
+  mesh.AddFace({3, 2, 1, 0});  // and from -z
+  return mesh;
+}
+
+// The centre of the pixels that are not the background (each row's first pixel).
+Vec2f DrawnCentre(const Image& image) {
+  Vec2f sum = Vec2f::Zero();
+  int n = 0;
+  for (int y = 0; y < image.height; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      int d = 0;
+      for (int k = 0; k < 3; ++k) d += std::abs(image.Pixel(x, y)[k] - image.Pixel(0, y)[k]);
+      if (d > 60) sum += Vec2f(x + 0.5f, y + 0.5f), ++n;
+    }
+  }
+  EXPECT_GT(n, 4);
+  return sum / std::max(n, 1);
+}
+
+TEST(RendererTest, TheCameraProjectsWhereTheRendererDraws) {
+  // A preset's camera, off-centre (x right and y down in the image: the subject's left is on
+  // the right from the front, world up is image up).
+  const Mesh square = SmallSquare(Vec3f(0.4f, 0.3f, 0.0f), 0.03f);
+  RenderOptions options = Small();
+  options.samples = 1;
+  const Camera camera = FrameCamera(square, options);
+  const Vec2f drawn = DrawnCentre(SharedRenderer().Render(square, options));
+  const Vec2f projected = PixelOf(camera, Vec3f(0.4f, 0.3f, 0.0f));
+  EXPECT_GT(projected.x(), 128.0f);
+  EXPECT_LT(projected.y(), 128.0f);
+  EXPECT_LT((drawn - projected).norm(), 0.5f)
+      << drawn.transpose() << " vs " << projected.transpose();
+  // A calibrated camera with its principal point off the centre, unequal focal lengths and
+  // skew, in a wide image.
+  const Mesh near = SmallSquare(Vec3f(-0.2f, 0.1f, 0.0f), 0.04f);
+  options.width = 200;
+  options.height = 120;
+  options.pinhole = Camera::LookAt({300, 280, 90.3, 70.6, 4}, {0.3, 0.4, 5}, {0, 0, 0}, {0, 1, 0});
+  EXPECT_EQ(FrameCamera(near, options).Projection(), options.pinhole->Projection());
+  const Vec2f seen = DrawnCentre(SharedRenderer().Render(near, options));
+  const Vec2f expected = PixelOf(*options.pinhole, Vec3f(-0.2f, 0.1f, 0.0f));
+  EXPECT_LT((seen - expected).norm(), 0.5f) << seen.transpose() << " vs " << expected.transpose();
+  // Lens distortion is not drawn: refused.
+  options.pinhole->distortion.k1 = 0.1;
+  EXPECT_THAT(test::ErrorOf([&] { options.Check(); }), HasSubstr("pinhole: the renderer draws"));
 }
 
 TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
@@ -120,12 +180,12 @@ TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
   // The orbicularis oris' ring surrounds the mouth: the mouth's centre projects inside it.
   const int oris = rig.FindParam("orbicularis_oris");
   const auto ring = rig.MuscleOutline(oris);
-  const CameraPose camera = FrameCamera(rig.rest(), options);
-  const Vec2f mouth = ProjectToPixel(
-      camera, options, rig.rest().positions.row(IctLandmarkVertex(kUpperLipInnerCenter)));
+  const Camera camera = FrameCamera(rig.rest(), options);
+  const Vec2f mouth =
+      PixelOf(camera, rig.rest().positions.row(IctLandmarkVertex(kUpperLipInnerCenter)));
   float left = 1e9f, right = -1e9f;
   for (const auto& [from, to] : ring) {
-    const Vec2f p = ProjectToPixel(camera, options, from);
+    const Vec2f p = PixelOf(camera, from);
     left = std::min(left, p.x()), right = std::max(right, p.x());
   }
   EXPECT_LT(left, mouth.x());
@@ -148,12 +208,13 @@ TEST(ImageTest, PngRoundTripAndErrors) {
   test::TempDir dir;
   Image image{3, 2, {255, 0, 0, 0, 255, 0, 0, 0, 255, 10, 20, 30, 40, 50, 60, 70, 80, 90}};
   WritePng(image, dir / "a.png");
-  const Image back = ReadPng(dir / "a.png");
+  const Image back = ReadImage(dir / "a.png");
   EXPECT_EQ(back.rgb, image.rgb);
   EXPECT_THAT(test::ErrorOf([&] { WritePng(image, dir / "no/a.png"); }),
               HasSubstr("does not exist"));
   test::WriteText(dir / "bad.png", "not a png");
-  EXPECT_THAT(test::ErrorOf([&] { ReadPng(dir / "bad.png"); }), HasSubstr("bad.png: not an image"));
+  EXPECT_THAT(test::ErrorOf([&] { ReadImage(dir / "bad.png"); }),
+              HasSubstr("bad.png: not an image"));
 }
 
 }  // namespace

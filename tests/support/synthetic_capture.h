@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "facies/capture/bundle_adjustment.h"
-#include "facies/capture/camera.h"
+#include "facies/core/camera.h"
 #include "facies/core/mesh.h"
 
 namespace facies::test {

@@ -2,44 +2,28 @@
 // project (docs/formats.md): cameras from reference points, 3D points from several photos,
 // and a personal, rigged head fitted to the measured landmarks.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 
 #include "commands/commands.h"
 #include "commands/common.h"
+#include "facies/capture/capture_documents.h"
 #include "facies/capture/capture_project.h"
-#include "facies/capture/face_fit.h"
-#include "facies/capture/texture.h"
+#include "facies/capture/reconstruct_head.h"
 #include "facies/capture/two_photo.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/image.h"
 #include "facies/core/io/mesh_io.h"
-#include "facies/core/names.h"
-#include "facies/model/morphable_head.h"
-#include "facies/rig/rig.h"
-#include "facies/rig/rig_spec.h"
 
 namespace facies::cli {
 namespace {
-
-using nlohmann::ordered_json;
 
 struct CaptureOptions {
   std::string project;
   std::string output;
   std::string two_photo;  // "FRONT,SIDE": the uncalibrated two-photo method instead
 };
-
-ordered_json Rows(const Eigen::MatrixXd& m) {
-  ordered_json rows = ordered_json::array();
-  for (int r = 0; r < m.rows(); ++r) {
-    ordered_json row = ordered_json::array();
-    for (int c = 0; c < m.cols(); ++c) row.push_back(m(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 void PrintCalibration(const CaptureProject& project, const CaptureSolution& solution) {
   for (size_t c = 0; c < project.photos.size(); ++c) {
@@ -92,20 +76,7 @@ void RunCalibrate(const CaptureOptions& o) {
   PrintCalibration(project, solution);
   if (o.output.empty()) return;
   CheckNotAnInput(o.output, {o.project});
-  ordered_json cameras = ordered_json::array();
-  for (size_t c = 0; c < project.photos.size(); ++c) {
-    const Camera& camera = solution.cameras[c];
-    cameras.push_back(
-        {{"photo", project.photos[c].name},
-         {"K", Rows(camera.intrinsics.K())},
-         {"R", Rows(camera.rotation)},
-         {"t", {camera.translation.x(), camera.translation.y(), camera.translation.z()}},
-         {"distortion", {camera.distortion.k1, camera.distortion.k2}},
-         {"P", Rows(camera.Projection())},
-         {"rms_px", solution.calibrations[c].final_rms}});
-  }
-  WriteFileAtomically(o.output,
-                      ordered_json{{"facies_cameras", 1}, {"cameras", cameras}}.dump(1) + "\n");
+  WriteFileAtomically(o.output, CamerasDocument(project, solution));
   std::printf("wrote %s\n", o.output.c_str());
 }
 
@@ -113,23 +84,8 @@ void RunCalibrate(const CaptureOptions& o) {
 void RunTwoPhoto(const CaptureOptions& o, const CaptureProject& project) {
   const size_t comma = o.two_photo.find(',');
   if (comma == std::string::npos) throw Error("--two-photo: expected FRONT,SIDE (photo names)");
-  const CapturePhoto* front = nullptr;
-  const CapturePhoto* side = nullptr;
-  std::vector<std::string> names;
-  for (const CapturePhoto& photo : project.photos) {
-    names.push_back(photo.name);
-    if (photo.name == o.two_photo.substr(0, comma)) front = &photo;
-    if (photo.name == o.two_photo.substr(comma + 1)) side = &photo;
-  }
-  if (front == nullptr)
-    throw Error(UnknownNameMessage("photo", o.two_photo.substr(0, comma), names));
-  if (side == nullptr)
-    throw Error(UnknownNameMessage("photo", o.two_photo.substr(comma + 1), names));
-  std::vector<TwoPhotoPoint> points;
-  for (const auto& [name, pixel] : front->pixels) {
-    const auto it = side->pixels.find(name);
-    if (it != side->pixels.end()) points.push_back({name, pixel, it->second});
-  }
+  const std::vector<TwoPhotoPoint> points =
+      TwoPhotoPoints(project, o.two_photo.substr(0, comma), o.two_photo.substr(comma + 1));
   const TwoPhotoResult result = TwoPhotoReconstruct(points);
   std::printf(
       "two-photo method: %zu points in both photos; side scale %.4f; heights agree to "
@@ -137,15 +93,7 @@ void RunTwoPhoto(const CaptureOptions& o, const CaptureProject& project) {
       points.size(), result.side_scale, result.y_rms);
   if (o.output.empty()) return;
   CheckNotAnInput(o.output, {o.project});
-  ordered_json out = ordered_json::object();
-  for (size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector3d& x = result.points[i];
-    out[points[i].name] = {{"x", {x.x(), x.y(), x.z()}}};
-  }
-  WriteFileAtomically(
-      o.output,
-      ordered_json{{"facies_points", 1}, {"units", "front-photo pixels"}, {"points", out}}.dump(1) +
-          "\n");
+  WriteFileAtomically(o.output, PointsDocument(points, result));
   std::printf("wrote %s\n", o.output.c_str());
 }
 
@@ -160,18 +108,7 @@ void RunTriangulate(const CaptureOptions& o) {
   PrintPoints(solution);
   if (o.output.empty()) return;
   CheckNotAnInput(o.output, {o.project});
-  ordered_json points = ordered_json::object();
-  for (const auto& [name, p] : solution.points) {
-    ordered_json flags = ordered_json::array();
-    if (p.behind) flags.push_back("behind");
-    if (p.small_angle) flags.push_back("small_angle");
-    points[name] = {{"x", {p.x_in_world.x(), p.x_in_world.y(), p.x_in_world.z()}},
-                    {"rms_px", p.RmsResidual()},
-                    {"angle_deg", p.angle_deg},
-                    {"flags", flags}};
-  }
-  WriteFileAtomically(o.output,
-                      ordered_json{{"facies_points", 1}, {"points", points}}.dump(1) + "\n");
+  WriteFileAtomically(o.output, PointsDocument(solution));
   std::printf("wrote %s\n", o.output.c_str());
 }
 
@@ -182,80 +119,33 @@ void RunReconstruct(const CaptureOptions& o) {
   const CaptureSolution solution = SolveCapture(project);
   PrintCalibration(project, solution);
   PrintPoints(solution);
-  const MorphableHead model = MorphableHead::Load();
-  std::vector<MeasuredLandmark> landmarks;
-  std::vector<std::string> names;
-  for (const Landmark& l : model.neutral().landmarks) names.push_back(l.name);
-  for (const auto& [name, p] : solution.points) {
-    if (model.neutral().FindLandmark(name) == nullptr) {
-      // Not a landmark: a typo is likelier than a deliberate extra point near a landmark name.
-      const std::vector<std::string> close = CloseMatches(name, names, 1);
-      if (!close.empty()) {
-        std::fprintf(stderr,
-                     "facies: warning: '%s' is not one of the 68 landmarks (did you mean '%s'?): "
-                     "triangulated, not used for the head\n",
-                     name.c_str(), close[0].c_str());
-      }
-      continue;
-    }
-    if (p.behind) {
-      std::fprintf(stderr, "facies: warning: '%s' triangulates behind a camera: not used\n",
-                   name.c_str());
-      continue;
-    }
-    landmarks.push_back({name, p.x_in_world});
+  // The skin's texture beside the mesh, when the photos have images.
+  std::filesystem::path texture = o.output;
+  texture.replace_extension(".png");
+  ReconstructOptions options;
+  options.texture_file = texture.filename().string();
+  const bool textured = std::any_of(project.photos.begin(), project.photos.end(),
+                                    [](const CapturePhoto& p) { return !p.image.empty(); });
+  if (textured) CheckNotAnInput(texture, {o.project});
+  PersonalHead head;
+  try {
+    head = ReconstructHead(project, solution, options);
+  } catch (const Error& e) {
+    throw Error(o.project + ": " + e.what());
   }
-  if (landmarks.size() < 4) {
-    throw Error(o.project +
-                ": a head needs at least 4 of the 68 landmarks (facies info "
-                "--landmarks) measured in two photos or more; found " +
-                std::to_string(landmarks.size()));
+  const ReconstructSummary& summary = head.summary;
+  for (const std::string& warning : summary.warnings)
+    std::fprintf(stderr, "facies: warning: %s\n", warning.c_str());
+  std::printf("fitted the head to %d landmarks: %s\n", summary.landmarks,
+              summary.fit.BriefReport().c_str());
+  if (!head.texture.rgb.empty()) {
+    WritePng(head.texture, texture);
+    std::printf("wrote %s (%.0f%% of the skin seen in %d photos, the rest filled in)\n",
+                texture.c_str(), 100 * summary.texture.seen, summary.textured_photos);
   }
-  FaceFitSummary fit;
-  Mesh head = FitPersonalHead(model, landmarks, {}, &fit);
-  std::printf("fitted the head to %zu landmarks: %s\n", landmarks.size(),
-              fit.BriefReport().c_str());
-  const Rig rig = Rig::Build(DefaultRigSpec(), head);  // the default rig fits it
-  // The skin's texture from the photos that have images, beside the mesh.
-  std::vector<Image> images;
-  std::vector<TexturePhoto> photos;
-  images.reserve(project.photos.size());
-  for (size_t c = 0; c < project.photos.size(); ++c) {
-    if (project.photos[c].image.empty()) continue;
-    try {
-      images.push_back(ReadPng(project.folder / project.photos[c].image));
-    } catch (const Error& e) {
-      throw Error("photo '" + project.photos[c].name + "': " + e.what());
-    }
-    photos.push_back({&images.back(), solution.cameras[c]});
-  }
-  if (!photos.empty()) {
-    std::vector<int32_t> skin;
-    for (const char* part : {"face", "head_and_neck"}) {
-      if (const Part* p = head.FindPart(part))
-        skin.insert(skin.end(), p->faces.begin(), p->faces.end());
-    }
-    std::filesystem::path texture = o.output;
-    texture.replace_extension(".png");
-    CheckNotAnInput(texture, {o.project});
-    TextureSummary summary;
-    WritePng(BakeTexture(head, photos, skin, {}, &summary), texture);
-    std::vector<bool> textured(head.materials.size(), false);
-    for (int32_t f : skin) {
-      if (!head.face_materials.empty() && head.face_materials[f] >= 0)
-        textured[head.face_materials[f]] = true;
-    }
-    for (size_t m = 0; m < head.materials.size(); ++m) {
-      if (!textured[m]) continue;
-      head.materials[m].diffuse_map = texture.filename().string();
-      head.materials[m].diffuse = Vec3f::Ones();  // the texture carries the colour
-    }
-    std::printf("wrote %s (%.0f%% of the skin seen in %zu photos, the rest filled in)\n",
-                texture.c_str(), 100 * summary.seen, photos.size());
-  }
-  PrintNotes(WriteMesh(head, o.output));
+  PrintNotes(WriteMesh(head.mesh, o.output));
   std::printf("wrote %s (%s vertices; the default rig fits it, face scale %.3f)\n",
-              o.output.c_str(), WithThousands(head.NumVertices()).c_str(), rig.face_scale());
+              o.output.c_str(), WithThousands(head.mesh.NumVertices()).c_str(), summary.face_scale);
 }
 
 CLI::App* Add(CLI::App& app, const char* name, const char* help, void (*run)(const CaptureOptions&),

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "facies/capture/camera.h"
+#include "facies/core/camera.h"
 
 namespace facies {
 

@@ -12,7 +12,7 @@
 
 #include "facies/capture/bundle_adjustment.h"
 #include "facies/capture/calibration.h"
-#include "facies/capture/triangulation.h"
+#include "facies/capture/point_triangulation.h"
 
 namespace facies {
 

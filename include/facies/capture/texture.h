@@ -6,15 +6,15 @@
 
 #include <vector>
 
-#include "facies/capture/camera.h"
+#include "facies/core/camera.h"
 #include "facies/core/image.h"
 #include "facies/core/mesh.h"
 
 namespace facies {
 
 struct TexturePhoto {
-  const Image* image = nullptr;
-  Camera camera;  // in the mesh's frame and units
+  const Image* image = nullptr;  // not owned: must stay alive through the BakeTexture call
+  Camera camera;                 // in the mesh's frame and units
 };
 
 struct TextureOptions {

@@ -9,7 +9,10 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "facies/capture/capture_project.h"
 
 namespace facies {
 
@@ -30,5 +33,10 @@ struct TwoPhotoResult {
 
 // Throws facies::Error for fewer than two points or points with no spread in height.
 TwoPhotoResult TwoPhotoReconstruct(const std::vector<TwoPhotoPoint>& points);
+
+// The named points that both of a project's photos `front` and `side` show (in name order).
+// Throws facies::Error for a name that is not one of its photos (listing them).
+std::vector<TwoPhotoPoint> TwoPhotoPoints(const CaptureProject& project, std::string_view front,
+                                          std::string_view side);
 
 }  // namespace facies

@@ -1,4 +1,4 @@
-// An 8-bit RGB image, rows top to bottom, and writing it as PNG.
+// An 8-bit RGB image, rows top to bottom; reading it from PNG or JPEG, writing it as PNG.
 #pragma once
 
 #include <cstdint>
@@ -19,8 +19,8 @@ struct Image {
 
 // Writes a PNG (stb_image_write) atomically; throws facies::Error naming the path.
 void WritePng(const Image& image, const std::filesystem::path& path);
-// Reads a PNG (or a JPEG, BMP, TGA: whatever stb_image decodes) as RGB; throws facies::Error
+// Reads a PNG or JPEG (or BMP, TGA: whatever stb_image decodes) as RGB; throws facies::Error
 // naming the path when it is missing or not an image.
-Image ReadPng(const std::filesystem::path& path);
+Image ReadImage(const std::filesystem::path& path);
 
 }  // namespace facies

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "facies/core/camera.h"
 #include "facies/core/image.h"
 #include "facies/core/mesh.h"
 
@@ -42,13 +43,6 @@ struct OverlayLine {
   Vec3f color = Vec3f(1.0f, 0.3f, 0.2f);
 };
 
-// A calibrated pinhole camera (photogrammetry's convention: camera x right, y down, z
-// forward; intrinsics in pixels, y measured down from the top row).
-struct PinholeCamera {
-  Eigen::Matrix4f camera_from_world = Eigen::Matrix4f::Identity();
-  float fx = 1000.0f, fy = 1000.0f, cx = 256.0f, cy = 256.0f;
-};
-
 struct RenderOptions {
   int width = 512;
   int height = 512;
@@ -62,10 +56,12 @@ struct RenderOptions {
   bool wireframe = false;
   std::vector<OverlayLine> overlay;
   int samples = 4;  // multisampling
-  // When set, this camera instead of the preset and orbit (the lights stay in its frame).
-  std::optional<PinholeCamera> pinhole;
+  // When set, this calibrated camera (intrinsics in pixels of this width and height) instead of
+  // the preset and orbit (the lights stay in its frame). Drawn without lens distortion.
+  std::optional<Camera> pinhole;
 
-  // Throws facies::Error naming the bad field (sizes 16..3840 x 16..2160, samples 1..16).
+  // Throws facies::Error naming the bad field (sizes 16..3840 x 16..2160, samples 1..16, a
+  // pinhole with focal lengths that are not positive or with distortion).
   void Check() const;
 };
 
@@ -90,14 +86,10 @@ class Renderer {
   std::unique_ptr<Impl> impl_;
 };
 
-// Where the preset camera looks from, for tests that project points: eye and target in mesh
-// units, vertical field of view in degrees.
-struct CameraPose {
-  Vec3f eye, target, up;
-  float fov_deg = 25.0f;
-};
-CameraPose FrameCamera(const Mesh& mesh, const RenderOptions& options);
-// The pixel (x right, y down) where a point lands.
-Vec2f ProjectToPixel(const CameraPose& camera, const RenderOptions& options, const Vec3f& point);
+// The camera a Render call draws through: the pinhole when set, else the preset (and orbit)
+// framed around the mesh, with square pixels and the principal point at the image's centre.
+// Its Project() gives the pixel (x right, y down, pixel i spanning [i, i + 1)) where the
+// renderer draws a point.
+Camera FrameCamera(const Mesh& mesh, const RenderOptions& options);
 
 }  // namespace facies

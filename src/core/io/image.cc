@@ -21,7 +21,7 @@ void WritePng(const Image& image, const std::filesystem::path& path) {
   WriteFileAtomically(path, bytes);
 }
 
-Image ReadPng(const std::filesystem::path& path) {
+Image ReadImage(const std::filesystem::path& path) {
   const std::string bytes = ReadFileToString(path);
   int width = 0, height = 0, channels = 0;
   unsigned char* pixels =

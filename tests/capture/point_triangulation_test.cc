@@ -1,4 +1,4 @@
-#include "facies/capture/triangulation.h"
+#include "facies/capture/point_triangulation.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -23,7 +23,7 @@ double RmsError(const test::SyntheticCapture& s, const TriangulationOptions& opt
   int n = 0;
   for (const auto& [point, observations] : by_point) {
     if (observations.size() < 2) continue;
-    const TriangulatedPoint t = Triangulate(s.cameras, observations, options);
+    const TriangulatedPoint t = TriangulatePoint(s.cameras, observations, options);
     sum += (t.x_in_world - s.points[point]).squaredNorm();
     ++n;
     EXPECT_FALSE(t.behind);
@@ -74,7 +74,7 @@ TEST(TriangulationTest, ResidualsAnglesAndFlags) {
     if (o.point == 30) observations.push_back({o.camera, o.pixel});  // the nose tip
   }
   ASSERT_GE(observations.size(), 2u);
-  const TriangulatedPoint t = Triangulate(s.cameras, observations);
+  const TriangulatedPoint t = TriangulatePoint(s.cameras, observations);
   EXPECT_GT(t.angle_deg, 20.0);
   EXPECT_FALSE(t.small_angle);
   EXPECT_LT(t.RmsResidual(), 1e-6);
@@ -83,7 +83,7 @@ TEST(TriangulationTest, ResidualsAnglesAndFlags) {
   close[1].translation += close[1].rotation * Eigen::Vector3d(0.3, 0, 0);
   const Eigen::Vector3d x = s.points[30];
   const TriangulatedPoint narrow =
-      Triangulate(close, {{0, close[0].Project(x)}, {1, close[1].Project(x)}});
+      TriangulatePoint(close, {{0, close[0].Project(x)}, {1, close[1].Project(x)}});
   EXPECT_TRUE(narrow.small_angle);
   // A point behind a camera is flagged.
   Camera behind = s.cameras[0];
@@ -92,13 +92,13 @@ TEST(TriangulationTest, ResidualsAnglesAndFlags) {
   behind.translation = -behind.rotation * s.cameras[0].Centre();
   TriangulationOptions linear;
   linear.refine = false;
-  const TriangulatedPoint back = Triangulate(
+  const TriangulatedPoint back = TriangulatePoint(
       {s.cameras[1], behind}, {{0, s.cameras[1].Project(x)}, {1, behind.Project(x)}}, linear);
   EXPECT_TRUE(back.behind);
-  EXPECT_THAT(test::ErrorOf([&] { Triangulate(s.cameras, {observations[0]}); }),
+  EXPECT_THAT(test::ErrorOf([&] { TriangulatePoint(s.cameras, {observations[0]}); }),
               HasSubstr("at least 2 photos"));
   EXPECT_THAT(test::ErrorOf([&] {
-                Triangulate(s.cameras, {{0, {1, 1}}, {7, {1, 1}}});
+                TriangulatePoint(s.cameras, {{0, {1, 1}}, {7, {1, 1}}});
               }),
               HasSubstr("camera 7 does not exist"));
 }
@@ -130,7 +130,7 @@ TEST(TriangulationTest, TheBatchPathAgreesWithThePointByPointOne) {
       for (size_t c = 0; c < s.cameras.size(); ++c)
         observations.push_back(
             {static_cast<int>(c), {pixels[8 * i + 2 * c], pixels[8 * i + 2 * c + 1]}});
-      const Eigen::Vector3d x = Triangulate(s.cameras, observations, single).x_in_world;
+      const Eigen::Vector3d x = TriangulatePoint(s.cameras, observations, single).x_in_world;
       EXPECT_LT((batch[i] - x).norm(), 1e-6) << ToString(method) << " point " << i;
       EXPECT_LT((batch[i] - s.points[i]).norm(), 0.2);
     }
@@ -151,8 +151,8 @@ TEST(TriangulationTest, RansacRejectsAnOutlierView) {
   TriangulationOptions plain, robust;
   robust.ransac = true;
   const double plain_error =
-      (Triangulate(s.cameras, observations, plain).x_in_world - s.points[30]).norm();
-  const TriangulatedPoint r = Triangulate(s.cameras, observations, robust);
+      (TriangulatePoint(s.cameras, observations, plain).x_in_world - s.points[30]).norm();
+  const TriangulatedPoint r = TriangulatePoint(s.cameras, observations, robust);
   EXPECT_EQ(std::count(r.inliers.begin(), r.inliers.end(), 1), 0);
   EXPECT_EQ(r.inliers.size(), observations.size() - 1);
   EXPECT_LT((r.x_in_world - s.points[30]).norm(), 0.1 * plain_error);

@@ -1,6 +1,8 @@
 // A projective camera (Hartley and Zisserman, "Multiple View Geometry", ch. 6): intrinsics K,
 // the pose camera_from_world = [R | t], and an optional radial distortion, with the 3x4
-// projection matrix P = K [R | t] and its decomposition.
+// projection matrix P = K [R | t] and its decomposition. The one camera of facies: capture
+// calibrates and triangulates with it, and the renderer draws through it (render/renderer.h,
+// FrameCamera), so that a point projected here lands on the pixel that is drawn for it.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,5 +48,18 @@ struct Camera {
   static Camera LookAt(const Intrinsics& intrinsics, const Eigen::Vector3d& eye,
                        const Eigen::Vector3d& target, const Eigen::Vector3d& up);
 };
+
+namespace internal {
+// The camera model written once for doubles and for automatic derivatives (capture's Ceres
+// costs): `p` in the camera's frame, k = (fx, fy, cx, cy), d = (k1, k2).
+template <typename T>
+void PixelOf(const T* p, const T* k, const T& skew, const T* d, T* pixel) {
+  const T u = p[0] / p[2], v = p[1] / p[2];
+  const T r2 = u * u + v * v;
+  const T f = T(1) + d[0] * r2 + d[1] * r2 * r2;
+  pixel[0] = k[0] * f * u + skew * f * v + k[2];
+  pixel[1] = k[1] * f * v + k[3];
+}
+}  // namespace internal
 
 }  // namespace facies

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "facies/capture/camera.h"
+#include "facies/core/camera.h"
 
 namespace facies {
 
@@ -48,9 +48,9 @@ struct TriangulatedPoint {
 };
 
 // Throws facies::Error for fewer than two observations or a camera index out of range.
-TriangulatedPoint Triangulate(const std::vector<Camera>& cameras,
-                              const std::vector<Observation>& observations,
-                              const TriangulationOptions& options = {});
+TriangulatedPoint TriangulatePoint(const std::vector<Camera>& cameras,
+                                   const std::vector<Observation>& observations,
+                                   const TriangulationOptions& options = {});
 
 // The fast path for many points seen in the same views (dense reconstruction): linear
 // triangulation only, no refinement, flags or RANSAC. `pixels` holds, for each point, its

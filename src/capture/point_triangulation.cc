@@ -1,4 +1,4 @@
-#include "facies/capture/triangulation.h"
+#include "facies/capture/point_triangulation.h"
 
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
@@ -111,9 +111,9 @@ double TriangulatedPoint::RmsResidual() const {
   return n > 0 ? std::sqrt(sum / n) : 0.0;
 }
 
-TriangulatedPoint Triangulate(const std::vector<Camera>& cameras,
-                              const std::vector<Observation>& observations,
-                              const TriangulationOptions& options) {
+TriangulatedPoint TriangulatePoint(const std::vector<Camera>& cameras,
+                                   const std::vector<Observation>& observations,
+                                   const TriangulationOptions& options) {
   options.Check();
   if (observations.size() < 2)
     throw Error("triangulation needs the point in at least 2 photos, got " +

@@ -1,10 +1,9 @@
-#include "facies/capture/camera.h"
+#include "facies/core/camera.h"
 
 #include <Eigen/Dense>
 #include <cmath>
 
 #include "facies/core/error.h"
-#include "projection.h"
 
 namespace facies {
 
