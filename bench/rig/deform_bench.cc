@@ -76,46 +76,17 @@ void BM_DeformNaive(benchmark::State& state) {
   const Rig& rig = f.rig;
   const RigSpec& spec = rig.spec();
   const Positions& rest = rig.rest().positions;
-  std::vector<LinearMuscleGeometry> linear;
-  std::vector<SphincterGeometry> sphincter;
-  for (const MuscleSpec& m : spec.muscles) {
-    // Refit the geometry the way Rig::Build does (landmark + offset * face scale).
-    auto at = [&](const RigPoint& p) {
-      const Vec3f landmark = rest.row(rig.rest().GetLandmark(p.landmark).vertex).transpose();
-      return Vec3f(landmark + rig.face_scale() * p.offset);
-    };
-    LinearMuscleGeometry l;
-    SphincterGeometry s;
-    if (m.type == MuscleType::kLinear) {
-      l.bone = at(m.bone);
-      l.skin = at(m.skin);
-      const float length = (l.skin - l.bone).norm();
-      l.omega = m.zone_angle_deg * static_cast<float>(M_PI / 180);
-      l.rs = m.rs * length;
-      l.rf = m.rf * length;
-    } else {
-      s.centre = at(m.centre);
-      s.axis_u = m.axis_u.normalized();
-      s.axis_v = (m.axis_v - m.axis_v.dot(s.axis_u) * s.axis_u).normalized();
-      s.a = m.semi_a * rig.face_scale();
-      s.b = m.semi_b * rig.face_scale();
-    }
-    linear.push_back(l);
-    sphincter.push_back(s);
-  }
+  const Positions& normals = rig.rest_normals();
+  // Each muscle placed the way Rig::Build does (landmark + offset * face scale), every kind.
+  std::vector<PlacedMuscle> placed;
+  for (const MuscleSpec& m : spec.muscles) placed.push_back(rig.Place(m, m.name));
   Positions displaced(rest.rows(), 3);
   for (auto _ : state) {
     displaced = rest;
     for (size_t m = 0; m < spec.muscles.size(); ++m) {
-      const MuscleSpec& muscle = spec.muscles[m];
       const float k = f.params.values[m];
       for (Eigen::Index v = 0; v < rest.rows(); ++v) {
-        const Vec3f p = rest.row(v);
-        const Vec3f d =
-            muscle.type == MuscleType::kLinear
-                ? WatersLinearDisplacement(linear[m], p, k, muscle.max_pull * rig.face_scale())
-                : WatersSphincterDisplacement(sphincter[m], p, k, muscle.squeeze,
-                                              muscle.protrusion * rig.face_scale());
+        const Vec3f d = MuscleDisplacement(placed[m], rest.row(v), normals.row(v), k);
         displaced.row(v) += f.masks[m][v] * d.transpose();
       }
     }

@@ -70,130 +70,30 @@ constexpr std::pair<const char*, const char*> kActionUnitShapes[] = {
     {"12", "mouthSmile"},      {"15", "mouthFrown"},   {"16", "mouthLowerDown"},
     {"17", "mouthShrugLower"}, {"20", "mouthStretch"}, {"24", "mouthPress"}};
 
-// --- The fitted parameters of one muscle, as a vector ------------------------------------------
+// --- The fitted parameters of one muscle, as its kind lays them out (FitLayout) -------------
 
-// Linear: bone offset (3), skin offset (3), zone angle, rs, rf - rs, max_pull, slide, bulge,
-// the two fall-off powers. Sphincter: centre offset (3), semi_a, semi_b, squeeze, protrusion.
-// Sheet: bone offset (3), skin offset (3), semi_a, semi_b, max_pull, slide, bulge.
-// Roll: centre offset (3), semi_a, semi_b, roll_deg.
-std::vector<double> ToValues(const MuscleSpec& m) {
-  if (m.type == MuscleType::kLinear) {
-    return {m.bone.offset.x(), m.bone.offset.y(), m.bone.offset.z(), m.skin.offset.x(),
-            m.skin.offset.y(), m.skin.offset.z(), m.zone_angle_deg,  m.rs,
-            m.rf - m.rs,       m.max_pull,        m.slide,           m.bulge,
-            m.angular_power,   m.radial_power};
-  }
-  if (m.type == MuscleType::kRoll) {
-    return {m.centre.offset.x(), m.centre.offset.y(), m.centre.offset.z(), m.semi_a, m.semi_b,
-            m.roll_deg};
-  }
-  if (m.type == MuscleType::kSheet) {
-    return {m.bone.offset.x(),
-            m.bone.offset.y(),
-            m.bone.offset.z(),
-            m.skin.offset.x(),
-            m.skin.offset.y(),
-            m.skin.offset.z(),
-            m.semi_a,
-            m.semi_b,
-            m.max_pull,
-            m.slide,
-            m.bulge};
-  }
-  return {m.centre.offset.x(), m.centre.offset.y(), m.centre.offset.z(), m.semi_a, m.semi_b,
-          m.squeeze,           m.protrusion};
-}
-
+// The muscle with the block's numbers set.
 MuscleSpec FromValues(const MuscleSpec& seed, const double* x) {
   MuscleSpec m = seed;
-  auto f = [&](int i) { return static_cast<float>(x[i]); };
-  if (m.type == MuscleType::kLinear) {
-    m.bone.offset = Vec3f(f(0), f(1), f(2));
-    m.skin.offset = Vec3f(f(3), f(4), f(5));
-    m.zone_angle_deg = f(6);
-    m.rs = f(7);
-    m.rf = f(7) + f(8);
-    m.max_pull = f(9);
-    m.slide = f(10);
-    m.bulge = f(11);
-    m.angular_power = f(12);
-    m.radial_power = f(13);
-  } else if (m.type == MuscleType::kRoll) {
-    m.centre.offset = Vec3f(f(0), f(1), f(2));
-    m.semi_a = f(3);
-    m.semi_b = f(4);
-    m.roll_deg = f(5);
-  } else if (m.type == MuscleType::kSheet) {
-    m.bone.offset = Vec3f(f(0), f(1), f(2));
-    m.skin.offset = Vec3f(f(3), f(4), f(5));
-    m.semi_a = f(6);
-    m.semi_b = f(7);
-    m.max_pull = f(8);
-    m.slide = f(9);
-    m.bulge = f(10);
-  } else {
-    m.centre.offset = Vec3f(f(0), f(1), f(2));
-    m.semi_a = f(3);
-    m.semi_b = f(4);
-    m.squeeze = f(5);
-    m.protrusion = f(6);
-  }
+  m.kind = FromFitValues(seed.kind, x);
   return m;
-}
-
-// Physiological ranges of each parameter around the seed's.
-void Bounds(const MuscleSpec& seed, float travel, std::vector<double>* lower,
-            std::vector<double>* upper) {
-  const std::vector<double> x = ToValues(seed);
-  *lower = x;
-  *upper = x;
-  auto around = [&](int i, double half) {
-    (*lower)[i] = x[i] - half;
-    (*upper)[i] = x[i] + half;
-  };
-  auto range = [&](int i, double lo, double hi) {
-    (*lower)[i] = std::min(lo, x[i]);
-    (*upper)[i] = std::max(hi, x[i]);
-  };
-  if (seed.type == MuscleType::kLinear) {
-    for (int i = 0; i < 3; ++i) around(i, travel);
-    for (int i = 3; i < 6; ++i) around(i, 0.6 * travel);
-    range(6, 10.0, 60.0);    // zone half-angle, degrees
-    range(7, 0.6, 1.3);      // rs, in muscle lengths
-    range(8, 0.08, 1.0);     // rf - rs
-    range(9, 0.0, 0.3);      // max_pull, face-scale units (about 2.7 cm)
-    range(10, 0.0, 1.0);     // slide
-    range(11, -0.03, 0.08);  // bulge, face-scale units
-    range(12, 1.2, 4.0);     // C1 fall-offs
-    range(13, 1.2, 4.0);
-  } else if (seed.type == MuscleType::kRoll) {
-    for (int i = 0; i < 3; ++i) around(i, travel);
-    range(3, 0.6 * x[3], 1.6 * x[3]);
-    range(4, 0.6 * x[4], 1.6 * x[4]);
-    range(5, std::min(0.0, 2.0 * x[5]), std::max(0.0, 2.0 * x[5]));  // the seed's way, up to twice
-  } else if (seed.type == MuscleType::kSheet) {
-    for (int i = 0; i < 3; ++i) around(i, travel);  // the direction
-    for (int i = 3; i < 6; ++i) around(i, travel);  // the zone's centre
-    range(6, 0.6 * x[6], 1.6 * x[6]);
-    range(7, 0.6 * x[7], 1.6 * x[7]);
-    range(8, 0.0, 0.3);
-    range(9, 0.0, 1.0);
-    range(10, -0.03, 0.08);
-  } else {
-    for (int i = 0; i < 3; ++i) around(i, travel);
-    range(3, 0.6 * x[3], 2.5 * x[3]);
-    range(4, 0.6 * x[4], 2.5 * x[4]);
-    range(5, -0.3, 0.8);
-    range(6, -0.15, 0.25);
-  }
 }
 
 // --- The problem --------------------------------------------------------------------------------
 
 // One fitted muscle: the left twin of a pair (its right twin mirrors it) or a midline muscle.
 struct Block {
+  Block(int muscle, int twin, const MuscleSpec& spec, float travel, std::vector<float> mask)
+      : muscle(muscle), twin(twin), mask(std::move(mask)) {
+    MuscleFitLayout layout = FitLayout(spec.kind, travel);
+    x = std::move(layout.values);
+    lower = std::move(layout.lower);
+    upper = std::move(layout.upper);
+    point_values = layout.point_values;
+  }
   int muscle = -1, twin = -1;
-  std::vector<double> x;
+  std::vector<double> x, lower, upper;  // the muscle's numbers and their physiological bounds
+  int point_values = 0;                 // the leading numbers that are point offsets
   std::vector<float> mask, twin_mask;
 };
 
@@ -567,17 +467,14 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
     const bool right = HasSide(name, 'R');
     const int primary = right ? muscle_index(MirrorName(name)) : m;
     const int twin = right ? m : muscle_index(MirrorName(name));
+    const float travel = options.attachment_travel;
     if (primary < 0) {  // a right muscle without a left one: fitted on its own
-      Block block{m,
-                  -1,
-                  ToValues(seed.muscles[m]),
-                  rig.Mask(seed.muscles[m].parts, seed.muscles[m].region),
-                  {}};
-      problem.blocks.push_back(std::move(block));
+      problem.blocks.emplace_back(m, -1, seed.muscles[m], travel,
+                                  rig.Mask(seed.muscles[m].parts, seed.muscles[m].region));
       return problem.block_of[m] = {static_cast<int>(problem.blocks.size()) - 1, false};
     }
     const MuscleSpec& p = seed.muscles[primary];
-    Block block{primary, twin, ToValues(p), rig.Mask(p.parts, p.region), {}};
+    Block block(primary, twin, p, travel, rig.Mask(p.parts, p.region));
     if (twin >= 0) block.twin_mask = rig.Mask(seed.muscles[twin].parts, seed.muscles[twin].region);
     problem.blocks.push_back(std::move(block));
     const int b = static_cast<int>(problem.blocks.size()) - 1;
@@ -692,8 +589,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
   // Bounds, fixed parameters and priors.
   for (Block& block : problem.blocks) {
     const MuscleSpec& m = seed.muscles[block.muscle];
-    std::vector<double> lower, upper;
-    Bounds(m, options.attachment_travel, &lower, &upper);
+    const std::vector<double>&lower = block.lower, &upper = block.upper;
     double* x = block.x.data();
     std::vector<int> constant;
     for (size_t i = 0; i < block.x.size(); ++i) {
@@ -706,8 +602,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
     }
     if (block.twin < 0 && IsMidline(m.name)) {
       // A midline muscle stays on the midline: no sideways offset of its points.
-      constant.push_back(0);
-      if (m.type == MuscleType::kLinear || m.type == MuscleType::kSheet) constant.push_back(3);
+      for (int i = 0; i < block.point_values; i += 3) constant.push_back(i);
     }
     std::sort(constant.begin(), constant.end());
     constant.erase(std::unique(constant.begin(), constant.end()), constant.end());
@@ -719,7 +614,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       solver_problem.SetManifold(x, new ceres::SubsetManifold(block.x.size(), constant));
     }
     // A gentle pull of the attachments toward the seed's anatomy.
-    const int points = m.type == MuscleType::kLinear || m.type == MuscleType::kSheet ? 6 : 3;
+    const int points = block.point_values;
     Eigen::MatrixXd A = Eigen::MatrixXd::Zero(points, block.x.size());
     for (int i = 0; i < points; ++i) A(i, i) = 2.0;
     const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(block.x.data(), block.x.size());

@@ -12,10 +12,7 @@ namespace facies::internal {
 namespace {
 
 constexpr float kDegree = static_cast<float>(M_PI / 180.0);
-// How far each control turns, at 1 (radians), and how much the lids follow the gaze.
-constexpr float kWideAngle = 12.0f * kDegree;  // as the kit's measured eyeWide: the lid up 3 mm
-constexpr float kMaxYaw = 30.0f * kDegree;
-constexpr float kMaxPitch = 25.0f * kDegree;
+// How much the lids follow the gaze (how far each control turns is the rig's EyeLimits).
 constexpr float kLidFollow = 0.35f;
 // The lids also follow a sideways gaze (the kit's measured eyeLookIn/Out move them 2.5 mm): they
 // turn with the eye about its vertical axis by this share of its yaw.
@@ -192,13 +189,14 @@ void ApplyEye(const EyeRig& eye, const EyeControls& k, int begin, int end, Posit
   // Rotating about +x by a positive angle turns the front (+z) down (-y).
   const Vec3f axis = Vec3f::UnitX();
   constexpr float kSquintUpper = 0.15f, kSquintLower = 0.35f;
+  const EyeLimits& limits = eye.limits;
   const auto [u0, u1] = range(eye.upper);
   for (size_t i = u0; i < u1; ++i) {
     const float down =
         (kBlinkUpperShare * k.blink + kSquintUpper * k.squint) * eye.upper_blink[i] -
-        (k.wide * kWideAngle + kLidFollow * k.pitch * kMaxPitch) * eye.upper_weight[i];
+        (k.wide * limits.wide + kLidFollow * k.pitch * limits.max_pitch) * eye.upper_weight[i];
     if (down != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(down, axis), positions, eye.upper[i]);
-    const float side = kLidFollowYaw * k.yaw * kMaxYaw * eye.upper_weight[i];
+    const float side = kLidFollowYaw * k.yaw * limits.max_yaw * eye.upper_weight[i];
     if (side != 0.0f) {
       Rotate(eye.centre, Eigen::AngleAxisf(side, Vec3f::UnitY()), positions, eye.upper[i]);
     }
@@ -207,18 +205,19 @@ void ApplyEye(const EyeRig& eye, const EyeControls& k, int begin, int end, Posit
   for (size_t i = l0; i < l1; ++i) {
     const float up =
         ((1.0f - kBlinkUpperShare) * k.blink + kSquintLower * k.squint) * eye.lower_blink[i] +
-        kLidFollow * k.pitch * kMaxPitch * eye.lower_weight[i];
+        kLidFollow * k.pitch * limits.max_pitch * eye.lower_weight[i];
     if (up != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(-up, axis), positions, eye.lower[i]);
-    const float side = kLidFollowYaw * k.yaw * kMaxYaw * eye.lower_weight[i];
+    const float side = kLidFollowYaw * k.yaw * limits.max_yaw * eye.lower_weight[i];
     if (side != 0.0f) {
       Rotate(eye.centre, Eigen::AngleAxisf(side, Vec3f::UnitY()), positions, eye.lower[i]);
     }
   }
   if (k.yaw != 0.0f || k.pitch != 0.0f) {
     // Yaw about +y turns +z toward +x (the subject's left); pitch up turns +z toward +y.
-    const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(k.yaw * kMaxYaw, Vec3f::UnitY()) *
-                                      Eigen::AngleAxisf(-k.pitch * kMaxPitch, Vec3f::UnitX()))
-                                         .toRotationMatrix();
+    const Eigen::Matrix3f rotation =
+        (Eigen::AngleAxisf(k.yaw * limits.max_yaw, Vec3f::UnitY()) *
+         Eigen::AngleAxisf(-k.pitch * limits.max_pitch, Vec3f::UnitX()))
+            .toRotationMatrix();
     const auto [e0, e1] = range(eye.eyeball);
     for (size_t i = e0; i < e1; ++i) {
       const Vec3f p = positions->row(eye.eyeball[i]);

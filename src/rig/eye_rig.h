@@ -8,7 +8,14 @@
 
 namespace facies::internal {
 
+// How far the controls turn at 1 (radians): the rig sets them from its spec (EyesSpec).
+struct EyeLimits {
+  float max_yaw = 0.0f, max_pitch = 0.0f;  // the gaze
+  float wide = 0.0f;                       // the upper lid's lift
+};
+
 struct EyeRig {
+  EyeLimits limits;
   Vec3f centre = Vec3f::Zero();  // of the eyeball sphere
   float radius = 0.0f;
   // Per lid vertex: how many radians it turns for a full blink (down for the upper lid, up for

@@ -1,109 +1,66 @@
 #include "facies/rig/muscle_models.h"
 
-#include <Eigen/Geometry>
-#include <algorithm>
-#include <cmath>
+#include <utility>
 
 namespace facies {
 namespace {
-constexpr float kHalfPi = static_cast<float>(M_PI / 2);
 
-// cos^2(e * pi/2) inside an ellipse or ellipsoid of radius e < 1, else 0: 1 at the centre, 0 at
-// the rim with zero slope (the sphincter, sheet and roll zones).
-float CosSquaredFalloff(float e) {
-  if (e >= 1.0f) return 0.0f;
-  const float c = std::cos(e * kHalfPi);
-  return c * c;
+// The kinds' spec types, in order, for what iterates over them.
+template <size_t... I>
+std::optional<MuscleKind> KindOfType(std::string_view type, std::index_sequence<I...>) {
+  std::optional<MuscleKind> out;
+  ((!out && type == std::variant_alternative_t<I, MuscleKind>::kType
+        ? void(out.emplace(std::in_place_index<I>))
+        : void()),
+   ...);
+  return out;
 }
 
-// The ellipsoidal radius of `offset` about a unit axis: semi-axis `along` on it, `around` off it.
-float AxialRadius(const Vec3f& offset, const Vec3f& axis, float along, float around) {
-  const float a = offset.dot(axis);
-  const float r = (offset - a * axis).norm();
-  return std::sqrt(a * a / (along * along) + r * r / (around * around));
+template <size_t... I>
+std::string TypeNames(std::index_sequence<I...>) {
+  std::string out;
+  ((out += (I == 0 ? "" : ", ") + std::string(std::variant_alternative_t<I, MuscleKind>::kType)),
+   ...);
+  return out;
 }
+
+constexpr auto kKinds = std::make_index_sequence<std::variant_size_v<MuscleKind>>();
+
 }  // namespace
 
-float WatersLinearFactor(const LinearMuscleGeometry& muscle, const Vec3f& p) {
-  const Vec3f axis = muscle.skin - muscle.bone;
-  const Vec3f offset = p - muscle.bone;
-  const float distance = offset.norm();
-  if (distance > muscle.rf || distance == 0.0f) return 0.0f;
-  const float cos_mu = std::clamp(axis.dot(offset) / (axis.norm() * distance), -1.0f, 1.0f);
-  const float mu = std::acos(cos_mu);
-  if (mu > muscle.omega) return 0.0f;
-  const float angular = std::cos(mu / muscle.omega * kHalfPi);
-  const float radial = distance < muscle.rs
-                           ? std::cos((1.0f - distance / muscle.rs) * kHalfPi)
-                           : std::cos((distance - muscle.rs) / (muscle.rf - muscle.rs) * kHalfPi);
-  if (angular <= 0.0f || radial <= 0.0f) return 0.0f;
-  const float a = muscle.angular_power == 1.0f ? angular : std::pow(angular, muscle.angular_power);
-  const float r = muscle.radial_power == 1.0f ? radial : std::pow(radial, muscle.radial_power);
-  return a * r;
+Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f& n, float k) {
+  return std::visit([&](const auto& m) { return Displacement(m, p, n, k); }, muscle.kind);
 }
 
-Vec3f SlideAndBulge(const Vec3f& pull, const Vec3f& normal, float factor, float contraction,
-                    float slide, float bulge) {
-  return pull - slide * pull.dot(normal) * normal + contraction * factor * bulge * normal;
+MuscleSegments MuscleOutline(const PlacedMuscle& muscle) {
+  return std::visit([](const auto& m) { return Outline(m); }, muscle.kind);
 }
 
-Vec3f WatersLinearDisplacement(const LinearMuscleGeometry& muscle, const Vec3f& p,
-                               float contraction, float max_pull) {
-  return WatersLinearPull(muscle, p, WatersLinearFactor(muscle, p), contraction, max_pull);
+PlacedMuscle PlaceMuscle(const MuscleKind& kind, const MuscleFrame& frame,
+                         const std::string& where) {
+  return std::visit([&](const auto& spec) { return Place(spec, frame, where); }, kind);
 }
 
-Vec3f WatersLinearPull(const LinearMuscleGeometry& muscle, const Vec3f& p, float factor,
-                       float contraction, float max_pull) {
-  if (factor == 0.0f) return Vec3f::Zero();
-  return contraction * factor * max_pull * (muscle.bone - p).normalized();
+MuscleKind Mirror(const MuscleKind& kind) {
+  return std::visit([](const auto& spec) { return MuscleKind(Mirror(spec)); }, kind);
 }
 
-float WatersSphincterFactor(const SphincterGeometry& muscle, const Vec3f& p) {
-  const Vec3f offset = p - muscle.centre;
-  const float x = offset.dot(muscle.axis_u) / muscle.a;
-  const float y = offset.dot(muscle.axis_v) / muscle.b;
-  return CosSquaredFalloff(std::sqrt(x * x + y * y));
+MuscleFitLayout FitLayout(const MuscleKind& seed, float travel) {
+  return std::visit([&](const auto& spec) { return FitLayout(spec, travel); }, seed);
 }
 
-Vec3f WatersSphincterDisplacement(const SphincterGeometry& muscle, const Vec3f& p,
-                                  float contraction, float squeeze, float protrusion) {
-  const float f = WatersSphincterFactor(muscle, p);
-  if (f == 0.0f) return Vec3f::Zero();
-  const Vec3f offset = p - muscle.centre;
-  const Vec3f in_plane =
-      offset.dot(muscle.axis_u) * muscle.axis_u + offset.dot(muscle.axis_v) * muscle.axis_v;
-  const Vec3f normal = muscle.axis_u.cross(muscle.axis_v);
-  return contraction * f * (-squeeze * in_plane + protrusion * normal);
+MuscleKind FromFitValues(const MuscleKind& seed, const double* x) {
+  return std::visit([&](const auto& spec) { return MuscleKind(FromFitValues(spec, x)); }, seed);
 }
 
-float WatersSheetFactor(const SheetMuscleGeometry& muscle, const Vec3f& p) {
-  return CosSquaredFalloff(AxialRadius(p - muscle.centre, muscle.direction, muscle.b, muscle.a));
+const char* MuscleTypeName(const MuscleKind& kind) {
+  return std::visit([](const auto& spec) { return std::decay_t<decltype(spec)>::kType; }, kind);
 }
 
-Vec3f WatersSheetDisplacement(const SheetMuscleGeometry& muscle, const Vec3f& p, float contraction,
-                              float max_pull) {
-  return contraction * WatersSheetFactor(muscle, p) * max_pull * muscle.direction;
+std::optional<MuscleKind> MuscleKindOfType(std::string_view type) {
+  return KindOfType(type, kKinds);
 }
 
-float RollFactor(const RollMuscleGeometry& muscle, const Vec3f& p) {
-  return CosSquaredFalloff(AxialRadius(p - muscle.centre, muscle.axis, muscle.a, muscle.b));
-}
-
-Vec3f RollDisplacement(const RollMuscleGeometry& muscle, const Vec3f& p, float contraction,
-                       float angle) {
-  const float f = RollFactor(muscle, p);
-  if (f == 0.0f) return Vec3f::Zero();
-  const Eigen::AngleAxisf turn(contraction * f * angle, muscle.axis);
-  return muscle.centre + turn * (p - muscle.centre) - p;
-}
-
-Vec3f LeeDisplacement(const Vec3f& fixed_end, const Vec3f& attachment, const Vec3f& x, float spring,
-                      float max_length, float membership, float contraction) {
-  const float length = (attachment - fixed_end).norm();
-  if (length == 0.0f || membership == 0.0f) return Vec3f::Zero();
-  const float f = std::pow((fixed_end - x).norm() / length, spring);
-  const Vec3f m = (fixed_end - attachment) / length;
-  return contraction * f * max_length * membership * m;
-}
+std::string MuscleTypeNames() { return TypeNames(kKinds); }
 
 }  // namespace facies

@@ -30,14 +30,6 @@ Rig::Rig(Rig&&) noexcept = default;
 Rig& Rig::operator=(Rig&&) noexcept = default;
 Rig::Rig(const Rig&) = default;
 
-Vec3f Rig::Resolve(const RigPoint& point, const std::string& where) const {
-  const Landmark* landmark = rest_.FindLandmark(point.landmark);
-  if (landmark == nullptr) {
-    throw Error(where + ": unknown landmark '" + point.landmark + "'");
-  }
-  return Vec3f(rest_.positions.row(landmark->vertex)) + face_scale_ * point.offset;
-}
-
 std::vector<float> Rig::Mask(const std::vector<std::string>& parts, MuscleRegion region) const {
   std::vector<float> mask(rest_.NumVertices(), 0.0f);
   bool any_part = false;
@@ -57,55 +49,7 @@ std::vector<float> Rig::Mask(const std::vector<std::string>& parts, MuscleRegion
 }
 
 PlacedMuscle Rig::Place(const MuscleSpec& muscle, const std::string& where) const {
-  PlacedMuscle placed;
-  placed.type = muscle.type;
-  placed.model = spec_.linear_model;
-  if (muscle.type == MuscleType::kLinear) {
-    LinearMuscleGeometry& linear = placed.linear;
-    linear.bone = Resolve(muscle.bone, where + ": bone");
-    linear.skin = Resolve(muscle.skin, where + ": skin");
-    const float length = (linear.skin - linear.bone).norm();
-    if (length < 1e-6f * face_scale_) throw Error(where + ": skin: the muscle has zero length");
-    linear.omega = muscle.zone_angle_deg * kDegrees;
-    linear.rs = muscle.rs * length;
-    linear.rf = muscle.rf * length;
-    linear.angular_power = muscle.angular_power;
-    linear.radial_power = muscle.radial_power;
-    placed.pull = muscle.max_pull * face_scale_;
-    placed.lee_spring = muscle.lee_spring;
-    placed.slide = muscle.slide;
-    placed.bulge = muscle.bulge * face_scale_;
-  } else if (muscle.type == MuscleType::kSheet) {
-    SheetMuscleGeometry& sheet = placed.sheet;
-    sheet.centre = Resolve(muscle.skin, where + ": skin");
-    const Vec3f toward = Resolve(muscle.bone, where + ": bone") - sheet.centre;
-    if (toward.norm() < 1e-6f * face_scale_)
-      throw Error(where + ": skin: the muscle has no direction");
-    sheet.direction = toward.normalized();
-    sheet.a = muscle.semi_a * face_scale_;
-    sheet.b = muscle.semi_b * face_scale_;
-    placed.pull = muscle.max_pull * face_scale_;
-    placed.slide = muscle.slide;
-    placed.bulge = muscle.bulge * face_scale_;
-  } else if (muscle.type == MuscleType::kRoll) {
-    RollMuscleGeometry& roll = placed.roll;
-    roll.centre = Resolve(muscle.centre, where + ": centre");
-    roll.axis = muscle.axis_u.normalized();
-    roll.a = muscle.semi_a * face_scale_;
-    roll.b = muscle.semi_b * face_scale_;
-    placed.roll_angle = muscle.roll_deg * kDegrees;
-  } else {
-    SphincterGeometry& sphincter = placed.sphincter;
-    sphincter.centre = Resolve(muscle.centre, where + ": centre");
-    sphincter.axis_u = muscle.axis_u.normalized();
-    sphincter.axis_v =
-        (muscle.axis_v - muscle.axis_v.dot(sphincter.axis_u) * sphincter.axis_u).normalized();
-    sphincter.a = muscle.semi_a * face_scale_;
-    sphincter.b = muscle.semi_b * face_scale_;
-    placed.squeeze = muscle.squeeze;
-    placed.protrusion = muscle.protrusion * face_scale_;
-  }
-  return placed;
+  return PlaceMuscle(muscle.kind, frame(), where);
 }
 
 Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
@@ -131,6 +75,13 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   rig.regions_ = ComputeFaceRegions(mesh, rig.face_scale_, rig.jaw_pivot_);
   rig.rest_normals_ = ComputePolygonVertexNormals(mesh);
   const int n = mesh.NumVertices();
+  // Each stage's parameters, laid out one stage after another.
+  auto add_stage = [&rig](std::string stage, const std::vector<RigParam>& params) {
+    const int first = static_cast<int>(rig.params_.size());
+    rig.layout_.push_back({std::move(stage), first, static_cast<int>(params.size())});
+    rig.params_.insert(rig.params_.end(), params.begin(), params.end());
+    return first;
+  };
   for (const MuscleSpec& muscle : spec.muscles) {
     const std::string where = name + ": muscle '" + muscle.name + "'";
     rig.params_.push_back({muscle.name, muscle.min, muscle.max});
@@ -149,28 +100,22 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     }
     rig.influences_.push_back(std::move(influence));
   }
+  rig.layout_.push_back({"muscles", 0, static_cast<int>(spec.muscles.size())});
 
-  rig.params_.push_back({std::string(kJawOpen), 0.0f, 1.0f});
-  rig.params_.push_back({std::string(kJawForward), 0.0f, 1.0f});
-  rig.params_.push_back({std::string(kJawSide), -1.0f, 1.0f});
-  rig.params_.push_back({std::string(kTongueOut), 0.0f, 1.0f});
-  rig.first_eye_param_ = static_cast<int>(rig.params_.size());
+  rig.first_jaw_param_ = add_stage("jaw", JawParams());
+  rig.first_tongue_param_ = add_stage("tongue", TongueParams());
   for (const char* side : {"left", "right"}) {
-    for (const char* control : {"eyelid_blink_", "eyelid_wide_", "eyelid_squint_"}) {
-      rig.params_.push_back({std::string(control) + side, 0.0f, 1.0f});
-    }
-    rig.params_.push_back({std::string("eye_yaw_") + side, -1.0f, 1.0f});
-    rig.params_.push_back({std::string("eye_pitch_") + side, -1.0f, 1.0f});
+    rig.first_eye_params_.push_back(add_stage(std::string("eye_") + side, EyeParams(side)));
     const bool has_eye = mesh.FindPart(std::string("eyeball_") + side) != nullptr;
     rig.eyes_.push_back(
         has_eye ? internal::BuildEyeRig(mesh, side == std::string("left"), rig.face_scale_)
                 : internal::EyeRig{});
+    rig.eyes_.back().limits = {spec.eyes.max_yaw_deg * kDegrees, spec.eyes.max_pitch_deg * kDegrees,
+                               spec.eyes.max_wide_deg * kDegrees};
   }
   // The head turns about a point behind the jaw joints, low in the skull; the neck carries it
   // fully to just below the chin and not at all at the base of the neck.
-  rig.first_head_param_ = static_cast<int>(rig.params_.size());
-  for (const char* name : {"head_yaw", "head_pitch", "head_roll"})
-    rig.params_.push_back({name, -1.0f, 1.0f});
+  rig.first_head_param_ = add_stage("head", HeadParams());
   rig.neck_pivot_ = rig.jaw_pivot_ + rig.face_scale_ * Vec3f(0.0f, -0.35f, -0.3f);
   const Landmark* chin = mesh.FindLandmark("chin");
   const float chin_y =
@@ -231,6 +176,7 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     }
     rig.direct_.push_back(std::move(influence));
   }
+  rig.layout_.push_back({"direct", rig.first_direct_param_, static_cast<int>(spec.direct.size())});
   return rig;
 }
 
@@ -257,47 +203,7 @@ void Rig::CheckParams(const RigParams& params) const {
   }
 }
 
-std::vector<std::pair<Vec3f, Vec3f>> Rig::MuscleOutline(int m) const {
-  std::vector<std::pair<Vec3f, Vec3f>> segments;
-  constexpr int kSteps = 24;
-  auto ring = [&](const Vec3f& centre, const Vec3f& u, const Vec3f& v, float a, float b) {
-    for (int i = 0; i < kSteps; ++i) {
-      const float t0 = 2.0f * static_cast<float>(M_PI) * i / kSteps,
-                  t1 = 2.0f * static_cast<float>(M_PI) * (i + 1) / kSteps;
-      segments.emplace_back(centre + a * std::cos(t0) * u + b * std::sin(t0) * v,
-                            centre + a * std::cos(t1) * u + b * std::sin(t1) * v);
-    }
-  };
-  // A unit vector across `d` in the face's plane (the head looks along +z).
-  auto across = [](const Vec3f& d) {
-    const Vec3f c = d.cross(Vec3f::UnitZ());
-    return c.squaredNorm() > 1e-6f ? Vec3f(c.normalized()) : d.unitOrthogonal();
-  };
-  if (spec_.muscles[m].type == MuscleType::kLinear) {
-    const LinearMuscleGeometry& g = placed_[m].linear;
-    segments.emplace_back(g.bone, g.skin);
-    const Vec3f axis = (g.skin - g.bone).normalized();
-    const Vec3f u = axis.unitOrthogonal(), v = axis.cross(u);
-    const float radius = g.rs * std::sin(g.omega);
-    ring(g.bone + g.rs * std::cos(g.omega) * axis, u, v, radius, radius);
-  } else if (spec_.muscles[m].type == MuscleType::kRoll) {
-    // The zone around the roll axis, seen from the front, and the axis.
-    const RollMuscleGeometry& g = placed_[m].roll;
-    ring(g.centre, g.axis, across(g.axis), g.a, g.b);
-    segments.emplace_back(g.centre - g.a * g.axis, g.centre + g.a * g.axis);
-  } else if (spec_.muscles[m].type == MuscleType::kSheet) {
-    // The zone's outline in the face's plane, and the pull from its centre.
-    const SheetMuscleGeometry& g = placed_[m].sheet;
-    ring(g.centre, across(g.direction), g.direction, g.a, g.b);
-    segments.emplace_back(g.centre, g.centre + placed_[m].pull * g.direction);
-  } else {
-    const SphincterGeometry& g = placed_[m].sphincter;
-    ring(g.centre, g.axis_u, g.axis_v, g.a, g.b);
-    segments.emplace_back(g.centre - g.a * g.axis_u, g.centre + g.a * g.axis_u);
-    segments.emplace_back(g.centre - g.b * g.axis_v, g.centre + g.b * g.axis_v);
-  }
-  return segments;
-}
+MuscleSegments Rig::MuscleOutline(int m) const { return facies::MuscleOutline(placed_[m]); }
 
 size_t Rig::NumInfluences() const {
   size_t count = jaw_vertices_.size() + head_vertices_.size();
@@ -306,28 +212,6 @@ size_t Rig::NumInfluences() const {
   for (const Influence& influence : influences_) count += influence.vertices.size();
   for (const Influence& influence : direct_) count += influence.vertices.size();
   return count;
-}
-
-Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f& n, float k) {
-  if (muscle.type == MuscleType::kSphincter) {
-    return WatersSphincterDisplacement(muscle.sphincter, p, k, muscle.squeeze, muscle.protrusion);
-  }
-  if (muscle.type == MuscleType::kRoll)
-    return RollDisplacement(muscle.roll, p, k, muscle.roll_angle);
-  if (muscle.type == MuscleType::kSheet) {
-    const float factor = WatersSheetFactor(muscle.sheet, p);
-    if (factor == 0.0f) return Vec3f::Zero();
-    return SlideAndBulge(k * factor * muscle.pull * muscle.sheet.direction, n, factor, k,
-                         muscle.slide, muscle.bulge);
-  }
-  const float factor = WatersLinearFactor(muscle.linear, p);
-  if (factor == 0.0f) return Vec3f::Zero();
-  const Vec3f pull =
-      muscle.model == LinearModel::kWaters
-          ? WatersLinearPull(muscle.linear, p, factor, k, muscle.pull)
-          : LeeDisplacement(muscle.linear.bone, muscle.linear.skin, p, muscle.lee_spring,
-                            muscle.pull, 1.0f, k);  // Lee: g = 1 inside the zone of influence
-  return SlideAndBulge(pull, n, factor, k, muscle.slide, muscle.bulge);
 }
 
 namespace {
@@ -377,14 +261,13 @@ void Rig::ApplyDirect(const RigParams& params, int begin, int end, Positions* po
 }
 
 void Rig::ApplyJaw(const RigParams& params, int begin, int end, Positions* positions) const {
-  const size_t first_param = influences_.size();
-  const float open = params.values[first_param], forward = params.values[first_param + 1];
-  const float side = params.values[first_param + 2], tongue = params.values[first_param + 3];
+  const float* jaw = &params.values[first_jaw_param_];
+  const float open = jaw[0], forward = jaw[1], side = jaw[2];
+  const float tongue = params.values[first_tongue_param_];
   const Vec3f ahead = jaw_axis_.cross(Vec3f::UnitY()).normalized();  // +z for the built-in head
   if (tongue != 0.0f) {
     // The tongue comes out along the mouth's forward direction, then rides on the jaw.
-    constexpr float kTongueReach = 0.3f;  // face-scale units
-    const Vec3f step = tongue * kTongueReach * face_scale_ * ahead;
+    const Vec3f step = tongue * spec_.tongue.max_out * face_scale_ * ahead;
     const auto [first, last] = InRange(tongue_vertices_, begin, end);
     for (size_t i = first; i < last; ++i)
       positions->row(tongue_vertices_[i]) += tongue_weights_[i] * step.transpose();
@@ -407,7 +290,7 @@ void Rig::ApplyJaw(const RigParams& params, int begin, int end, Positions* posit
 
 void Rig::ApplyEyes(const RigParams& params, int begin, int end, Positions* positions) const {
   for (size_t e = 0; e < eyes_.size(); ++e) {
-    const float* k = &params.values[first_eye_param_ + 5 * e];
+    const float* k = &params.values[first_eye_params_[e]];
     internal::ApplyEye(eyes_[e], {k[0], k[1], k[2], k[3], k[4]}, begin, end, positions);
   }
 }
@@ -415,10 +298,12 @@ void Rig::ApplyEyes(const RigParams& params, int begin, int end, Positions* posi
 void Rig::ApplyHead(const RigParams& params, int begin, int end, Positions* positions) const {
   const float* k = &params.values[first_head_param_];
   if (k[0] == 0.0f && k[1] == 0.0f && k[2] == 0.0f) return;
-  const Eigen::Matrix3f rotation = (Eigen::AngleAxisf(k[0] * 30.0f * kDegrees, Vec3f::UnitY()) *
-                                    Eigen::AngleAxisf(-k[1] * 20.0f * kDegrees, Vec3f::UnitX()) *
-                                    Eigen::AngleAxisf(-k[2] * 15.0f * kDegrees, Vec3f::UnitZ()))
-                                       .toRotationMatrix();
+  const HeadSpec& head = spec_.head;
+  const Eigen::Matrix3f rotation =
+      (Eigen::AngleAxisf(k[0] * head.max_yaw_deg * kDegrees, Vec3f::UnitY()) *
+       Eigen::AngleAxisf(-k[1] * head.max_pitch_deg * kDegrees, Vec3f::UnitX()) *
+       Eigen::AngleAxisf(-k[2] * head.max_roll_deg * kDegrees, Vec3f::UnitZ()))
+          .toRotationMatrix();
   const auto [first, last] = InRange(head_vertices_, begin, end);
   for (size_t i = first; i < last; ++i) {
     const int v = head_vertices_[i];

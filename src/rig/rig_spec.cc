@@ -3,6 +3,8 @@
 #include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <variant>
 
 #include "facies/core/data_dir.h"
 #include "facies/core/error.h"
@@ -93,111 +95,127 @@ MuscleRegion Region(const Fields& f) {
                         f.Where("region"));
 }
 
+// The fields of each muscle kind (muscles/<kind>.h), after those every muscle has.
+void ParseKind(const Fields& named, LinearMuscleSpec* out) {
+  LinearMuscleSpec& m = *out;
+  m.bone = named.Point("bone");
+  m.skin = named.Point("skin");
+  m.zone_angle_deg = named.Number("zone_angle_deg");
+  m.rs = named.Number("rs");
+  m.rf = named.Number("rf");
+  m.max_pull = named.Number("max_pull");
+  m.lee_spring = named.Number("lee_spring", 1.0f);
+  if (!(m.zone_angle_deg > 0.0f && m.zone_angle_deg <= 90.0f)) {
+    throw Error(named.Where("zone_angle_deg") + ": " + std::to_string(m.zone_angle_deg) +
+                " is outside (0, 90] degrees");
+  }
+  if (!(m.rs > 0.0f)) throw Error(named.Where("rs") + ": must be positive");
+  if (!(m.rf > m.rs)) {
+    throw Error(named.Where("rf") + ": must be greater than rs (" + std::to_string(m.rs) + ")");
+  }
+  if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
+    throw Error(named.Where("skin") +
+                ": the muscle has zero length (bone and skin are the same point)");
+  }
+  if (!(m.lee_spring > 0.0f)) throw Error(named.Where("lee_spring") + ": must be positive");
+  if (named.Has("falloff_power")) {
+    const Vec3f p = Fields::ToVector2(named.Get("falloff_power"), named.Where("falloff_power"));
+    m.angular_power = p.x();
+    m.radial_power = p.y();
+    if (!(p.x() >= 1.0f && p.x() <= 8.0f && p.y() >= 1.0f && p.y() <= 8.0f)) {
+      throw Error(named.Where("falloff_power") +
+                  ": expected [angular, radial], each 1 to 8 (1: Waters 1987)");
+    }
+  }
+  m.slide = named.Number("slide", 0.0f);
+  if (!(m.slide >= 0.0f && m.slide <= 1.0f))
+    throw Error(named.Where("slide") + ": expected 0 to 1");
+  m.bulge = named.Number("bulge", 0.0f);
+  if (!(std::abs(m.bulge) <= 0.5f))
+    throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
+  if (!(std::abs(m.max_pull) <= 1.0f))
+    throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
+}
+
+void ParseKind(const Fields& named, SheetMuscleSpec* out) {
+  SheetMuscleSpec& m = *out;
+  m.bone = named.Point("bone");
+  m.skin = named.Point("skin");
+  m.semi_a = named.Number("semi_a");
+  m.semi_b = named.Number("semi_b");
+  m.max_pull = named.Number("max_pull");
+  m.slide = named.Number("slide", 0.0f);
+  m.bulge = named.Number("bulge", 0.0f);
+  if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
+    throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
+  if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
+    throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
+  if (!(std::abs(m.max_pull) <= 1.0f))
+    throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
+  if (!(m.slide >= 0.0f && m.slide <= 1.0f))
+    throw Error(named.Where("slide") + ": expected 0 to 1");
+  if (!(std::abs(m.bulge) <= 0.5f))
+    throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
+  if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
+    throw Error(named.Where("skin") +
+                ": the muscle has no direction (bone and skin are the same point)");
+  }
+}
+
+void ParseKind(const Fields& named, RollMuscleSpec* out) {
+  RollMuscleSpec& m = *out;
+  m.centre = named.Point("centre");
+  m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
+  m.semi_a = named.Number("semi_a");
+  m.semi_b = named.Number("semi_b");
+  m.roll_deg = named.Number("roll_deg");
+  if (!(m.axis_u.norm() >= 1e-6f) || !m.axis_u.allFinite())
+    throw Error(named.Where("axis_u") + ": must be a non-zero direction");
+  if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
+    throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
+  if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
+    throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
+  if (!(std::abs(m.roll_deg) <= 90.0f))
+    throw Error(named.Where("roll_deg") + ": expected -90 to 90 degrees");
+}
+
+void ParseKind(const Fields& named, SphincterMuscleSpec* out) {
+  SphincterMuscleSpec& m = *out;
+  m.centre = named.Point("centre");
+  m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
+  m.axis_v = named.Vector("axis_v", Vec3f::UnitY());
+  m.semi_a = named.Number("semi_a");
+  m.semi_b = named.Number("semi_b");
+  m.squeeze = named.Number("squeeze", 0.3f);
+  m.protrusion = named.Number("protrusion", 0.0f);
+  if (!(m.semi_a > 0.0f)) throw Error(named.Where("semi_a") + ": must be positive");
+  if (!(m.semi_b > 0.0f)) throw Error(named.Where("semi_b") + ": must be positive");
+  if (m.axis_u.norm() < 1e-6f || m.axis_v.norm() < 1e-6f ||
+      m.axis_u.cross(m.axis_v).norm() < 1e-6f) {
+    throw Error(named.Where("axis_v") + ": axis_u and axis_v must be non-zero and not parallel");
+  }
+  if (!(m.squeeze >= -1.0f && m.squeeze <= 1.0f))
+    throw Error(named.Where("squeeze") + ": expected -1 to 1");
+}
+
 MuscleSpec ParseMuscle(const json& object, const std::string& context) {
   const Fields f(object, context);
   MuscleSpec m;
   m.name = f.String("name");
   const Fields named(object, context + " (muscle '" + m.name + "')");
-  m.type = EnumFromString(
-      named.String("type"),
-      {MuscleType::kLinear, MuscleType::kSphincter, MuscleType::kSheet, MuscleType::kRoll},
-      named.Where("type"));
+  const std::string type = named.String("type");
+  std::optional<MuscleKind> kind = MuscleKindOfType(type);
+  if (!kind) {
+    throw Error(named.Where("type") + ": unknown value '" + type + "' (expected " +
+                MuscleTypeNames() + ")");
+  }
+  m.kind = std::move(*kind);
   if (named.Has("region")) m.region = Region(named);
   if (named.Has("parts")) m.parts = PartNames(named);
   m.min = named.Number("min", 0.0f);
   m.max = named.Number("max", 1.0f);
   if (!(m.min < m.max)) throw Error(named.Where("min") + ": must be below max");
-  if (m.type == MuscleType::kLinear) {
-    m.bone = named.Point("bone");
-    m.skin = named.Point("skin");
-    m.zone_angle_deg = named.Number("zone_angle_deg");
-    m.rs = named.Number("rs");
-    m.rf = named.Number("rf");
-    m.max_pull = named.Number("max_pull");
-    m.lee_spring = named.Number("lee_spring", 1.0f);
-    if (!(m.zone_angle_deg > 0.0f && m.zone_angle_deg <= 90.0f)) {
-      throw Error(named.Where("zone_angle_deg") + ": " + std::to_string(m.zone_angle_deg) +
-                  " is outside (0, 90] degrees");
-    }
-    if (!(m.rs > 0.0f)) throw Error(named.Where("rs") + ": must be positive");
-    if (!(m.rf > m.rs)) {
-      throw Error(named.Where("rf") + ": must be greater than rs (" + std::to_string(m.rs) + ")");
-    }
-    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
-      throw Error(named.Where("skin") +
-                  ": the muscle has zero length (bone and skin are the same point)");
-    }
-    if (!(m.lee_spring > 0.0f)) throw Error(named.Where("lee_spring") + ": must be positive");
-    if (named.Has("falloff_power")) {
-      const Vec3f p = Fields::ToVector2(named.Get("falloff_power"), named.Where("falloff_power"));
-      m.angular_power = p.x();
-      m.radial_power = p.y();
-      if (!(p.x() >= 1.0f && p.x() <= 8.0f && p.y() >= 1.0f && p.y() <= 8.0f)) {
-        throw Error(named.Where("falloff_power") +
-                    ": expected [angular, radial], each 1 to 8 (1: Waters 1987)");
-      }
-    }
-    m.slide = named.Number("slide", 0.0f);
-    if (!(m.slide >= 0.0f && m.slide <= 1.0f))
-      throw Error(named.Where("slide") + ": expected 0 to 1");
-    m.bulge = named.Number("bulge", 0.0f);
-    if (!(std::abs(m.bulge) <= 0.5f))
-      throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
-    if (!(std::abs(m.max_pull) <= 1.0f))
-      throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
-  } else if (m.type == MuscleType::kSheet) {
-    m.bone = named.Point("bone");
-    m.skin = named.Point("skin");
-    m.semi_a = named.Number("semi_a");
-    m.semi_b = named.Number("semi_b");
-    m.max_pull = named.Number("max_pull");
-    m.slide = named.Number("slide", 0.0f);
-    m.bulge = named.Number("bulge", 0.0f);
-    if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
-      throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
-    if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
-      throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
-    if (!(std::abs(m.max_pull) <= 1.0f))
-      throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
-    if (!(m.slide >= 0.0f && m.slide <= 1.0f))
-      throw Error(named.Where("slide") + ": expected 0 to 1");
-    if (!(std::abs(m.bulge) <= 0.5f))
-      throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
-    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
-      throw Error(named.Where("skin") +
-                  ": the muscle has no direction (bone and skin are the same point)");
-    }
-  } else if (m.type == MuscleType::kRoll) {
-    m.centre = named.Point("centre");
-    m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
-    m.semi_a = named.Number("semi_a");
-    m.semi_b = named.Number("semi_b");
-    m.roll_deg = named.Number("roll_deg");
-    if (!(m.axis_u.norm() >= 1e-6f) || !m.axis_u.allFinite())
-      throw Error(named.Where("axis_u") + ": must be a non-zero direction");
-    if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
-      throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
-    if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
-      throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
-    if (!(std::abs(m.roll_deg) <= 90.0f))
-      throw Error(named.Where("roll_deg") + ": expected -90 to 90 degrees");
-  } else {
-    m.centre = named.Point("centre");
-    m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
-    m.axis_v = named.Vector("axis_v", Vec3f::UnitY());
-    m.semi_a = named.Number("semi_a");
-    m.semi_b = named.Number("semi_b");
-    m.squeeze = named.Number("squeeze", 0.3f);
-    m.protrusion = named.Number("protrusion", 0.0f);
-    if (!(m.semi_a > 0.0f)) throw Error(named.Where("semi_a") + ": must be positive");
-    if (!(m.semi_b > 0.0f)) throw Error(named.Where("semi_b") + ": must be positive");
-    if (m.axis_u.norm() < 1e-6f || m.axis_v.norm() < 1e-6f ||
-        m.axis_u.cross(m.axis_v).norm() < 1e-6f) {
-      throw Error(named.Where("axis_v") + ": axis_u and axis_v must be non-zero and not parallel");
-    }
-    if (!(m.squeeze >= -1.0f && m.squeeze <= 1.0f))
-      throw Error(named.Where("squeeze") + ": expected -1 to 1");
-  }
+  std::visit([&](auto& spec) { ParseKind(named, &spec); }, m.kind);
   return m;
 }
 
@@ -278,19 +296,6 @@ std::vector<Spec> ParseMirrored(const Fields& root, const char* field, const std
 
 }  // namespace
 
-const char* ToString(MuscleType value) {
-  switch (value) {
-    case MuscleType::kLinear:
-      return "linear";
-    case MuscleType::kSphincter:
-      return "sphincter";
-    case MuscleType::kSheet:
-      return "sheet";
-    case MuscleType::kRoll:
-      return "roll";
-  }
-  return "linear";
-}
 const char* ToString(LinearModel value) { return value == LinearModel::kWaters ? "waters" : "lee"; }
 const char* ToString(CombineMode value) {
   return value == CombineMode::kIndependent ? "independent" : "sequential";
@@ -328,12 +333,7 @@ RigPoint MirrorPoint(const RigPoint& point) {
 MuscleSpec Mirror(const MuscleSpec& m) {
   MuscleSpec out = m;
   out.name = MirrorName(m.name);
-  out.bone = MirrorPoint(m.bone);
-  out.skin = MirrorPoint(m.skin);
-  out.centre = MirrorPoint(m.centre);
-  // A mirror flips handedness: flipping u keeps u x v pointing the same way out of the face.
-  out.axis_u = Vec3f(m.axis_u.x(), -m.axis_u.y(), -m.axis_u.z());
-  out.axis_v = Vec3f(-m.axis_v.x(), m.axis_v.y(), m.axis_v.z());
+  out.kind = Mirror(m.kind);
   return out;
 }
 
@@ -388,6 +388,31 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
   spec.jaw.max_side = jaw.Number("max_side");
   if (!(spec.jaw.max_open_deg > 0 && spec.jaw.max_open_deg <= 45)) {
     throw Error(jaw.Where("max_open_deg") + ": expected 0 to 45 degrees");
+  }
+  // The other stages' reach (optional, each field defaulting to the built-in head's).
+  auto angle = [](const Fields& stage, const char* field, float fallback) {
+    const float value = stage.Number(field, fallback);
+    if (!(value > 0.0f && value <= 90.0f))
+      throw Error(stage.Where(field) + ": expected 0 to 90 degrees");
+    return value;
+  };
+  if (f.Has("tongue")) {
+    const Fields tongue(f.Get("tongue"), f.Where("tongue"));
+    spec.tongue.max_out = tongue.Number("max_out", spec.tongue.max_out);
+    if (!(spec.tongue.max_out > 0.0f && spec.tongue.max_out <= 1.0f))
+      throw Error(tongue.Where("max_out") + ": expected 0 to 1 face-scale units");
+  }
+  if (f.Has("eyes")) {
+    const Fields eyes(f.Get("eyes"), f.Where("eyes"));
+    spec.eyes.max_yaw_deg = angle(eyes, "max_yaw_deg", spec.eyes.max_yaw_deg);
+    spec.eyes.max_pitch_deg = angle(eyes, "max_pitch_deg", spec.eyes.max_pitch_deg);
+    spec.eyes.max_wide_deg = angle(eyes, "max_wide_deg", spec.eyes.max_wide_deg);
+  }
+  if (f.Has("head")) {
+    const Fields head(f.Get("head"), f.Where("head"));
+    spec.head.max_yaw_deg = angle(head, "max_yaw_deg", spec.head.max_yaw_deg);
+    spec.head.max_pitch_deg = angle(head, "max_pitch_deg", spec.head.max_pitch_deg);
+    spec.head.max_roll_deg = angle(head, "max_roll_deg", spec.head.max_roll_deg);
   }
   spec.muscles = ParseMirrored<MuscleSpec>(f, "muscles", src, "muscle", "muscle", ParseMuscle);
   if (f.Has("direct")) {
@@ -445,43 +470,52 @@ ordered Common(const std::string& name, MuscleRegion region, const std::vector<s
   return out;
 }
 
+// The fields of each muscle kind, after "type".
+void KindJson(const LinearMuscleSpec& m, ordered* out) {
+  (*out)["bone"] = Point(m.bone);
+  (*out)["skin"] = Point(m.skin);
+  (*out)["zone_angle_deg"] = Number(m.zone_angle_deg);
+  (*out)["rs"] = Number(m.rs);
+  (*out)["rf"] = Number(m.rf);
+  (*out)["max_pull"] = Number(m.max_pull);
+  if (m.lee_spring != 1.0f) (*out)["lee_spring"] = Number(m.lee_spring);
+  (*out)["falloff_power"] = {Number(m.angular_power), Number(m.radial_power)};
+  if (m.slide != 0.0f) (*out)["slide"] = Number(m.slide);
+  if (m.bulge != 0.0f) (*out)["bulge"] = Number(m.bulge);
+}
+
+void KindJson(const SheetMuscleSpec& m, ordered* out) {
+  (*out)["bone"] = Point(m.bone);
+  (*out)["skin"] = Point(m.skin);
+  (*out)["semi_a"] = Number(m.semi_a);
+  (*out)["semi_b"] = Number(m.semi_b);
+  (*out)["max_pull"] = Number(m.max_pull);
+  if (m.slide != 0.0f) (*out)["slide"] = Number(m.slide);
+  if (m.bulge != 0.0f) (*out)["bulge"] = Number(m.bulge);
+}
+
+void KindJson(const RollMuscleSpec& m, ordered* out) {
+  (*out)["centre"] = Point(m.centre);
+  (*out)["axis_u"] = Vector(m.axis_u);
+  (*out)["semi_a"] = Number(m.semi_a);
+  (*out)["semi_b"] = Number(m.semi_b);
+  (*out)["roll_deg"] = Number(m.roll_deg);
+}
+
+void KindJson(const SphincterMuscleSpec& m, ordered* out) {
+  (*out)["centre"] = Point(m.centre);
+  (*out)["axis_u"] = Vector(m.axis_u);
+  (*out)["axis_v"] = Vector(m.axis_v);
+  (*out)["semi_a"] = Number(m.semi_a);
+  (*out)["semi_b"] = Number(m.semi_b);
+  (*out)["squeeze"] = Number(m.squeeze);
+  (*out)["protrusion"] = Number(m.protrusion);
+}
+
 ordered MuscleJson(const MuscleSpec& m) {
   ordered out = Common(m.name, m.region, m.parts, m.min, m.max, 0.0f);
-  out["type"] = ToString(m.type);
-  if (m.type == MuscleType::kLinear) {
-    out["bone"] = Point(m.bone);
-    out["skin"] = Point(m.skin);
-    out["zone_angle_deg"] = Number(m.zone_angle_deg);
-    out["rs"] = Number(m.rs);
-    out["rf"] = Number(m.rf);
-    out["max_pull"] = Number(m.max_pull);
-    if (m.lee_spring != 1.0f) out["lee_spring"] = Number(m.lee_spring);
-    out["falloff_power"] = {Number(m.angular_power), Number(m.radial_power)};
-    if (m.slide != 0.0f) out["slide"] = Number(m.slide);
-    if (m.bulge != 0.0f) out["bulge"] = Number(m.bulge);
-  } else if (m.type == MuscleType::kSheet) {
-    out["bone"] = Point(m.bone);
-    out["skin"] = Point(m.skin);
-    out["semi_a"] = Number(m.semi_a);
-    out["semi_b"] = Number(m.semi_b);
-    out["max_pull"] = Number(m.max_pull);
-    if (m.slide != 0.0f) out["slide"] = Number(m.slide);
-    if (m.bulge != 0.0f) out["bulge"] = Number(m.bulge);
-  } else if (m.type == MuscleType::kRoll) {
-    out["centre"] = Point(m.centre);
-    out["axis_u"] = Vector(m.axis_u);
-    out["semi_a"] = Number(m.semi_a);
-    out["semi_b"] = Number(m.semi_b);
-    out["roll_deg"] = Number(m.roll_deg);
-  } else {
-    out["centre"] = Point(m.centre);
-    out["axis_u"] = Vector(m.axis_u);
-    out["axis_v"] = Vector(m.axis_v);
-    out["semi_a"] = Number(m.semi_a);
-    out["semi_b"] = Number(m.semi_b);
-    out["squeeze"] = Number(m.squeeze);
-    out["protrusion"] = Number(m.protrusion);
-  }
+  out["type"] = m.type();
+  std::visit([&](const auto& kind) { KindJson(kind, &out); }, m.kind);
   return out;
 }
 
@@ -536,6 +570,18 @@ std::string FormatRigSpec(const RigSpec& spec) {
                  {"max_open_deg", Number(spec.jaw.max_open_deg)},
                  {"max_forward", Number(spec.jaw.max_forward)},
                  {"max_side", Number(spec.jaw.max_side)}};
+  // The other stages' reach only where it is not the default (older files read the same).
+  if (!(spec.tongue == TongueSpec{})) root["tongue"] = {{"max_out", Number(spec.tongue.max_out)}};
+  if (!(spec.eyes == EyesSpec{})) {
+    root["eyes"] = {{"max_yaw_deg", Number(spec.eyes.max_yaw_deg)},
+                    {"max_pitch_deg", Number(spec.eyes.max_pitch_deg)},
+                    {"max_wide_deg", Number(spec.eyes.max_wide_deg)}};
+  }
+  if (!(spec.head == HeadSpec{})) {
+    root["head"] = {{"max_yaw_deg", Number(spec.head.max_yaw_deg)},
+                    {"max_pitch_deg", Number(spec.head.max_pitch_deg)},
+                    {"max_roll_deg", Number(spec.head.max_roll_deg)}};
+  }
   root["muscles"] = Mirrored(spec.muscles, MuscleJson);
   if (!spec.direct.empty()) root["direct"] = Mirrored(spec.direct, DirectJson);
   root["action_units"] = Configs(spec.action_units);

@@ -61,23 +61,13 @@ TEST(RigCalibrationTest, ShippedRigIsTheCalibration) {
     const MuscleSpec &a = shipped.muscles[m], &b = result.spec.muscles[m];
     const std::string what = "muscle '" + a.name + "'";
     EXPECT_EQ(a.name, b.name);
-    ExpectNear(a.bone.offset, b.bone.offset, what + ": bone");
-    ExpectNear(a.skin.offset, b.skin.offset, what + ": skin");
-    ExpectNear(a.centre.offset, b.centre.offset, what + ": centre");
-    for (const auto& [x, y, field] :
-         {std::tuple{a.zone_angle_deg, b.zone_angle_deg, "zone_angle_deg"},
-          {a.rs, b.rs, "rs"},
-          {a.rf, b.rf, "rf"},
-          {a.max_pull, b.max_pull, "max_pull"},
-          {a.slide, b.slide, "slide"},
-          {a.bulge, b.bulge, "bulge"},
-          {a.angular_power, b.angular_power, "angular_power"},
-          {a.radial_power, b.radial_power, "radial_power"},
-          {a.semi_a, b.semi_a, "semi_a"},
-          {a.semi_b, b.semi_b, "semi_b"},
-          {a.squeeze, b.squeeze, "squeeze"},
-          {a.protrusion, b.protrusion, "protrusion"}}) {
-      ExpectNear(x, y, what + ": " + field);
+    ASSERT_STREQ(a.type(), b.type()) << what;
+    // Every number the calibration fits, as the muscle's kind lays them out.
+    const MuscleFitLayout x = FitLayout(a.kind, 0.0f), y = FitLayout(b.kind, 0.0f);
+    ASSERT_EQ(x.values.size(), y.values.size()) << what;
+    for (size_t i = 0; i < x.values.size(); ++i) {
+      ExpectNear(static_cast<float>(x.values[i]), static_cast<float>(y.values[i]),
+                 what + ": fitted value " + std::to_string(i));
     }
   }
   ExpectNear(shipped.jaw.pivot_left.offset, result.spec.jaw.pivot_left.offset, "jaw: pivot_left");
@@ -114,9 +104,9 @@ TEST(RigCalibrationTest, LeftAndRightStayMirrorImages) {
   // Midline muscles keep their points on the midline.
   for (const MuscleSpec& muscle : spec.muscles) {
     if (!MirrorName(muscle.name).empty()) continue;
-    EXPECT_EQ(muscle.bone.offset.x(), 0.0f) << muscle.name;
-    EXPECT_EQ(muscle.skin.offset.x(), 0.0f) << muscle.name;
-    EXPECT_EQ(muscle.centre.offset.x(), 0.0f) << muscle.name;
+    const MuscleFitLayout layout = FitLayout(muscle.kind, 0.0f);
+    for (int i = 0; i < layout.point_values; i += 3)
+      EXPECT_EQ(layout.values[i], 0.0) << muscle.name << ": point " << i / 3;
   }
 }
 

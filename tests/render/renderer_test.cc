@@ -106,7 +106,7 @@ TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
   for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
     const auto outline = rig.MuscleOutline(static_cast<int>(m));
     // A ring of 24 segments, and the axis (linear), the pull (sheet) or the two semi-axes.
-    EXPECT_EQ(outline.size(), rig.spec().muscles[m].type == MuscleType::kSphincter ? 26u : 25u);
+    EXPECT_EQ(outline.size(), rig.spec().muscles[m].Is<SphincterMuscleSpec>() ? 26u : 25u);
     for (const auto& [from, to] : outline)
       options.overlay.push_back({from, to, Vec3f(0.0f, 1.0f, 0.0f)});
   }

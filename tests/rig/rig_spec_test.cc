@@ -38,8 +38,11 @@ TEST(RigSpecTest, ParsesAndMirrors) {
   const RigSpec spec = ParseRigSpec(MinimalRig().dump(), "r.json");
   ASSERT_EQ(spec.muscles.size(), 3u);
   EXPECT_EQ(spec.muscles[1].name, "zyg_right");
-  EXPECT_EQ(spec.muscles[1].bone.landmark, "jaw_right_1");
-  EXPECT_EQ(spec.muscles[1].bone.offset, Vec3f(0.1f, 0.1f, 0.0f));
+  const LinearMuscleSpec& twin = std::get<LinearMuscleSpec>(spec.muscles[1].kind);
+  EXPECT_EQ(twin.bone.landmark, "jaw_right_1");
+  EXPECT_EQ(twin.bone.offset, Vec3f(0.1f, 0.1f, 0.0f));
+  EXPECT_TRUE(spec.muscles[2].Is<SphincterMuscleSpec>());
+  EXPECT_STREQ(spec.muscles[2].type(), "sphincter");
   EXPECT_EQ(spec.muscles[2].region, MuscleRegion::kUpperLip);
   EXPECT_EQ(spec.action_units.at(0).first, "12");
   EXPECT_EQ(MirrorName("eye_left_yaw"), "eye_right_yaw");
@@ -128,6 +131,43 @@ TEST(RigSpecTest, DirectParameterErrorsNameTheParameterAndField) {
   json missing = WithDirect();
   missing["direct"][1].erase("centre");
   EXPECT_EQ(ErrorOf(missing), "r.json: direct[1] (parameter 'mouth_width'): centre: missing");
+}
+
+// The reach of the tongue, eyes and head: optional, defaulting to the built-in head's, written
+// only where a rig changes it (so older files read and write as before).
+TEST(RigSpecTest, StageLimitsReadAndWriteBack) {
+  const RigSpec plain = ParseRigSpec(MinimalRig().dump(), "r.json");
+  EXPECT_TRUE(plain.head == HeadSpec{});
+  EXPECT_TRUE(plain.eyes == EyesSpec{});
+  EXPECT_TRUE(plain.tongue == TongueSpec{});
+  const json plain_out = json::parse(FormatRigSpec(plain));
+  for (const char* stage : {"head", "eyes", "tongue"}) EXPECT_FALSE(plain_out.contains(stage));
+
+  json rig = MinimalRig();
+  rig["head"] = {{"max_yaw_deg", 45}};
+  rig["eyes"] = {{"max_pitch_deg", 20}, {"max_wide_deg", 8}};
+  rig["tongue"] = {{"max_out", 0.2}};
+  const RigSpec spec = ParseRigSpec(rig.dump(), "r.json");
+  EXPECT_EQ(spec.head.max_yaw_deg, 45.0f);
+  EXPECT_EQ(spec.head.max_pitch_deg, 20.0f);  // the default
+  EXPECT_EQ(spec.eyes.max_pitch_deg, 20.0f);
+  EXPECT_EQ(spec.eyes.max_wide_deg, 8.0f);
+  EXPECT_EQ(spec.eyes.max_yaw_deg, 30.0f);
+  EXPECT_EQ(spec.tongue.max_out, 0.2f);
+  const RigSpec again = ParseRigSpec(FormatRigSpec(spec), "written.json");
+  EXPECT_TRUE(again.head == spec.head);
+  EXPECT_TRUE(again.eyes == spec.eyes);
+  EXPECT_TRUE(again.tongue == spec.tongue);
+
+  json bad = MinimalRig();
+  bad["head"] = {{"max_roll_deg", 0}};
+  EXPECT_EQ(ErrorOf(bad), "r.json: head: max_roll_deg: expected 0 to 90 degrees");
+  bad = MinimalRig();
+  bad["tongue"] = {{"max_out", 2}};
+  EXPECT_EQ(ErrorOf(bad), "r.json: tongue: max_out: expected 0 to 1 face-scale units");
+  bad = MinimalRig();
+  bad["eyes"] = {{"max_yaw_deg", "far"}};
+  EXPECT_EQ(ErrorOf(bad), "r.json: eyes: max_yaw_deg: expected a number");
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 
 #include "facies/core/kd_tree.h"
 #include "facies/model/ict_head.h"
+#include "facies/rig/rig_params.h"
 #include "facies/rig/rig_spec.h"
 #include "support/test_meshes.h"
 
@@ -408,9 +409,65 @@ TEST_F(RigTest, DirectParametersMoveTheirFeatureAndNothingElse) {
               HasSubstr("direct parameter 'jaw_open': the rig already has a parameter so named"));
 }
 
+// The parameter table is the stages' declared layouts, one after another, in a fixed order.
+TEST_F(RigTest, ParamLayoutIsTheStagesInOrder) {
+  const std::vector<RigParamRange>& layout = rig_->param_layout();
+  std::vector<std::string> stages;
+  int next = 0;
+  for (const RigParamRange& range : layout) {
+    stages.push_back(range.stage);
+    EXPECT_EQ(range.first, next) << range.stage;
+    next += range.count;
+  }
+  EXPECT_EQ(next, static_cast<int>(rig_->params().size()));
+  EXPECT_EQ(stages, (std::vector<std::string>{"muscles", "jaw", "tongue", "eye_left", "eye_right",
+                                              "head", "direct"}));
+  EXPECT_EQ(layout[0].count, static_cast<int>(spec_->muscles.size()));
+  EXPECT_EQ(layout[6].count, static_cast<int>(spec_->direct.size()));
+  const std::vector<std::vector<RigParam>> declared = {
+      JawParams(), TongueParams(), EyeParams("left"), EyeParams("right"), HeadParams()};
+  for (size_t s = 0; s < declared.size(); ++s) {
+    const RigParamRange& range = layout[s + 1];
+    ASSERT_EQ(range.count, static_cast<int>(declared[s].size())) << range.stage;
+    for (int i = 0; i < range.count; ++i) {
+      const RigParam& param = rig_->params()[range.first + i];
+      EXPECT_EQ(param.name, declared[s][i].name);
+      EXPECT_EQ(param.min, declared[s][i].min) << param.name;
+      EXPECT_EQ(param.max, declared[s][i].max) << param.name;
+    }
+  }
+  EXPECT_EQ(rig_->params()[layout[1].first].name, kJawOpen);
+  EXPECT_EQ(rig_->params()[layout[2].first].name, kTongueOut);
+  EXPECT_EQ(rig_->params()[layout[5].first].name, "head_yaw");
+}
+
+// The reach of the head, gaze and tongue is the spec's: half the reach at full value is the
+// default reach at half value.
+TEST_F(RigTest, StageLimitsComeFromTheSpec) {
+  RigSpec half = *spec_;
+  half.head.max_yaw_deg = 15.0f;
+  half.head.max_roll_deg = 7.5f;
+  half.eyes.max_yaw_deg = 15.0f;
+  half.eyes.max_wide_deg = 6.0f;
+  half.tongue.max_out = 0.15f;
+  const Rig rig = Rig::Build(half, *head_);
+  const char* names[] = {"head_yaw", "head_roll", "eye_yaw_left", "eyelid_wide_right",
+                         "tongue_out"};
+  RigParams full = rig.Neutral(), halfway = rig_->Neutral();
+  for (const char* name : names) {
+    full.values[rig.FindParam(name)] = 1.0f;
+    halfway.values[rig_->FindParam(name)] = 0.5f;
+  }
+  Positions a, b;
+  rig.Deform(full, &a);
+  rig_->Deform(halfway, &b);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-5f);
+  EXPECT_GT((a - head_->positions).cwiseAbs().maxCoeff(), 1.0f);  // cm: it did move
+}
+
 TEST_F(RigTest, UnknownLandmarkNamesTheMuscle) {
   RigSpec bad = *spec_;
-  bad.muscles[3].skin.landmark = "third_eye";
+  std::get<LinearMuscleSpec>(bad.muscles[3].kind).skin.landmark = "third_eye";
   EXPECT_EQ(test::ErrorOf([&] { Rig::Build(bad, *head_); }),
             "rig 'ict_default': muscle '" + bad.muscles[3].name +
                 "': skin: unknown landmark 'third_eye'");

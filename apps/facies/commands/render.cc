@@ -89,10 +89,10 @@ void RunRender(const RenderCommandOptions& o) {
     const Rig rig = LoadRig(mesh_path, o.rig);
     for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
       // Linear muscles red, sphincters cyan, sheets yellow.
-      const MuscleType type = rig.spec().muscles[m].type;
-      const Vec3f color = type == MuscleType::kSphincter ? Vec3f(0.2f, 0.9f, 1.0f)
-                          : type == MuscleType::kSheet   ? Vec3f(1.0f, 0.85f, 0.2f)
-                                                         : Vec3f(1.0f, 0.35f, 0.2f);
+      const MuscleSpec& muscle = rig.spec().muscles[m];
+      const Vec3f color = muscle.Is<SphincterMuscleSpec>() ? Vec3f(0.2f, 0.9f, 1.0f)
+                          : muscle.Is<SheetMuscleSpec>()   ? Vec3f(1.0f, 0.85f, 0.2f)
+                                                           : Vec3f(1.0f, 0.35f, 0.2f);
       for (const auto& [from, to] : rig.MuscleOutline(static_cast<int>(m)))
         with_overlay.overlay.push_back({from, to, color});
     }

@@ -35,7 +35,7 @@ void RunRigInfo(const RigInfoOptions& options) {
   for (size_t i = 0; i < rig.params().size(); ++i) {
     const RigParam& param = rig.params()[i];
     const bool direct = i + spec.direct.size() >= rig.params().size();  // they come last
-    const std::string type = i < spec.muscles.size() ? ToString(spec.muscles[i].type)
+    const std::string type = i < spec.muscles.size() ? spec.muscles[i].type()
                              : direct                ? "direct"
                                                      : param.name.substr(0, param.name.find('_'));
     const size_t moved =

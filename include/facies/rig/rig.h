@@ -10,6 +10,7 @@
 #include "facies/core/thread_pool.h"
 #include "facies/rig/face_regions.h"
 #include "facies/rig/muscle_models.h"
+#include "facies/rig/rig_params.h"
 #include "facies/rig/rig_spec.h"
 
 namespace facies::internal {
@@ -17,50 +18,6 @@ struct EyeRig;
 }
 
 namespace facies {
-
-// Values of a rig's parameters, in the order of Rig::params().
-struct RigParams {
-  std::vector<float> values;
-};
-
-// One parameter: a muscle's contraction or a jaw motion, with its range.
-struct RigParam {
-  std::string name;
-  float min = 0.0f;
-  float max = 1.0f;
-};
-
-// The parameters every rig has after its muscles: the jaw (open 0..1, forward 0..1, side
-// -1..1 toward the subject's right .. left), the tongue (0..1), then for each eye (<side> is
-// left, then right; the subject's own) eyelid_blink_<side>, eyelid_wide_<side>,
-// eyelid_squint_<side> (0..1), eye_yaw_<side> (-1..1, toward the subject's left) and
-// eye_pitch_<side> (-1..1, up); last the head: head_yaw (-1..1, 30 degrees toward the
-// subject's left), head_pitch (-1..1, 20 degrees up) and head_roll (-1..1, 15 degrees toward
-// the subject's left shoulder), a rigid turn about the neck that fades down the neck; after
-// them the spec's direct parameters (RigSpec::direct), in file order.
-inline constexpr std::string_view kJawOpen = "jaw_open";
-inline constexpr std::string_view kJawForward = "jaw_forward";
-inline constexpr std::string_view kJawSide = "jaw_side";
-inline constexpr std::string_view kTongueOut = "tongue_out";
-
-// A muscle placed on a head: its points resolved on the rest mesh and its strengths in mesh
-// units, all its displacement needs besides the skin point (Rig::Place).
-struct PlacedMuscle {
-  MuscleType type = MuscleType::kLinear;
-  LinearModel model = LinearModel::kWaters;
-  LinearMuscleGeometry linear;
-  SphincterGeometry sphincter;
-  SheetMuscleGeometry sheet;
-  RollMuscleGeometry roll;
-  float roll_angle = 0.0f;  // roll: the turn at full contraction, radians
-  float pull = 0.0f;        // linear, sheet: displacement at full contraction where the factor is 1
-  float lee_spring = 1.0f;
-  float slide = 0.0f, bulge = 0.0f;         // linear, sheet: SlideAndBulge (bulge in mesh units)
-  float squeeze = 0.0f, protrusion = 0.0f;  // sphincter (protrusion in mesh units)
-};
-
-// The displacement of a skin point p with rest normal n at contraction k.
-Vec3f MuscleDisplacement(const PlacedMuscle& muscle, const Vec3f& p, const Vec3f& n, float k);
 
 class Rig {
  public:
@@ -74,6 +31,8 @@ class Rig {
   Rig(const Rig&);
 
   const std::vector<RigParam>& params() const { return params_; }
+  // Where each stage's parameters lie in params(), in that order (rig_params.h).
+  const std::vector<RigParamRange>& param_layout() const { return layout_; }
   // Index of a parameter, or -1.
   int FindParam(std::string_view name) const;
   // All parameters at rest (0).
@@ -100,10 +59,10 @@ class Rig {
     std::vector<float> mask;  // the region/part mask of each vertex (for sequential mode)
   };
   const Influence& influence(int muscle) const { return influences_[muscle]; }
-  // A drawing of a muscle for rigging views, as line segments in mesh units: a linear
-  // muscle's axis from bone to skin and the circle where its zone meets the fall-off start
-  // Rs; a sphincter's ellipse and its two semi-axes.
-  std::vector<std::pair<Vec3f, Vec3f>> MuscleOutline(int muscle) const;
+  // A drawing of a muscle for rigging views, as line segments in mesh units (its kind's
+  // Outline): a linear muscle's axis from bone to skin and the circle where its zone meets the
+  // fall-off start Rs; a sphincter's ellipse and its two semi-axes.
+  MuscleSegments MuscleOutline(int muscle) const;
   // Number of (vertex, muscle) pairs that move: the work of one deformation.
   size_t NumInfluences() const;
 
@@ -111,6 +70,8 @@ class Rig {
   // calibration places candidates). Throws facies::Error naming `where` for an unknown
   // landmark or a zero-length muscle.
   PlacedMuscle Place(const MuscleSpec& muscle, const std::string& where) const;
+  // The frame muscles are placed in: this rig's rest mesh, face scale and linear model.
+  MuscleFrame frame() const { return {&rest_, face_scale_, spec_.linear_model}; }
   // Per vertex, how far a muscle on these parts and this skin region may move it (0 to 1).
   std::vector<float> Mask(const std::vector<std::string>& parts, MuscleRegion region) const;
   // Area-weighted unit normals of the rest mesh, #V by 3.
@@ -118,7 +79,9 @@ class Rig {
 
  private:
   Rig();
-  Vec3f Resolve(const RigPoint& point, const std::string& where) const;
+  Vec3f Resolve(const RigPoint& point, const std::string& where) const {
+    return frame().Resolve(point, where);
+  }
   // Each stage over the vertices in [begin, end) only.
   void DeformRange(const RigParams& params, int begin, int end, Positions* positions) const;
   void ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const;
@@ -132,8 +95,13 @@ class Rig {
   float face_scale_ = 1.0f;
   FaceRegions regions_;
   std::vector<RigParam> params_;
+  std::vector<RigParamRange> layout_;
   std::vector<Influence> influences_;  // one per muscle
   std::vector<Influence> direct_;      // one per direct parameter
+  int first_jaw_param_ = 0;            // jaw_open, jaw_forward, jaw_side
+  int first_tongue_param_ = 0;         // tongue_out
+  std::vector<int> first_eye_params_;  // per eye: blink, wide, squint, yaw, pitch
+  int first_head_param_ = 0;           // yaw, pitch, roll
   int first_direct_param_ = 0;
   Positions rest_normals_;
   std::vector<PlacedMuscle> placed_;  // per muscle, for sequential mode and the outlines
@@ -144,8 +112,6 @@ class Rig {
   std::vector<int32_t> tongue_vertices_;
   std::vector<float> tongue_weights_;
   std::vector<internal::EyeRig> eyes_;  // left, right
-  int first_eye_param_ = 0;
-  int first_head_param_ = 0;
   Vec3f neck_pivot_ = Vec3f::Zero();
   std::vector<int32_t> head_vertices_;  // every vertex above the base of the neck, sorted
   std::vector<float> head_weights_;

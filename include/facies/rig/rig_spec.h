@@ -8,68 +8,37 @@
 #include <vector>
 
 #include "facies/core/types.h"
+#include "facies/rig/muscle_models.h"
+#include "facies/rig/rig_point.h"
 
 namespace facies {
 
 inline constexpr int kRigSpecVersion = 1;
 
-// A point of the rig: a landmark's position plus an offset in face-scale units, in the head's
-// frame (+x the subject's left, +y up, +z forward).
-struct RigPoint {
-  std::string landmark;
-  Vec3f offset = Vec3f::Zero();
-  bool operator==(const RigPoint&) const = default;
-};
-
-enum class MuscleType { kLinear, kSphincter, kSheet, kRoll };
-// Which linear-muscle model the rig uses (muscle_models.h).
-enum class LinearModel { kWaters, kLee };
 // How contractions combine: each from the rest pose and summed (order does not matter), or
 // each applied to the mesh the previous one left, in file order (Waters' original).
 enum class CombineMode { kIndependent, kSequential };
 // The skin a muscle may move, on top of its parts (face_regions.h).
 enum class MuscleRegion { kFace, kUpperLip, kLowerLip };
 
-const char* ToString(MuscleType value);
 const char* ToString(LinearModel value);
 const char* ToString(CombineMode value);
 const char* ToString(MuscleRegion value);
 
+// A muscle of the rig file: what every kind has, and its kind (muscle_models.h, one file each
+// in muscles/).
 struct MuscleSpec {
   std::string name;
-  MuscleType type = MuscleType::kLinear;
   MuscleRegion region = MuscleRegion::kFace;
   std::vector<std::string> parts = {"face"};  // mesh parts it may move (all, if the mesh has none)
   float min = 0.0f, max = 1.0f;               // contraction range
+  MuscleKind kind;                            // a linear muscle unless the file says otherwise
 
-  // Linear muscles (Waters 1987 / Lee et al. 1995).
-  RigPoint bone, skin;
-  float zone_angle_deg = 30.0f;  // Omega, in (0, 90]
-  float rs = 1.0f;               // fall-off start, in muscle lengths (|skin - bone|) from bone
-  float rf = 1.4f;               // fall-off finish, in muscle lengths, > rs
-  float max_pull = 0.05f;        // displacement at full contraction, face-scale units
-  float lee_spring = 1.0f;       // k of Lee's f(x, k)
-  // Fall-off exponents (muscle_models.h): 1 and 1 is Waters' 1987 formula, the default 2 and 2
-  // is C1 at the cone edge and at rf. In [1, 8].
-  float angular_power = 2.0f, radial_power = 2.0f;
-  float slide = 0.0f;  // fraction of the pull's normal part the skin slides off, in [0, 1]
-  float bulge = 0.0f;  // motion along the skin normal at full contraction, face-scale units
-
-  // Sheet muscles (and sphincters, for their size): `skin` is the insertion zone's centre,
-  // `bone` gives the fibres' direction (from skin toward bone), semi_a across the fibres and in
-  // depth, semi_b along them (face-scale units); max_pull, slide and bulge as for a linear one.
-
-  // Sphincter muscles.
-  RigPoint centre;
-  Vec3f axis_u = Vec3f::UnitX();       // direction of semi-axis a (head frame, need not be unit)
-  Vec3f axis_v = Vec3f::UnitY();       // direction of semi-axis b (made orthogonal to axis_u)
-  float semi_a = 0.3f, semi_b = 0.2f;  // face-scale units
-  float squeeze = 0.3f;     // fraction of the way to the centre at f = 1; negative pushes out
-  float protrusion = 0.0f;  // face-scale units along axis_u x axis_v
-
-  // Roll muscles: `centre` on the roll axis (the lip's root), `axis_u` its direction, semi_a
-  // along it and semi_b around it (face-scale units), and the turn at full contraction.
-  float roll_deg = 0.0f;
+  const char* type() const { return MuscleTypeName(kind); }
+  template <typename Kind>
+  bool Is() const {
+    return std::holds_alternative<Kind>(kind);
+  }
   bool operator==(const MuscleSpec&) const = default;
 };
 
@@ -100,6 +69,31 @@ struct JawSpec {
   float max_open_deg = 20.0f;
   float max_forward = 0.08f;  // face-scale units
   float max_side = 0.06f;     // face-scale units, each way
+  bool operator==(const JawSpec&) const = default;
+};
+
+// How far the other stages reach at their parameters' ends (rig.h lists the parameters). The
+// rig file may set each (docs/formats.md); these defaults are the built-in head's.
+// The tongue: tongue_out = 1 slides it this far along the mouth's forward direction.
+struct TongueSpec {
+  float max_out = 0.3f;  // face-scale units, in (0, 1]
+  bool operator==(const TongueSpec&) const = default;
+};
+// The eyes: the gaze's turn at eye_yaw / eye_pitch = +-1 and the upper lid's lift at
+// eyelid_wide = 1 (degrees, each in (0, 90]).
+struct EyesSpec {
+  float max_yaw_deg = 30.0f;
+  float max_pitch_deg = 25.0f;
+  float max_wide_deg = 12.0f;  // as the kit's measured eyeWide: the lid up 3 mm
+  bool operator==(const EyesSpec&) const = default;
+};
+// The head's rigid turn about the neck at head_yaw / head_pitch / head_roll = +-1 (degrees, each
+// in (0, 90]).
+struct HeadSpec {
+  float max_yaw_deg = 30.0f;
+  float max_pitch_deg = 20.0f;
+  float max_roll_deg = 15.0f;
+  bool operator==(const HeadSpec&) const = default;
 };
 
 // A named configuration of rig parameters (an action unit, an ARKit shape): parameter name
@@ -115,6 +109,9 @@ struct RigSpec {
   CombineMode combine = CombineMode::kIndependent;
   std::vector<MuscleSpec> muscles;
   JawSpec jaw;
+  TongueSpec tongue;
+  EyesSpec eyes;
+  HeadSpec head;
   // Direct expression parameters (brow arch, mouth width, ...), after the head's in the
   // rig's parameter list.
   std::vector<DirectSpec> direct;
@@ -143,12 +140,8 @@ std::string FormatRigSpec(const RigSpec& spec);
 // The default rig of the built-in head (DataDir()/rigs/ict_default.json).
 RigSpec DefaultRigSpec();
 
-// The mirror image of a name or landmark: "left" and "right" swapped ("" when it has neither).
-std::string MirrorName(std::string_view name);
-// A point's mirror image: the mirrored landmark (the same one on the midline), x flipped.
-RigPoint MirrorPoint(const RigPoint& point);
-// A muscle's mirror image: name and points mirrored, sphincter axes flipped so that u x v still
-// points out of the face.
+// A muscle's mirror image: name and points mirrored (its kind's Mirror: sphincter axes flipped
+// so that u x v still points out of the face).
 MuscleSpec Mirror(const MuscleSpec& m);
 // A direct parameter's mirror image: name, centre and pivot mirrored, translation x flipped.
 DirectSpec Mirror(const DirectSpec& d);
