@@ -37,7 +37,7 @@ target_compile_definitions(facies_rig_test_support PRIVATE FACIES_TEST_DATA_DIR=
 
 facies_add_test(NAME rig
   SOURCES rig/muscle_models_test.cc rig/muscle_kinds_test.cc rig/rig_spec_test.cc rig/rig_test.cc
-    rig/expressions_test.cc rig/blendshapes_test.cc
+    rig/skin_stage_test.cc rig/expressions_test.cc rig/blendshapes_test.cc
   DEPS facies_rig_test_support nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME anim

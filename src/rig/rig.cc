@@ -333,6 +333,14 @@ void Rig::Deform(const RigParams& params, Positions* positions, ThreadPool* pool
     pool->ParallelFor(rest_.NumVertices(),
                       [&](int begin, int end) { DeformRange(params, begin, end, positions); });
   }
+  // The producers after the geometric stages see the whole posed skin (skin_stage.h).
+  for (const std::shared_ptr<SkinStage>& stage : skin_stages_)
+    stage->Apply(*this, params, positions, pool);
+}
+
+void Rig::AddSkinStage(std::shared_ptr<SkinStage> stage) {
+  FACIES_CHECK(stage != nullptr);
+  skin_stages_.push_back(std::move(stage));
 }
 
 Mesh Rig::Pose(const RigParams& params) const {

@@ -2,6 +2,7 @@
 // precomputed so that a deformation touches only the vertices that move and allocates nothing.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "facies/rig/muscle_models.h"
 #include "facies/rig/rig_params.h"
 #include "facies/rig/rig_spec.h"
+#include "facies/rig/skin_stage.h"
 
 namespace facies::internal {
 struct EyeRig;
@@ -40,13 +42,20 @@ class Rig {
   // Throws facies::Error naming the first parameter outside its range (or a wrong count).
   void CheckParams(const RigParams& params) const;
 
-  // The posed positions, #V by 3: muscles (combined as the spec says), the direct
-  // parameters, then the tongue and jaw, then the lids and eyes. Allocates nothing when `positions`
-  // already has that size. With a pool, vertex ranges are deformed in parallel (the result is the
-  // same).
+  // The posed positions, #V by 3. First the geometric stages: muscles (combined as the spec
+  // says), the direct parameters, then the tongue and jaw, then the lids and eyes, then the head,
+  // each moving a vertex from its own position only; then the skin stages (skin_stage.h) on the
+  // whole posed skin, in the order added. Allocates nothing when `positions` already has that
+  // size (nor do the stages, by their contract). With a pool, vertex ranges of the geometric
+  // stages are deformed in parallel (the result is the same) and the skin stages get the pool.
   void Deform(const RigParams& params, Positions* positions, ThreadPool* pool = nullptr) const;
   // Deform() into a copy of the rest mesh.
   Mesh Pose(const RigParams& params) const;
+
+  // Adds a producer that refines the posed skin after the geometric stages (skin_stage.h says
+  // when it runs, on which thread, and who owns it). Copies of this rig share it.
+  void AddSkinStage(std::shared_ptr<SkinStage> stage);
+  const std::vector<std::shared_ptr<SkinStage>>& skin_stages() const { return skin_stages_; }
 
   float face_scale() const { return face_scale_; }
   const Mesh& rest() const { return rest_; }
@@ -115,6 +124,7 @@ class Rig {
   Vec3f neck_pivot_ = Vec3f::Zero();
   std::vector<int32_t> head_vertices_;  // every vertex above the base of the neck, sorted
   std::vector<float> head_weights_;
+  std::vector<std::shared_ptr<SkinStage>> skin_stages_;
 };
 
 }  // namespace facies
