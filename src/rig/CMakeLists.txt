@@ -8,7 +8,14 @@ facies_add_library(NAME rig
     landmark_fit.cc
     pose_catalog.cc
     muscle_models.cc
+    muscles/lee.cc
+    muscles/linear.cc
+    muscles/muscle_kind.cc
+    muscles/roll.cc
+    muscles/sheet.cc
+    muscles/sphincter.cc
     rig.cc
+    rig_params.cc
     rig_spec.cc
     shape_metrics.cc
   PUBLIC_DEPS facies::core facies::model
