@@ -5,8 +5,13 @@ target_link_libraries(facies_test_support PUBLIC facies::core PRIVATE facies_fla
 # The readers and writers, run again under the sanitizers by scripts/test (label io).
 facies_add_test(NAME core_io
   SOURCES core/obj_test.cc core/ply_test.cc core/gltf_test.cc core/mesh_io_test.cc
-    core/file_test.cc core/corrupt_input_test.cc
-  DEPS facies_test_support facies::core nlohmann_json::nlohmann_json
+    core/file_test.cc core/corrupt_input_test.cc core/json_fields_test.cc
+  DEPS facies_test_support facies::core facies_internal nlohmann_json::nlohmann_json
+  LABELS io)
+# Every JSON format's error messages and version rule (docs/formats.md, "Reading rules").
+facies_add_test(NAME formats
+  SOURCES formats/reading_rules_test.cc
+  DEPS facies_test_support facies::rig facies::anim facies::speech facies::capture facies::model
   LABELS io)
 facies_add_test(NAME core
   SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc

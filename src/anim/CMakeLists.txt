@@ -10,4 +10,4 @@ facies_add_library(NAME anim
     timeline_sampler.cc
     track.cc
   PUBLIC_DEPS facies::core facies::rig
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json)

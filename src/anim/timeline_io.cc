@@ -8,16 +8,19 @@
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
-#include "facies/core/json_text.h"
 #include "facies/core/limits.h"
 #include "facies/rig/expressions.h"
-#include "json_fields.h"
+#include "key_states_json.h"
 
 namespace facies {
 
-using internal::Fail;
-using internal::Number;
-using internal::NumberIn;
+namespace {
+
+[[noreturn]] void Fail(const std::string& where, const std::string& what) {
+  throw Error(where + ": " + what);
+}
+
+}  // namespace
 
 namespace {
 
@@ -113,54 +116,45 @@ json KeyToJson(const Key& key) {
   return out;
 }
 
-Key KeyFromJson(const json& j, const std::string& where) {
-  if (!j.is_object()) Fail(where, "expected {\"t\": seconds, \"v\": value, ...}");
+Key KeyFromJson(const internal::Field& j) {
+  j.Object("{\"t\": seconds, \"v\": value, ...}");
   Key key;
-  key.time = Number(j, "t", where);
-  key.value = static_cast<float>(Number(j, "v", where));
-  if (j.contains("interp")) {
-    if (!j["interp"].is_string()) Fail(where, "interp: expected a string");
+  key.time = j.Number("t");
+  key.value = j.Float("v");
+  if (const auto interp = j.Find("interp")) {
+    const std::string name = interp->AsString();
     try {
-      key.interpolation = KeyInterpolationFromString(j["interp"].get<std::string>());
+      key.interpolation = KeyInterpolationFromString(name);
     } catch (const Error& e) {
-      Fail(where, std::string("interp: ") + e.what());
+      interp->Fail(e.what());
     }
   }
-  if (j.contains("out_tangent"))
-    key.out_tangent = static_cast<float>(Number(j, "out_tangent", where));
-  if (j.contains("in_tangent")) key.in_tangent = static_cast<float>(Number(j, "in_tangent", where));
-  if (j.contains("bezier")) {
-    const json& b = j["bezier"];
-    if (!b.is_array() || b.size() != 4) Fail(where, "bezier: expected [x1, y1, x2, y2]");
-    for (int i = 0; i < 4; ++i) {
-      if (!b[i].is_number()) Fail(where, "bezier: expected [x1, y1, x2, y2]");
-      key.bezier[i] = b[i].get<float>();
-    }
+  if (j.Has("out_tangent")) key.out_tangent = j.Float("out_tangent");
+  if (j.Has("in_tangent")) key.in_tangent = j.Float("in_tangent");
+  if (const auto b = j.Find("bezier")) {
+    const std::vector<internal::Field> handles = b->Elements("[x1, y1, x2, y2]", 4);
+    for (int i = 0; i < 4; ++i) key.bezier[i] = handles[i].AsFloat();
   }
   return key;
 }
 
 }  // namespace
 
-void ReadKeyStates(const json& root, const std::string& source, Timeline* timeline) {
-  if (!root.contains("key_states")) return;
-  const json& states = root["key_states"];
-  const std::string where = source + ": key_states";
-  if (!states.is_object() || !states.contains("keys") || !states["keys"].is_array()) {
-    Fail(where,
-         "expected {\"ease\": \"linear\" | \"cubic\", \"keys\": [{\"t\": seconds, \"mesh\": file}, "
-         "...]}");
+void internal::ReadKeyStates(const Field& root, Timeline* timeline) {
+  const std::optional<Field> states = root.Find("key_states");
+  if (!states) return;
+  states->Object(
+      "{\"ease\": \"linear\" | \"cubic\", \"keys\": [{\"t\": seconds, \"mesh\": file}, ...]}");
+  timeline->state_ease = StateEase::kLinear;
+  if (const auto ease = states->Find("ease")) {
+    timeline->state_ease =
+        ease->AsEnum<StateEase>({{"linear", StateEase::kLinear}, {"cubic", StateEase::kCubic}});
   }
-  const std::string ease = states.value("ease", "linear");
-  if (ease != "linear" && ease != "cubic")
-    Fail(where, "ease: expected linear or cubic, got '" + ease + "'");
-  timeline->state_ease = ease == "cubic" ? StateEase::kCubic : StateEase::kLinear;
-  for (size_t k = 0; k < states["keys"].size(); ++k) {
-    const json& key = states["keys"][k];
-    const std::string at = where + ".keys[" + std::to_string(k) + "]";
-    if (!key.is_object() || !key.contains("mesh") || !key["mesh"].is_string())
-      Fail(at, "mesh: expected a file name");
-    timeline->key_states.push_back({Number(key, "t", at), key["mesh"].get<std::string>()});
+  const Field keys = states->Get("keys", "[{\"t\": seconds, \"mesh\": file}, ...]");
+  for (const Field& key : keys.Elements("[{\"t\": seconds, \"mesh\": file}, ...]")) {
+    key.Object("{\"t\": seconds, \"mesh\": file}");
+    const double time = key.Number("t");
+    timeline->key_states.push_back({time, key.String("mesh", std::nullopt, "a file name")});
   }
 }
 
@@ -200,79 +194,51 @@ std::string TimelineToJson(const Timeline& timeline) {
 }
 
 Timeline TimelineFromJson(std::string_view text, std::string_view source_view) {
+  using internal::Field;
+  using internal::Range;
   const std::string source(source_view);
-  json::parser_callback_t no_callback = nullptr;
-  CheckJsonNesting(text, source);
-  json root = json::parse(text.begin(), text.end(), no_callback, /*allow_exceptions=*/false);
-  if (root.is_discarded()) Fail(source, "not valid JSON");
-  if (!root.is_object() || !root.contains("facies_timeline"))
+  const json document = internal::ParseJson(text, source);
+  const Field root(document, source);
+  if (!root.Has("facies_timeline"))
     Fail(source, "expected a facies timeline ({\"facies_timeline\": 1, ...})");
-  const json& version = root["facies_timeline"];
-  if (!version.is_number_integer() || version.get<int>() > kTimelineVersion ||
-      version.get<int>() < 1) {
-    Fail(source,
-         "facies_timeline: version " + version.dump() + " is not one this facies reads (1)");
-  }
+  root.Get("facies_timeline").AsVersion(kTimelineVersion);
   Timeline timeline;
-  timeline.duration = NumberIn(root, "duration", source, 0.0, limits::kMaxDurationSeconds);
-  if (root.contains("fps"))
-    timeline.fps = NumberIn(root, "fps", source, limits::kMinFps, limits::kMaxFps);
-  const auto layers = root.find("layers");
-  if (layers == root.end() || !layers->is_array()) Fail(source, "layers: expected an array");
-  for (size_t l = 0; l < layers->size(); ++l) {
-    const json& j = (*layers)[l];
-    const std::string where = source + ": layers[" + std::to_string(l) + "]";
-    if (!j.is_object()) Fail(where, "expected an object");
+  timeline.duration =
+      root.Number("duration", Range::Closed(0.0, limits::kMaxDurationSeconds), {}, "seconds");
+  if (root.Has("fps"))
+    timeline.fps = root.Number("fps", Range::Closed(limits::kMinFps, limits::kMaxFps));
+  const Field layers = root.Get("layers", "an array of layers");
+  for (const Field& j : layers.Elements("an array of layers")) {
+    j.Object();
     Layer layer;
-    if (j.contains("name")) {
-      if (!j["name"].is_string()) Fail(where, "name: expected a string");
-      layer.name = j["name"].get<std::string>();
-    }
-    if (j.contains("mode")) {
-      if (!j["mode"].is_string()) Fail(where, "mode: expected a string");
+    if (j.Has("name")) layer.name = j.String("name");
+    if (const auto mode = j.Find("mode")) {
+      const std::string name = mode->AsString();
       try {
-        layer.mode = LayerModeFromString(j["mode"].get<std::string>());
+        layer.mode = LayerModeFromString(name);
       } catch (const Error& e) {
-        Fail(where, std::string("mode: ") + e.what());
+        mode->Fail(e.what());
       }
     }
-    if (j.contains("weight")) layer.weight = static_cast<float>(Number(j, "weight", where));
-    if (j.contains("weight_keys")) {
-      const json& keys = j["weight_keys"];
-      if (!keys.is_array()) Fail(where, "weight_keys: expected an array of keys");
-      for (size_t k = 0; k < keys.size(); ++k) {
-        layer.weight_keys.keys.push_back(
-            KeyFromJson(keys[k], where + ".weight_keys[" + std::to_string(k) + "]"));
-      }
+    if (j.Has("weight")) layer.weight = j.Float("weight");
+    if (const auto keys = j.Find("weight_keys")) {
+      for (const Field& key : keys->Elements("an array of keys"))
+        layer.weight_keys.keys.push_back(KeyFromJson(key));
     }
-    if (j.contains("groups")) {
-      if (!j["groups"].is_array()) Fail(where, "groups: expected an array of group names");
-      for (const json& g : j["groups"]) {
-        if (!g.is_string()) Fail(where, "groups: expected an array of group names");
-        layer.groups.push_back(g.get<std::string>());
-      }
-    }
-    const auto tracks = j.find("tracks");
-    if (tracks == j.end() || !tracks->is_array()) Fail(where, "tracks: expected an array");
-    for (size_t t = 0; t < tracks->size(); ++t) {
-      const json& jt = (*tracks)[t];
-      const std::string track_where = where + ".tracks[" + std::to_string(t) + "]";
-      if (!jt.is_object() || !jt.contains("name") || !jt["name"].is_string())
-        Fail(track_where, "name: expected a string");
+    if (const auto groups = j.Find("groups"))
+      layer.groups = groups->AsStrings("an array of group names");
+    const Field tracks = j.Get("tracks", "an array of tracks");
+    for (const Field& jt : tracks.Elements("an array of tracks")) {
       Track track;
-      track.name = jt["name"].get<std::string>();
-      const auto keys = jt.find("keys");
-      if (keys == jt.end() || !keys->is_array())
-        Fail(track_where + " ('" + track.name + "')", "keys: expected an array");
-      for (size_t k = 0; k < keys->size(); ++k) {
-        track.keys.push_back(KeyFromJson(
-            (*keys)[k], track_where + " ('" + track.name + "').keys[" + std::to_string(k) + "]"));
-      }
+      track.name = jt.Object().String("name");
+      const Field named = jt.Noted("'" + Excerpt(track.name) + "'");
+      for (const Field& key : named.Get("keys", "an array of keys").Elements("an array of keys"))
+        track.keys.push_back(KeyFromJson(key));
       layer.tracks.push_back(std::move(track));
     }
     timeline.layers.push_back(std::move(layer));
   }
-  ReadKeyStates(root, source, &timeline);
+  internal::ReadKeyStates(root, &timeline);
   timeline.Validate(source);
   return timeline;
 }

@@ -9,4 +9,4 @@ facies_add_library(NAME capture
     triangulation.cc
     two_photo.cc
   PUBLIC_DEPS facies::core facies::model Eigen3::Eigen
-  PRIVATE_DEPS Ceres::ceres nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS Ceres::ceres $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json)

@@ -4,27 +4,16 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
-#include "facies/core/json_text.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies {
 namespace {
 
-using nlohmann::json;
-
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
+using internal::Field;
 
 template <int N>
-Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != N) Fail(where, "expected " + std::to_string(N) + " numbers");
-  Eigen::Matrix<double, N, 1> out;
-  for (int i = 0; i < N; ++i) {
-    if (!j[i].is_number()) Fail(where, "expected " + std::to_string(N) + " numbers");
-    out(i) = j[i].get<double>();
-  }
-  if (!out.allFinite()) Fail(where, "not finite");
-  return out;
+Eigen::Matrix<double, N, 1> Vector(const Field& value) {
+  return value.AsVector<N>(std::to_string(N) + " numbers");
 }
 
 }  // namespace
@@ -32,61 +21,44 @@ Eigen::Matrix<double, N, 1> Vector(const json& j, const std::string& where) {
 CaptureProject ParseCaptureProject(std::string_view text, std::string_view source_view,
                                    const std::filesystem::path& folder) {
   const std::string source(source_view);
-  CheckJsonNesting(text, source);
-  const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
-  if (root.is_discarded()) Fail(source, "not valid JSON");
-  if (!root.is_object() || !root.contains("facies_capture"))
-    Fail(source, "expected a capture project ({\"facies_capture\": 1, ...})");
-  if (!root["facies_capture"].is_number_integer() ||
-      root["facies_capture"].get<int>() != kCaptureProjectVersion) {
-    Fail(source, "facies_capture: version " + root["facies_capture"].dump() +
-                     " is not one this facies reads (1)");
-  }
+  const nlohmann::json document = internal::ParseJson(text, source);
+  const Field root(document, source);
+  if (!root.Has("facies_capture"))
+    throw Error(source + ": expected a capture project ({\"facies_capture\": 1, ...})");
+  root.Get("facies_capture").AsVersion(kCaptureProjectVersion);
   CaptureProject project;
   project.folder = folder;
-  if (root.contains("reference_points")) {
-    const json& refs = root["reference_points"];
-    if (!refs.is_object()) Fail(source, "reference_points: expected {name: [x, y, z]}");
-    for (const auto& [name, value] : refs.items())
-      project.reference_points[name] = Vector<3>(value, source + ": reference_points." + name);
+  if (const auto refs = root.Find("reference_points")) {
+    for (const auto& [name, value] : refs->Members("{name: [x, y, z]}"))
+      project.reference_points[name] = Vector<3>(value);
   }
-  if (!root.contains("photos") || !root["photos"].is_array() || root["photos"].empty())
-    Fail(source, "photos: expected an array of photos");
-  const json& photos = root["photos"];
-  for (size_t i = 0; i < photos.size(); ++i) {
-    const json& p = photos[i];
-    const std::string where = source + ": photos[" + std::to_string(i) + "]";
-    if (!p.is_object()) Fail(where, "expected {\"name\": ..., \"points\": {...}}");
+  const Field photos = root.Get("photos", "an array of photos");
+  if (!photos.IsArray() || photos.Size() == 0) photos.Expected("an array of photos");
+  for (const Field& p : photos.Elements("an array of photos")) {
+    p.Object("{\"name\": ..., \"points\": {...}}");
     CapturePhoto photo;
-    photo.name = p.contains("name") && p["name"].is_string() ? p["name"].get<std::string>()
-                                                             : "photo " + std::to_string(i);
-    if (p.contains("image")) {
-      if (!p["image"].is_string()) Fail(where, "image: expected a file name");
-      photo.image = p["image"].get<std::string>();
-    }
-    if (!p.contains("points") || !p["points"].is_object())
-      Fail(where, "points: expected {name: [x, y]} (measured pixels)");
-    for (const auto& [name, value] : p["points"].items())
-      photo.pixels[name] = Vector<2>(value, where + ".points." + name);
+    // An unnamed (or oddly named) photo is called by its place in the list.
+    const std::optional<Field> name = p.Find("name");
+    photo.name = name && name->IsString() ? name->AsString()
+                                          : "photo " + std::to_string(project.photos.size());
+    if (p.Has("image")) photo.image = p.String("image", std::nullopt, "a file name");
+    const Field points = p.Get("points", "{name: [x, y]} (measured pixels)");
+    for (const auto& [point, value] : points.Members("{name: [x, y]} (measured pixels)"))
+      photo.pixels[point] = Vector<2>(value);
     project.photos.push_back(std::move(photo));
   }
-  if (root.contains("options")) {
-    const json& o = root["options"];
-    const std::string where = source + ": options";
-    if (!o.is_object()) Fail(where, "expected an object");
-    auto flag = [&](const char* name, bool* value) {
-      if (!o.contains(name)) return;
-      if (!o[name].is_boolean()) Fail(where + "." + name, "expected true or false");
-      *value = o[name].get<bool>();
-    };
-    flag("distortion", &project.calibration.distortion);
-    flag("refine", &project.calibration.refine);
-    flag("bundle_adjust", &project.bundle_adjust);
-    flag("ransac", &project.triangulation.ransac);
+  if (const auto o = root.Find("options")) {
+    o->Object();
+    for (const auto& [key, value] : {std::pair{"distortion", &project.calibration.distortion},
+                                     std::pair{"refine", &project.calibration.refine},
+                                     std::pair{"bundle_adjust", &project.bundle_adjust},
+                                     std::pair{"ransac", &project.triangulation.ransac}}) {
+      *value = o->Bool(key, *value);
+    }
     try {
       project.calibration.Check();
     } catch (const Error& e) {
-      Fail(where, e.what());
+      o->Fail(e.what());
     }
   }
   return project;

@@ -1,3 +1,10 @@
+# The library's private headers shared across modules (src/internal/facies_internal/: the JSON
+# field reader, compiled into core). Build-tree only: never installed, so no public header and
+# no installed target depends on it; each module links it privately.
+add_library(facies_internal INTERFACE)
+target_include_directories(facies_internal INTERFACE ${PROJECT_SOURCE_DIR}/src/internal)
+target_link_libraries(facies_internal INTERFACE nlohmann_json::nlohmann_json)
+
 facies_add_library(NAME core
   SOURCES
     adjacency.cc
@@ -5,6 +12,7 @@ facies_add_library(NAME core
     check.cc
     data_dir.cc
     file.cc
+    json_fields.cc
     json_text.cc
     kd_tree.cc
     limits.cc
@@ -21,7 +29,7 @@ facies_add_library(NAME core
     io/obj.cc
     io/ply.cc
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads
-  PRIVATE_DEPS nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
+  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
     nanoflann::nanoflann PkgConfig::STB)
 target_compile_definitions(facies_core PRIVATE
   FACIES_SOURCE_DATA_DIR="${FACIES_SOURCE_DATA_DIR}"

@@ -16,4 +16,4 @@ facies_add_library(NAME model
     welded_mesh.cc
     surface_io.cc
   PUBLIC_DEPS facies::core
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 
 #include "bspline_basis.h"
 #include "facies/core/error.h"
+#include "facies/model/surface_io.h"
 #include "fit_terms.h"
 
 namespace facies {
@@ -107,7 +108,7 @@ NurbsSurface FitNurbs(const Mesh& mesh, const std::string& part, const NurbsFitO
 }
 
 std::string NurbsToJson(const NurbsSurface& s, int segments_u, int segments_v) {
-  nlohmann::ordered_json root = {{"facies_nurbs", 1},
+  nlohmann::ordered_json root = {{"facies_nurbs", kSurfaceVersion},
                                  {"degree", {s.degree_u, s.degree_v}},
                                  {"count", {s.count_u, s.count_v}},
                                  {"knots_u", s.knots_u},

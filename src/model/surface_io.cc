@@ -8,16 +8,19 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
-#include "facies/core/json_text.h"
 #include "facies/core/limits.h"
 #include "facies/model/adaptive_tessellation.h"
 #include "facies/model/hierarchical_surface.h"
 #include "facies/model/nurbs.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies {
 namespace {
 
 using nlohmann::json;
+
+using internal::Field;
+using internal::Range;
 
 [[noreturn]] void Fail(const std::string& where, const std::string& what) {
   throw Error(where + ": " + what);
@@ -25,79 +28,51 @@ using nlohmann::json;
 
 // Every length, coordinate and parameter in a surface file: finite and within
 // limits::kMaxCoordinate, so that sampling and tessellation keep their precision.
-bool InRange(double value) { return std::abs(value) <= limits::kMaxCoordinate; }
+const Range kCoordinate = Range::Within(limits::kMaxCoordinate);
 
-double Number(const json& j, const char* field, const std::string& where) {
-  if (!j.contains(field) || !j[field].is_number()) Fail(where + "." + field, "expected a number");
-  const double value = j[field].get<double>();
-  if (!InRange(value)) {
-    Fail(where + "." + field, "expected a number within +-" + FormatNumber(limits::kMaxCoordinate) +
-                                  ", got " + Excerpt(j[field].dump()));
-  }
-  return value;
+double Number(const Field& j, const char* field) { return j.Number(field, kCoordinate); }
+
+// A JSON [x, y, z] of coordinates.
+Eigen::Vector3d Xyz(const Field& value, const char* what = "[x, y, z]") {
+  return value.AsVector<3>(what, kCoordinate, "coordinates");
 }
 
-// A JSON [x, y, z]; anything else fails at `at` with `what`.
-Eigen::Vector3d Xyz(const json& value, const std::string& at,
-                    const char* what = "expected [x, y, z]") {
-  if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() ||
-      !value[2].is_number())
-    Fail(at, what);
-  const Eigen::Vector3d xyz(value[0].get<double>(), value[1].get<double>(), value[2].get<double>());
-  if (!InRange(xyz.x()) || !InRange(xyz.y()) || !InRange(xyz.z())) {
-    Fail(at, "expected coordinates within +-" + FormatNumber(limits::kMaxCoordinate) + ", got " +
-                 Excerpt(value.dump()));
-  }
-  return xyz;
-}
-
-Eigen::Vector3d Vector(const json& j, const char* field, const std::string& where) {
-  const std::string at = where + "." + field;
-  if (!j.contains(field)) Fail(at, "expected [x, y, z]");
-  return Xyz(j[field], at);
-}
+Eigen::Vector3d Vector(const Field& j, const char* field) { return Xyz(j.Get(field, "[x, y, z]")); }
 
 // `depth` (the nesting) and `*read_so_far` (shapes) are both bounded (limits::kMaxCsgDepth and
 // kMaxCsgShapes), since the field calls every shape at every sample, through one call per level.
-ImplicitField Shape(const json& j, const std::string& where, int depth, int* read_so_far) {
+ImplicitField Shape(const Field& j, int depth, int* read_so_far) {
   using namespace implicit;
   if (depth > limits::kMaxCsgDepth) {
-    Fail(where, "shapes are nested more than " + std::to_string(limits::kMaxCsgDepth) + " deep");
+    j.Fail("shapes are nested more than " + std::to_string(limits::kMaxCsgDepth) + " deep");
   }
   if (++*read_so_far > limits::kMaxCsgShapes) {
-    Fail(where, "more than " + std::to_string(limits::kMaxCsgShapes) + " shapes in one scene");
+    j.Fail("more than " + std::to_string(limits::kMaxCsgShapes) + " shapes in one scene");
   }
-  if (!j.is_object() || j.size() != 1)
-    Fail(where, "expected one shape: {\"sphere\": {...}}, {\"union\": [...]}, ...");
-  // Not a structured binding: clang 14 cannot capture one in the lambda below.
-  const std::string kind = j.items().begin().key();
-  const json& body = j.items().begin().value();
-  const std::string at = where + "." + Excerpt(kind, 24);
+  if (!j.IsObject() || j.Size() != 1)
+    j.Expected("one shape: {\"sphere\": {...}}, {\"union\": [...]}, ...");
+  const std::string kind = j.json().items().begin().key();
+  const Field body = j.Get(kind);
   auto list = [&](size_t at_least) {
-    // By pointer: a conditional of json values would copy the whole subtree, recursively.
-    static const json kNone;
-    const json* list_of = &kNone;
-    if (body.is_array()) list_of = &body;
-    if (body.is_object() && body.contains("shapes")) list_of = &body["shapes"];
-    const json& shapes = *list_of;
-    if (!shapes.is_array() || shapes.size() < at_least)
-      Fail(at, "expected " + std::to_string(at_least) + " or more shapes");
+    const std::optional<Field> listed = body.IsObject() ? body.Find("shapes") : std::nullopt;
+    const Field& shapes = listed ? *listed : body;
+    const std::string what = std::to_string(at_least) + " or more shapes";
+    if (!shapes.IsArray() || shapes.Size() < at_least) shapes.Expected(what);
     std::vector<ImplicitField> out;
-    for (size_t i = 0; i < shapes.size(); ++i)
-      out.push_back(Shape(shapes[i], at + "[" + std::to_string(i) + "]", depth + 1, read_so_far));
+    for (const Field& shape : shapes.Elements(what))
+      out.push_back(Shape(shape, depth + 1, read_so_far));
     return out;
   };
-  if (kind == "sphere") return Sphere(Vector(body, "centre", at), Number(body, "radius", at));
-  if (kind == "ellipsoid") return Ellipsoid(Vector(body, "centre", at), Vector(body, "radii", at));
-  if (kind == "box") return Box(Vector(body, "centre", at), Vector(body, "half_sizes", at));
+  if (kind == "sphere") return Sphere(Vector(body, "centre"), Number(body, "radius"));
+  if (kind == "ellipsoid") return Ellipsoid(Vector(body, "centre"), Vector(body, "radii"));
+  if (kind == "box") return Box(Vector(body, "centre"), Vector(body, "half_sizes"));
   if (kind == "capsule")
-    return Capsule(Vector(body, "a", at), Vector(body, "b", at), Number(body, "radius", at));
+    return Capsule(Vector(body, "a"), Vector(body, "b"), Number(body, "radius"));
   if (kind == "cylinder")
-    return Cylinder(Vector(body, "point", at), Vector(body, "axis", at),
-                    Number(body, "radius", at));
+    return Cylinder(Vector(body, "point"), Vector(body, "axis"), Number(body, "radius"));
   if (kind == "torus")
-    return Torus(Vector(body, "centre", at), Number(body, "major", at), Number(body, "minor", at));
-  if (kind == "plane") return Plane(Vector(body, "normal", at), Number(body, "offset", at));
+    return Torus(Vector(body, "centre"), Number(body, "major"), Number(body, "minor"));
+  if (kind == "plane") return Plane(Vector(body, "normal"), Number(body, "offset"));
   if (kind == "union" || kind == "intersection") {
     std::vector<ImplicitField> shapes = list(2);
     ImplicitField out = shapes[0];
@@ -113,73 +88,61 @@ ImplicitField Shape(const json& j, const std::string& where, int depth, int* rea
   }
   if (kind == "smooth_union") {
     std::vector<ImplicitField> shapes = list(2);
-    const double radius = Number(body, "radius", at);
+    const double radius = Number(body, "radius");
     ImplicitField out = shapes[0];
     for (size_t i = 1; i < shapes.size(); ++i) out = SmoothUnion(out, shapes[i], radius);
     return out;
   }
   if (kind == "transform") {
+    body.Object();
     Eigen::Affine3d world_from_local = Eigen::Affine3d::Identity();
-    if (body.contains("translate")) world_from_local.translate(Vector(body, "translate", at));
-    if (body.contains("rotate_deg")) {
-      const Eigen::Vector3d r = Vector(body, "rotate_deg", at) * M_PI / 180.0;
+    if (body.Has("translate")) world_from_local.translate(Vector(body, "translate"));
+    if (body.Has("rotate_deg")) {
+      const Eigen::Vector3d r = Vector(body, "rotate_deg") * M_PI / 180.0;
       world_from_local.rotate(Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
                               Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
                               Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()));
     }
-    if (!body.contains("shape")) Fail(at, "shape: missing");
-    return Transform(Shape(body["shape"], at + ".shape", depth + 1, read_so_far),
+    return Transform(Shape(body.Get("shape", "a shape"), depth + 1, read_so_far),
                      world_from_local.matrix());
   }
-  Fail(at,
-       "unknown shape (sphere, ellipsoid, box, capsule, cylinder, torus, plane, union, "
-       "intersection, difference, smooth_union, transform)");
+  body.Fail(
+      "unknown shape (sphere, ellipsoid, box, capsule, cylinder, torus, plane, union, "
+      "intersection, difference, smooth_union, transform)");
 }
 
-std::vector<double> Numbers(const json& j, const char* field, const std::string& where) {
-  if (!j.contains(field) || !j[field].is_array()) Fail(where + "." + field, "expected numbers");
-  std::vector<double> out;
-  for (const json& v : j[field]) {
-    if (!v.is_number() || !InRange(v.get<double>()))
-      Fail(where + "." + field,
-           "expected numbers within +-" + FormatNumber(limits::kMaxCoordinate));
-    out.push_back(v.get<double>());
-  }
-  return out;
+std::vector<double> Numbers(const Field& j, const char* field) {
+  return j.Get(field, "numbers").AsNumbers(kCoordinate);
 }
 
-Mesh Nurbs(const json& root, const std::string& source, std::optional<double> tolerance,
-           int64_t max_samples) {
+Mesh Nurbs(const Field& root, std::optional<double> tolerance, int64_t max_samples) {
+  const std::string& source = root.source();
   NurbsSurface s;
-  if (root.contains("sphere")) {
-    s = NurbsSurface::Sphere(Number(root["sphere"], "radius", source + ": sphere"));
-  } else if (root.contains("cylinder")) {
-    const std::string at = source + ": cylinder";
-    s = NurbsSurface::Cylinder(Number(root["cylinder"], "radius", at),
-                               Number(root["cylinder"], "height", at));
+  if (const auto sphere = root.Find("sphere")) {
+    s = NurbsSurface::Sphere(Number(*sphere, "radius"));
+  } else if (const auto cylinder = root.Find("cylinder")) {
+    s = NurbsSurface::Cylinder(Number(*cylinder, "radius"), Number(*cylinder, "height"));
   } else {
-    const std::vector<double> degree = Numbers(root, "degree", source);
-    const std::vector<double> count = Numbers(root, "count", source);
+    const std::vector<double> degree = Numbers(root, "degree");
+    const std::vector<double> count = Numbers(root, "count");
     if (degree.size() != 2 || count.size() != 2) Fail(source, "degree, count: expected [u, v]");
     for (const double d : degree) {
       if (d != std::floor(d) || d < 1 || d > 15)
-        Fail(source + ": degree", "expected 1..15 each way");
+        root.Get("degree").Expected("whole numbers 1..15 each way");
     }
     for (const double c : count) {
       if (c != std::floor(c) || c < 2 || c > 4096)
-        Fail(source + ": count", "expected 2..4096 each way");
+        root.Get("count").Expected("whole numbers 2..4096 each way");
     }
     s.degree_u = static_cast<int>(degree[0]);
     s.degree_v = static_cast<int>(degree[1]);
     s.count_u = static_cast<int>(count[0]);
     s.count_v = static_cast<int>(count[1]);
-    s.knots_u = Numbers(root, "knots_u", source);
-    s.knots_v = Numbers(root, "knots_v", source);
-    if (!root.contains("points") || !root["points"].is_array())
-      Fail(source + ": points", "expected [[x, y, z], ...]");
-    for (size_t i = 0; i < root["points"].size(); ++i)
-      s.points.push_back(Xyz(root["points"][i], source + ": points[" + std::to_string(i) + "]"));
-    if (root.contains("weights")) s.weights = Numbers(root, "weights", source);
+    s.knots_u = Numbers(root, "knots_u");
+    s.knots_v = Numbers(root, "knots_v");
+    for (const Field& point : root.Get("points", "[[x, y, z], ...]").Elements("[[x, y, z], ...]"))
+      s.points.push_back(Xyz(point));
+    if (root.Has("weights")) s.weights = Numbers(root, "weights");
   }
   try {
     s.Validate();
@@ -188,42 +151,34 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
   }
   // Hierarchical overlays (Forsey-Bartels), if any.
   HierarchicalSurface h{s, {}};
-  if (root.contains("overlays")) {
-    if (!root["overlays"].is_array()) Fail(source + ": overlays", "expected an array");
-    for (size_t i = 0; i < root["overlays"].size(); ++i) {
-      const std::string at = source + ": overlays[" + std::to_string(i) + "]";
-      const json& o = root["overlays"][i];
-      if (!o.is_object()) Fail(at, "expected an object");
-      const std::vector<double> rect = Numbers(o, "rect", at), count = Numbers(o, "count", at);
-      if (rect.size() != 4) Fail(at + ".rect", "expected [u0, u1, v0, v1]");
+  if (const auto overlays = root.Find("overlays")) {
+    for (const Field& o : overlays->Elements()) {
+      o.Object();
+      const std::vector<double> rect = Numbers(o, "rect"), count = Numbers(o, "count");
+      if (rect.size() != 4) o.Get("rect").Expected("[u0, u1, v0, v1]");
       if (count.size() != 2 || count[0] != std::floor(count[0]) || count[1] != std::floor(count[1]))
-        Fail(at + ".count", "expected [count_u, count_v]");
+        o.Get("count").Expected("[count_u, count_v]");
       SurfaceOverlay overlay;
       overlay.u0 = rect[0], overlay.u1 = rect[1], overlay.v0 = rect[2], overlay.v1 = rect[3];
       overlay.count_u = static_cast<int>(std::clamp(count[0], -1.0, 1e6));
       overlay.count_v = static_cast<int>(std::clamp(count[1], -1.0, 1e6));
-      if (!o.contains("offsets") || !o["offsets"].is_array())
-        Fail(at + ".offsets", "expected [[x, y, z], ...]");
-      for (const json& d : o["offsets"])
-        overlay.offsets.push_back(Xyz(d, at + ".offsets", "expected [[x, y, z], ...]"));
+      for (const Field& d : o.Get("offsets", "[[x, y, z], ...]").Elements("[[x, y, z], ...]"))
+        overlay.offsets.push_back(Xyz(d));
       try {
         overlay.Validate();
       } catch (const Error& e) {
-        Fail(at, e.what());
+        o.Fail(e.what());
       }
       h.overlays.push_back(std::move(overlay));
     }
   }
   // Adaptive, the mesh within a distance of the surface: the caller's tolerance, else the
   // file's {"tolerance": t}.
+  const std::optional<Field> tessellation = root.Find("tessellation");
   if (tolerance) {
     if (!(*tolerance > 0)) Fail(source, "the tolerance must be a positive distance");
-  } else if (root.contains("tessellation") && root["tessellation"].is_object()) {
-    const json& t = root["tessellation"];
-    if (!t.contains("tolerance") || !t["tolerance"].is_number() ||
-        !(t["tolerance"].get<double>() > 0))
-      Fail(source + ": tessellation.tolerance", "expected a positive distance");
-    tolerance = t["tolerance"].get<double>();
+  } else if (tessellation && tessellation->IsObject()) {
+    tolerance = tessellation->Number("tolerance", Range::Above(0.0), std::nullopt, "a distance");
   }
   if (tolerance) {
     AdaptiveTessellationOptions options;
@@ -236,11 +191,12 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
     }
   }
   int su = 48, sv = 24;
-  if (root.contains("tessellation")) {
-    const std::vector<double> t = Numbers(root, "tessellation", source);
+  if (tessellation) {
+    const char* what = "[segments_u, segments_v], 1..4096, or {\"tolerance\": distance}";
+    if (!tessellation->IsArray()) tessellation->Expected(what);
+    const std::vector<double> t = tessellation->AsNumbers(kCoordinate);
     if (t.size() != 2 || t[0] < 1 || t[1] < 1 || t[0] > 4096 || t[1] > 4096)
-      Fail(source + ": tessellation",
-           "expected [segments_u, segments_v], 1..4096, or {\"tolerance\": distance}");
+      tessellation->Expected(what);
     su = static_cast<int>(t[0]);
     sv = static_cast<int>(t[1]);
   }
@@ -257,29 +213,28 @@ Mesh Nurbs(const json& root, const std::string& source, std::optional<double> to
 Mesh SurfaceFromJson(std::string_view text, std::string_view source_view,
                      const SurfaceReadOptions& read) {
   const std::string source(source_view);
-  CheckJsonNesting(text, source);
-  const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
-  if (root.is_discarded()) Fail(source, "not valid JSON");
-  if (root.is_object() && root.contains("facies_nurbs"))
-    return Nurbs(root, source, read.tolerance, read.max_samples);
+  const json document = internal::ParseJson(text, source);
+  const Field root(document, source);
+  if (const auto version = root.Find("facies_nurbs")) {
+    version->AsVersion(kSurfaceVersion);
+    return Nurbs(root, read.tolerance, read.max_samples);
+  }
   if (read.tolerance)
     Fail(source, "a tolerance applies to NURBS surfaces; an implicit scene has its grid");
-  if (!root.is_object() || !root.contains("facies_implicit"))
+  if (!root.Has("facies_implicit"))
     Fail(source, "expected {\"facies_nurbs\": 1, ...} or {\"facies_implicit\": 1, ...}");
-  if (!root.contains("shape")) Fail(source, "shape: missing");
+  root.Get("facies_implicit").AsVersion(kSurfaceVersion);
   int read_so_far = 0;
-  const ImplicitField field = Shape(root["shape"], source + ": shape", 0, &read_so_far);
-  if (!root.contains("grid") || !root["grid"].is_object())
-    Fail(source, "grid: expected {min, max, spacing}");
-  const json& grid = root["grid"];
-  const std::string at = source + ": grid";
+  const ImplicitField field = Shape(root.Get("shape", "a shape"), 0, &read_so_far);
+  const Field grid = root.Get("grid", "{min, max, spacing}");
+  grid.Object("{min, max, spacing}");
   VoxelGrid samples;
-  const Eigen::Vector3d min = Vector(grid, "min", at), max = Vector(grid, "max", at);
-  const double spacing = Number(grid, "spacing", at);
+  const Eigen::Vector3d min = Vector(grid, "min"), max = Vector(grid, "max");
+  const double spacing = Number(grid, "spacing");
   try {
     samples = SampleField(field, min, max, spacing, read.max_samples);
   } catch (const Error& e) {
-    Fail(at, e.what());
+    grid.Fail(e.what());
   }
   PolygoniseOptions options;
   options.refine = &field;

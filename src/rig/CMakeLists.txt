@@ -11,4 +11,4 @@ facies_add_library(NAME rig
     rig_spec.cc
     shape_metrics.cc
   PUBLIC_DEPS facies::core facies::model
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json)

@@ -7,22 +7,14 @@
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/mesh_io.h"
-#include "facies/core/json_text.h"
 #include "facies/core/limits.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies {
 namespace fs = std::filesystem;
 namespace {
 
 constexpr int64_t kMaxShapes = 10000;
-
-int64_t Count(const nlohmann::json& value, const std::string& where, int64_t max) {
-  if (!value.is_number_unsigned() || value.get<uint64_t>() < 1 || value.get<uint64_t>() > max) {
-    throw Error(where + ": expected a whole number from 1 to " + std::to_string(max) + ", got " +
-                Excerpt(value.dump()));
-  }
-  return value.get<int64_t>();
-}
 
 bool IsMeshFile(const fs::path& path) {
   std::string ext = path.extension().string();
@@ -36,26 +28,21 @@ bool IsMeshFile(const fs::path& path) {
 std::vector<ExampleShape> ParseExampleShapes(std::string_view index_json, std::string_view data,
                                              std::string_view source, int num_vertices) {
   const std::string src(source);
-  CheckJsonNesting(index_json, src);
-  const nlohmann::json index = nlohmann::json::parse(index_json.begin(), index_json.end(), nullptr,
-                                                     /*allow_exceptions=*/false);
-  if (index.is_discarded()) throw Error(src + ": not valid JSON");
-  if (!index.is_object()) throw Error(src + ": expected {\"shape\": [N, V, 3], \"shapes\": [...]}");
-  const auto shape = index.find("shape");
-  if (shape == index.end() || !shape->is_array() || shape->size() != 3) {
-    throw Error(src + ": shape: expected [shapes, vertices, 3]");
-  }
-  const int64_t count = Count((*shape)[0], src + ": shape[0]", kMaxShapes);
-  const int64_t vertices = Count((*shape)[1], src + ": shape[1]", limits::kMaxMeshVertices);
-  if ((*shape)[2] != 3) throw Error(src + ": shape[2]: expected 3 (x, y, z)");
+  const nlohmann::json document = internal::ParseJson(index_json, src);
+  const internal::Field index(document, src);
+  index.Object("{\"shape\": [N, V, 3], \"shapes\": [...]}");
+  const std::vector<internal::Field> shape =
+      index.Get("shape", "[shapes, vertices, 3]").Elements("[shapes, vertices, 3]", 3);
+  const int64_t count = shape[0].AsInteger(1, kMaxShapes);
+  const int64_t vertices = shape[1].AsInteger(1, limits::kMaxMeshVertices);
+  if (!(shape[2].AsNumber() == 3)) shape[2].Expected("3 (x, y, z)");
   if (vertices != num_vertices) {
-    throw Error(src + ": shape[1]: the shapes have " + std::to_string(vertices) +
-                " vertices, the head has " + std::to_string(num_vertices));
+    shape[1].Fail("the shapes have " + std::to_string(vertices) + " vertices, the head has " +
+                  std::to_string(num_vertices));
   }
-  const auto names = index.find("shapes");
-  if (names == index.end() || !names->is_array() || static_cast<int64_t>(names->size()) != count) {
-    throw Error(src + ": shapes: expected an array of " + std::to_string(count) + " names");
-  }
+  const std::string names_wanted = "an array of " + std::to_string(count) + " names";
+  const std::vector<internal::Field> names =
+      index.Get("shapes", names_wanted).Elements(names_wanted, static_cast<size_t>(count));
   const uint64_t expected = static_cast<uint64_t>(count) * vertices * 3 * sizeof(float);
   if (data.size() != expected) {
     throw Error(src + ": the data file has " + std::to_string(data.size()) + " bytes, expected " +
@@ -64,14 +51,13 @@ std::vector<ExampleShape> ParseExampleShapes(std::string_view index_json, std::s
   }
   std::vector<ExampleShape> shapes;
   for (int64_t i = 0; i < count; ++i) {
-    const std::string where = src + ": shapes[" + std::to_string(i) + "]";
-    const nlohmann::json& name = (*names)[i];
-    if (!name.is_string() || name.get<std::string>().empty() ||
-        name.get<std::string>().size() > limits::kMaxIdLength) {
-      throw Error(where + ": expected a name of 1 to " + std::to_string(limits::kMaxIdLength) +
-                  " characters");
-    }
-    ExampleShape example{name.get<std::string>(), Positions(vertices, 3)};
+    const internal::Field& name = names[static_cast<size_t>(i)];
+    const std::string where = name.Where();
+    const std::string what =
+        "a name of 1 to " + std::to_string(limits::kMaxIdLength) + " characters";
+    const std::string label = name.AsString(what);
+    if (label.empty() || label.size() > limits::kMaxIdLength) name.Expected(what);
+    ExampleShape example{label, Positions(vertices, 3)};
     for (const ExampleShape& other : shapes) {
       if (other.label == example.label)
         throw Error(where + ": '" + Excerpt(example.label) + "' is named twice");

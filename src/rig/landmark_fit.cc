@@ -6,74 +6,66 @@
 
 #include "facies/core/error.h"
 #include "facies/core/file.h"
-#include "facies/core/json_text.h"
 #include "facies/core/kd_tree.h"
 #include "facies/core/limits.h"
 #include "facies/core/names.h"
 #include "facies/model/ict_head.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies {
 
 void ApplyLandmarkJson(std::string_view text, std::string_view source_view, Mesh* mesh) {
+  using internal::Field;
   const std::string source(source_view);
-  CheckJsonNesting(text, source);
-  const nlohmann::json root = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
-  if (root.is_discarded() || !root.is_object() || !root.contains("landmarks")) {
+  const nlohmann::json document = internal::ParseJson(text, source);
+  const Field root(document, source);
+  if (!root.Has("landmarks"))
     throw Error(source + ": expected {\"landmarks\": ...} (see docs/formats.md)");
-  }
-  const nlohmann::json& landmarks = root["landmarks"];
+  const Field landmarks = root.Get("landmarks");
   std::vector<std::string> names;
   for (int i = 0; i < kIctLandmarkCount; ++i)
     names.emplace_back(IctLandmarkName(static_cast<IctLandmark>(i)));
-  std::vector<std::pair<std::string, const nlohmann::json*>> entries;
-  if (landmarks.is_array()) {
-    if (landmarks.size() != kIctLandmarkCount) {
-      throw Error(source + ": landmarks: expected 68 entries in Multi-PIE order, got " +
-                  std::to_string(landmarks.size()));
+  std::vector<std::pair<std::string, Field>> entries;
+  if (landmarks.IsArray()) {
+    if (landmarks.Size() != kIctLandmarkCount) {
+      landmarks.Fail("expected 68 entries in Multi-PIE order, got " +
+                     std::to_string(landmarks.Size()));
     }
-    for (int i = 0; i < kIctLandmarkCount; ++i) entries.emplace_back(names[i], &landmarks[i]);
-  } else if (landmarks.is_object()) {
-    for (const auto& [name, value] : landmarks.items()) {
-      if (std::find(names.begin(), names.end(), name) == names.end()) {
-        throw Error(source + ": landmarks: " + UnknownNameMessage("landmark", name, names));
-      }
-      entries.emplace_back(name, &value);
+    for (int i = 0; i < kIctLandmarkCount; ++i)
+      entries.emplace_back(names[i], landmarks.At(i).Noted(names[i]));
+  } else if (landmarks.IsObject()) {
+    for (const auto& [name, value] : landmarks.Members()) {
+      if (std::find(names.begin(), names.end(), name) == names.end())
+        landmarks.Fail(UnknownNameMessage("landmark", name, names));
+      entries.emplace_back(name, value);
     }
     for (const std::string& name : names) {
-      if (!landmarks.contains(name))
-        throw Error(source + ": landmarks: '" + name + "' is missing (all 68 are needed)");
+      if (!landmarks.Has(name)) landmarks.Fail("'" + name + "' is missing (all 68 are needed)");
     }
   } else {
-    throw Error(source + ": landmarks: expected an object by name or an array of 68");
+    landmarks.Expected("an object by name or an array of 68");
   }
   const KdTree tree(mesh->positions);
   mesh->landmarks.clear();
   for (const auto& [name, value] : entries) {
-    const std::string where = source + ": landmarks: " + name;
     int vertex = -1;
-    if (value->is_number_integer()) {
+    if (value.json().is_number_integer()) {
+      const nlohmann::json& index = value.json();
       // As written: an unsigned above 2^63 would wrap as a signed read.
-      if (value->is_number_unsigned()
-              ? value->get<uint64_t>() >= static_cast<uint64_t>(mesh->NumVertices())
-              : (value->get<int64_t>() < 0 || value->get<int64_t>() >= mesh->NumVertices())) {
-        throw Error(where + ": vertex " + value->dump() + " is out of range (the mesh has " +
-                    std::to_string(mesh->NumVertices()) + ")");
+      if (index.is_number_unsigned()
+              ? index.get<uint64_t>() >= static_cast<uint64_t>(mesh->NumVertices())
+              : (index.get<int64_t>() < 0 || index.get<int64_t>() >= mesh->NumVertices())) {
+        value.Fail("vertex " + index.dump() + " is out of range (the mesh has " +
+                   std::to_string(mesh->NumVertices()) + ")");
       }
-      vertex = static_cast<int>(value->get<int64_t>());
-    } else if (value->is_array() && value->size() == 3 && (*value)[0].is_number() &&
-               (*value)[1].is_number() && (*value)[2].is_number()) {
-      Vec3f point;
-      for (int i = 0; i < 3; ++i) {
-        const double x = (*value)[i].get<double>();
-        if (!(std::abs(x) <= limits::kMaxCoordinate)) {
-          throw Error(where + ": expected coordinates within +-" +
-                      FormatNumber(limits::kMaxCoordinate) + ", got " + Excerpt(value->dump()));
-        }
-        point[i] = static_cast<float>(x);
-      }
-      vertex = tree.Nearest(point).index;
+      vertex = static_cast<int>(index.get<int64_t>());
+    } else if (value.IsArray()) {
+      const Eigen::Vector3d point =
+          value.AsVector<3>("a vertex index or [x, y, z]",
+                            internal::Range::Within(limits::kMaxCoordinate), "coordinates");
+      vertex = tree.Nearest(point.cast<float>()).index;
     } else {
-      throw Error(where + ": expected a vertex index or [x, y, z]");
+      value.Expected("a vertex index or [x, y, z]");
     }
     mesh->landmarks.push_back({name, vertex});
   }

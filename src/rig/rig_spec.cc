@@ -7,242 +7,151 @@
 #include "facies/core/data_dir.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
-#include "facies/core/json_text.h"
+#include "facies/core/limits.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies {
 namespace {
 
-using nlohmann::json;
+using internal::Field;
+using internal::Range;
 
+// One of an enum's values by its ToString name.
 template <typename Enum, size_t N>
-Enum EnumFromString(const std::string& text, const Enum (&values)[N], const std::string& where) {
+Enum EnumOf(const Field& field, const Enum (&values)[N]) {
   std::string known;
   for (Enum value : values) {
-    if (text == ToString(value)) return value;
+    if (field.IsString() && field.json().get_ref<const std::string&>() == ToString(value))
+      return value;
     known += (known.empty() ? "" : ", ") + std::string(ToString(value));
   }
-  throw Error(where + ": unknown value '" + text + "' (expected " + known + ")");
+  field.Expected("one of " + known);
 }
 
-// Reads fields of one JSON object, naming "<source>: <context>: <field>" in errors.
-class Fields {
- public:
-  Fields(const json& object, std::string context) : object_(object), context_(std::move(context)) {
-    if (!object_.is_object()) throw Error(context_ + ": expected a JSON object");
-  }
-  std::string Where(const std::string& field) const { return context_ + ": " + field; }
-  bool Has(const char* field) const { return object_.contains(field); }
-
-  const json& Get(const char* field) const {
-    const auto it = object_.find(field);
-    if (it == object_.end()) throw Error(Where(field) + ": missing");
-    return *it;
-  }
-  std::string String(const char* field) const {
-    const json& value = Get(field);
-    if (!value.is_string()) throw Error(Where(field) + ": expected a string");
-    return value.get<std::string>();
-  }
-  float Number(const char* field, std::optional<float> fallback = std::nullopt) const {
-    if (!Has(field) && fallback) return *fallback;
-    const json& value = Get(field);
-    if (!value.is_number()) throw Error(Where(field) + ": expected a number");
-    return value.get<float>();
-  }
-  Vec3f Vector(const char* field, std::optional<Vec3f> fallback = std::nullopt) const {
-    if (!Has(field) && fallback) return *fallback;
-    return ToVector(Get(field), Where(field));
-  }
-  static Vec3f ToVector(const json& value, const std::string& where) {
-    if (!value.is_array() || value.size() != 3 || !value[0].is_number() || !value[1].is_number() ||
-        !value[2].is_number()) {
-      throw Error(where + ": expected [x, y, z]");
-    }
-    return Vec3f(value[0].get<float>(), value[1].get<float>(), value[2].get<float>());
-  }
-  // [a, b], returned as (a, b, 0).
-  static Vec3f ToVector2(const json& value, const std::string& where) {
-    if (!value.is_array() || value.size() != 2 || !value[0].is_number() || !value[1].is_number())
-      throw Error(where + ": expected [a, b]");
-    return Vec3f(value[0].get<float>(), value[1].get<float>(), 0.0f);
-  }
-  RigPoint Point(const char* field) const {
-    const Fields point(Get(field), Where(field));
-    return {point.String("landmark"), point.Vector("offset", Vec3f::Zero())};
-  }
-
- private:
-  const json& object_;
-  std::string context_;
-};
-
-std::vector<std::string> PartNames(const Fields& f) {
-  const json& parts = f.Get("parts");
-  if (!parts.is_array()) throw Error(f.Where("parts") + ": expected an array of part names");
-  std::vector<std::string> out;
-  for (const json& part : parts) {
-    if (!part.is_string()) throw Error(f.Where("parts") + ": expected an array of part names");
-    out.push_back(part.get<std::string>());
-  }
-  return out;
+Vec3f Vector(const Field& f, const char* key, std::optional<Vec3f> fallback = std::nullopt) {
+  if (!f.Has(key) && fallback) return *fallback;
+  return f.Get(key, "[x, y, z]").AsVec3f("[x, y, z]");
 }
 
-MuscleRegion Region(const Fields& f) {
-  return EnumFromString(f.String("region"),
-                        {MuscleRegion::kFace, MuscleRegion::kUpperLip, MuscleRegion::kLowerLip},
-                        f.Where("region"));
+RigPoint Point(const Field& f, const char* key) {
+  const char* what = "{\"landmark\": name, \"offset\": [x, y, z]}";
+  const Field point = f.Get(key, what);
+  point.Object(what);
+  return {point.String("landmark", std::nullopt, "a landmark name"),
+          Vector(point, "offset", Vec3f::Zero())};
 }
 
-MuscleSpec ParseMuscle(const json& object, const std::string& context) {
-  const Fields f(object, context);
+std::vector<std::string> PartNames(const Field& f) {
+  return f.Get("parts").AsStrings("an array of part names");
+}
+
+MuscleRegion Region(const Field& f) {
+  return EnumOf(f.Get("region"),
+                {MuscleRegion::kFace, MuscleRegion::kUpperLip, MuscleRegion::kLowerLip});
+}
+
+const Range kPull = Range::Closed(-1.0, 1.0);         // max_pull, face-scale units
+const Range kSlide = Range::Closed(0.0, 1.0);         // the share of the pull's normal part removed
+const Range kBulge = Range::Closed(-0.5, 0.5);        // face-scale units
+const Range kSemiAxis = Range::OpenClosed(0.0, 2.0);  // face-scale units
+constexpr const char* kUnits = "face-scale units";
+
+MuscleSpec ParseMuscle(const Field& f) {
+  f.Object();
   MuscleSpec m;
   m.name = f.String("name");
-  const Fields named(object, context + " (muscle '" + m.name + "')");
-  m.type = EnumFromString(
-      named.String("type"),
-      {MuscleType::kLinear, MuscleType::kSphincter, MuscleType::kSheet, MuscleType::kRoll},
-      named.Where("type"));
+  const Field named = f.Noted("muscle '" + Excerpt(m.name) + "'");
+  m.type = EnumOf(named.Get("type"), {MuscleType::kLinear, MuscleType::kSphincter,
+                                      MuscleType::kSheet, MuscleType::kRoll});
   if (named.Has("region")) m.region = Region(named);
   if (named.Has("parts")) m.parts = PartNames(named);
-  m.min = named.Number("min", 0.0f);
-  m.max = named.Number("max", 1.0f);
-  if (!(m.min < m.max)) throw Error(named.Where("min") + ": must be below max");
+  m.min = named.Float("min", Range::Any(), 0.0f);
+  m.max = named.Float("max", Range::Any(), 1.0f);
+  if (!(m.min < m.max)) named.FailAt("min", "must be below max");
   if (m.type == MuscleType::kLinear) {
-    m.bone = named.Point("bone");
-    m.skin = named.Point("skin");
-    m.zone_angle_deg = named.Number("zone_angle_deg");
-    m.rs = named.Number("rs");
-    m.rf = named.Number("rf");
-    m.max_pull = named.Number("max_pull");
-    m.lee_spring = named.Number("lee_spring", 1.0f);
-    if (!(m.zone_angle_deg > 0.0f && m.zone_angle_deg <= 90.0f)) {
-      throw Error(named.Where("zone_angle_deg") + ": " + std::to_string(m.zone_angle_deg) +
-                  " is outside (0, 90] degrees");
+    m.bone = Point(named, "bone");
+    m.skin = Point(named, "skin");
+    m.zone_angle_deg = named.Float("zone_angle_deg", Range::OpenClosed(0.0, 90.0), {}, "degrees");
+    m.rs = named.Float("rs", Range::Above(0.0), {}, kUnits);
+    m.rf = named.Float("rf", Range::Any(), {}, kUnits);
+    m.max_pull = named.Float("max_pull", kPull, {}, kUnits);
+    m.lee_spring = named.Float("lee_spring", Range::Above(0.0), 1.0f);
+    if (!(m.rf > m.rs))
+      named.FailAt("rf", "must be greater than rs (" + std::to_string(m.rs) + ")");
+    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f)
+      named.FailAt("skin", "the muscle has zero length (bone and skin are the same point)");
+    if (const auto power = named.Find("falloff_power")) {
+      const std::vector<Field> p =
+          power->Elements("[angular, radial], each 1 to 8 (1: Waters 1987)", 2);
+      m.angular_power = p[0].AsFloat(Range::Closed(1.0, 8.0));
+      m.radial_power = p[1].AsFloat(Range::Closed(1.0, 8.0));
     }
-    if (!(m.rs > 0.0f)) throw Error(named.Where("rs") + ": must be positive");
-    if (!(m.rf > m.rs)) {
-      throw Error(named.Where("rf") + ": must be greater than rs (" + std::to_string(m.rs) + ")");
-    }
-    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
-      throw Error(named.Where("skin") +
-                  ": the muscle has zero length (bone and skin are the same point)");
-    }
-    if (!(m.lee_spring > 0.0f)) throw Error(named.Where("lee_spring") + ": must be positive");
-    if (named.Has("falloff_power")) {
-      const Vec3f p = Fields::ToVector2(named.Get("falloff_power"), named.Where("falloff_power"));
-      m.angular_power = p.x();
-      m.radial_power = p.y();
-      if (!(p.x() >= 1.0f && p.x() <= 8.0f && p.y() >= 1.0f && p.y() <= 8.0f)) {
-        throw Error(named.Where("falloff_power") +
-                    ": expected [angular, radial], each 1 to 8 (1: Waters 1987)");
-      }
-    }
-    m.slide = named.Number("slide", 0.0f);
-    if (!(m.slide >= 0.0f && m.slide <= 1.0f))
-      throw Error(named.Where("slide") + ": expected 0 to 1");
-    m.bulge = named.Number("bulge", 0.0f);
-    if (!(std::abs(m.bulge) <= 0.5f))
-      throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
-    if (!(std::abs(m.max_pull) <= 1.0f))
-      throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
+    m.slide = named.Float("slide", kSlide, 0.0f);
+    m.bulge = named.Float("bulge", kBulge, 0.0f, kUnits);
   } else if (m.type == MuscleType::kSheet) {
-    m.bone = named.Point("bone");
-    m.skin = named.Point("skin");
-    m.semi_a = named.Number("semi_a");
-    m.semi_b = named.Number("semi_b");
-    m.max_pull = named.Number("max_pull");
-    m.slide = named.Number("slide", 0.0f);
-    m.bulge = named.Number("bulge", 0.0f);
-    if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
-      throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
-    if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
-      throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
-    if (!(std::abs(m.max_pull) <= 1.0f))
-      throw Error(named.Where("max_pull") + ": expected -1 to 1 face-scale units");
-    if (!(m.slide >= 0.0f && m.slide <= 1.0f))
-      throw Error(named.Where("slide") + ": expected 0 to 1");
-    if (!(std::abs(m.bulge) <= 0.5f))
-      throw Error(named.Where("bulge") + ": expected -0.5 to 0.5 face-scale units");
-    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f) {
-      throw Error(named.Where("skin") +
-                  ": the muscle has no direction (bone and skin are the same point)");
-    }
+    m.bone = Point(named, "bone");
+    m.skin = Point(named, "skin");
+    m.semi_a = named.Float("semi_a", kSemiAxis, {}, kUnits);
+    m.semi_b = named.Float("semi_b", kSemiAxis, {}, kUnits);
+    m.max_pull = named.Float("max_pull", kPull, {}, kUnits);
+    m.slide = named.Float("slide", kSlide, 0.0f);
+    m.bulge = named.Float("bulge", kBulge, 0.0f, kUnits);
+    if (m.bone.landmark == m.skin.landmark && (m.bone.offset - m.skin.offset).norm() < 1e-6f)
+      named.FailAt("skin", "the muscle has no direction (bone and skin are the same point)");
   } else if (m.type == MuscleType::kRoll) {
-    m.centre = named.Point("centre");
-    m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
-    m.semi_a = named.Number("semi_a");
-    m.semi_b = named.Number("semi_b");
-    m.roll_deg = named.Number("roll_deg");
-    if (!(m.axis_u.norm() >= 1e-6f) || !m.axis_u.allFinite())
-      throw Error(named.Where("axis_u") + ": must be a non-zero direction");
-    if (!(m.semi_a > 0.0f && m.semi_a <= 2.0f))
-      throw Error(named.Where("semi_a") + ": expected 0 to 2 face-scale units");
-    if (!(m.semi_b > 0.0f && m.semi_b <= 2.0f))
-      throw Error(named.Where("semi_b") + ": expected 0 to 2 face-scale units");
-    if (!(std::abs(m.roll_deg) <= 90.0f))
-      throw Error(named.Where("roll_deg") + ": expected -90 to 90 degrees");
+    m.centre = Point(named, "centre");
+    m.axis_u = Vector(named, "axis_u", Vec3f::UnitX());
+    m.semi_a = named.Float("semi_a", kSemiAxis, {}, kUnits);
+    m.semi_b = named.Float("semi_b", kSemiAxis, {}, kUnits);
+    m.roll_deg = named.Float("roll_deg", Range::Closed(-90.0, 90.0), {}, "degrees");
+    if (!(m.axis_u.norm() >= 1e-6f)) named.FailAt("axis_u", "must be a non-zero direction");
   } else {
-    m.centre = named.Point("centre");
-    m.axis_u = named.Vector("axis_u", Vec3f::UnitX());
-    m.axis_v = named.Vector("axis_v", Vec3f::UnitY());
-    m.semi_a = named.Number("semi_a");
-    m.semi_b = named.Number("semi_b");
-    m.squeeze = named.Number("squeeze", 0.3f);
-    m.protrusion = named.Number("protrusion", 0.0f);
-    if (!(m.semi_a > 0.0f)) throw Error(named.Where("semi_a") + ": must be positive");
-    if (!(m.semi_b > 0.0f)) throw Error(named.Where("semi_b") + ": must be positive");
+    m.centre = Point(named, "centre");
+    m.axis_u = Vector(named, "axis_u", Vec3f::UnitX());
+    m.axis_v = Vector(named, "axis_v", Vec3f::UnitY());
+    m.semi_a = named.Float("semi_a", Range::Above(0.0), {}, kUnits);
+    m.semi_b = named.Float("semi_b", Range::Above(0.0), {}, kUnits);
+    m.squeeze = named.Float("squeeze", Range::Closed(-1.0, 1.0), 0.3f);
+    m.protrusion = named.Float("protrusion", Range::Any(), 0.0f);
     if (m.axis_u.norm() < 1e-6f || m.axis_v.norm() < 1e-6f ||
         m.axis_u.cross(m.axis_v).norm() < 1e-6f) {
-      throw Error(named.Where("axis_v") + ": axis_u and axis_v must be non-zero and not parallel");
+      named.FailAt("axis_v", "axis_u and axis_v must be non-zero and not parallel");
     }
-    if (!(m.squeeze >= -1.0f && m.squeeze <= 1.0f))
-      throw Error(named.Where("squeeze") + ": expected -1 to 1");
   }
   return m;
 }
 
-DirectSpec ParseDirect(const json& object, const std::string& context) {
-  const Fields f(object, context);
+DirectSpec ParseDirect(const Field& f) {
+  f.Object();
   DirectSpec d;
   d.name = f.String("name");
-  const Fields named(object, context + " (parameter '" + d.name + "')");
+  const Field named = f.Noted("parameter '" + Excerpt(d.name) + "'");
   if (named.Has("region")) d.region = Region(named);
   if (named.Has("parts")) d.parts = PartNames(named);
-  d.min = named.Number("min", -1.0f);
-  d.max = named.Number("max", 1.0f);
-  if (!(d.min < d.max)) throw Error(named.Where("min") + ": must be below max");
-  d.centre = named.Point("centre");
-  d.pivot = named.Has("pivot") ? named.Point("pivot") : d.centre;
-  d.radii = named.Vector("radii");
-  if (!(d.radii.minCoeff() > 0.0f)) throw Error(named.Where("radii") + ": must be positive");
-  d.falloff = named.Number("falloff", 2.0f);
-  if (!(d.falloff > 1.0f)) throw Error(named.Where("falloff") + ": must be greater than 1");
-  d.translate = named.Vector("translate", Vec3f::Zero());
-  d.scale = named.Vector("scale", Vec3f::Zero());
-  if (!d.translate.allFinite() || !d.scale.allFinite() ||
-      (d.translate.isZero() && d.scale.isZero())) {
-    throw Error(named.Where("translate") + ": a direct parameter needs a translate or a scale");
-  }
-  d.symmetric = object.value("symmetric", false);
+  d.min = named.Float("min", Range::Any(), -1.0f);
+  d.max = named.Float("max", Range::Any(), 1.0f);
+  if (!(d.min < d.max)) named.FailAt("min", "must be below max");
+  d.centre = Point(named, "centre");
+  d.pivot = named.Has("pivot") ? Point(named, "pivot") : d.centre;
+  d.radii = Vector(named, "radii");
+  if (!(d.radii.minCoeff() > 0.0f)) named.FailAt("radii", "must be positive");
+  d.falloff = named.Float("falloff", Range::Above(1.0), 2.0f);
+  d.translate = Vector(named, "translate", Vec3f::Zero());
+  d.scale = Vector(named, "scale", Vec3f::Zero());
+  if (d.translate.isZero() && d.scale.isZero())
+    named.FailAt("translate", "a direct parameter needs a translate or a scale");
+  d.symmetric = named.Bool("symmetric", false);
   return d;
 }
 
-std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Fields& root,
-                                                              const char* field) {
+std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Field& root, const char* key) {
   std::vector<std::pair<std::string, ParamConfig>> out;
-  if (!root.Has(field)) return out;
-  const json& configs = root.Get(field);
-  if (!configs.is_object())
-    throw Error(root.Where(field) + ": expected an object of name: {parameter: value}");
-  for (const auto& [name, config] : configs.items()) {
-    if (!config.is_object())
-      throw Error(root.Where(field) + "." + name + ": expected {parameter: value}");
+  const std::optional<Field> configs = root.Find(key);
+  if (!configs) return out;
+  for (const auto& [name, config] : configs->Members("an object of name: {parameter: value}")) {
     ParamConfig params;
-    for (const auto& [param, value] : config.items()) {
-      if (!value.is_number())
-        throw Error(root.Where(field) + "." + name + "." + param + ": expected a number");
-      params.emplace_back(param, value.get<float>());
-    }
+    for (const auto& [param, value] : config.Members("{parameter: value}"))
+      params.emplace_back(param, value.AsFloat());
     out.emplace_back(name, std::move(params));
   }
   return out;
@@ -251,26 +160,22 @@ std::vector<std::pair<std::string, ParamConfig>> ParseConfigs(const Fields& root
 // An array of muscles or direct parameters, each followed by its right twin when marked
 // "mirror"; a name given twice is refused.
 template <typename Spec, typename Parse>
-std::vector<Spec> ParseMirrored(const Fields& root, const char* field, const std::string& src,
-                                const std::string& kind, const std::string& noun, Parse parse) {
-  const json& array = root.Get(field);
-  if (!array.is_array()) throw Error(root.Where(field) + ": expected an array");
+std::vector<Spec> ParseMirrored(const Field& root, const char* key, const std::string& kind,
+                                const std::string& noun, Parse parse) {
   std::vector<Spec> out;
-  for (size_t i = 0; i < array.size(); ++i) {
-    const std::string context = src + ": " + field + "[" + std::to_string(i) + "]";
-    Spec spec = parse(array[i], context);
-    const bool mirror = array[i].value("mirror", false);
-    if (mirror && MirrorName(spec.name).empty()) {
-      throw Error(context + " (" + kind + " '" + spec.name +
-                  "'): mirror: the name has no 'left' or 'right'");
-    }
+  for (const Field& item : root.Get(key, "an array").Elements()) {
+    Spec spec = parse(item);
+    const Field named = item.Noted(kind + " '" + Excerpt(spec.name) + "'");
+    const bool mirror = named.Bool("mirror", false);
+    if (mirror && MirrorName(spec.name).empty())
+      named.FailAt("mirror", "the name has no 'left' or 'right'");
     out.push_back(spec);
     if (mirror) out.push_back(Mirror(spec));
   }
   for (size_t i = 0; i < out.size(); ++i) {
     for (size_t j = 0; j < i; ++j) {
       if (out[i].name == out[j].name)
-        throw Error(src + ": " + noun + " '" + out[i].name + "' is defined twice");
+        throw Error(root.source() + ": " + noun + " '" + out[i].name + "' is defined twice");
     }
   }
   return out;
@@ -347,70 +252,41 @@ DirectSpec Mirror(const DirectSpec& d) {
 }
 
 RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
-  const std::string src(source);
-  CheckJsonNesting(json_text, src);
-  json root = json::parse(json_text.begin(), json_text.end(), nullptr, /*allow_exceptions=*/false);
-  if (root.is_discarded()) throw Error(src + ": not valid JSON");
-  const Fields f(root, src);
-  const json& version = f.Get("facies_rig");
-  if (!version.is_number_integer() || version.get<int>() < 1) {
-    throw Error(f.Where("facies_rig") + ": expected the rig format's version number");
-  }
-  if (version.get<int>() > kRigSpecVersion) {
-    throw Error(src + ": rig format version " + std::to_string(version.get<int>()) +
-                " is newer than this facies reads (" + std::to_string(kRigSpecVersion) + ")");
-  }
+  const nlohmann::json document = internal::ParseJson(json_text, source);
+  const Field f(document, std::string(source));
+  f.Object("a rig ({\"facies_rig\": 1, ...})");
+  f.Get("facies_rig", "the rig format's version").AsVersion(kRigSpecVersion);
   RigSpec spec;
-  spec.name = f.Has("name") ? f.String("name") : "";
-  if (f.Has("face_scale")) {
-    const json& scale = f.Get("face_scale");
-    if (!scale.is_array() || scale.size() != 2 || !scale[0].is_string() || !scale[1].is_string()) {
-      throw Error(f.Where("face_scale") + ": expected [landmark, landmark]");
-    }
-    spec.scale_from = scale[0].get<std::string>();
-    spec.scale_to = scale[1].get<std::string>();
+  spec.name = f.String("name", "");
+  if (const auto scale = f.Find("face_scale")) {
+    const std::vector<std::string> ends = scale->AsStrings("[landmark, landmark]");
+    if (ends.size() != 2) scale->Expected("[landmark, landmark]");
+    spec.scale_from = ends[0];
+    spec.scale_to = ends[1];
   }
-  if (f.Has("linear_model")) {
-    spec.linear_model =
-        EnumFromString(f.String("linear_model"), {LinearModel::kWaters, LinearModel::kLee},
-                       f.Where("linear_model"));
-  }
+  if (f.Has("linear_model"))
+    spec.linear_model = EnumOf(f.Get("linear_model"), {LinearModel::kWaters, LinearModel::kLee});
   if (f.Has("combine")) {
-    spec.combine =
-        EnumFromString(f.String("combine"), {CombineMode::kIndependent, CombineMode::kSequential},
-                       f.Where("combine"));
+    spec.combine = EnumOf(f.Get("combine"), {CombineMode::kIndependent, CombineMode::kSequential});
   }
-  const Fields jaw(f.Get("jaw"), f.Where("jaw"));
-  spec.jaw.pivot_left = jaw.Point("pivot_left");
-  spec.jaw.pivot_right = jaw.Point("pivot_right");
-  spec.jaw.max_open_deg = jaw.Number("max_open_deg");
-  spec.jaw.max_forward = jaw.Number("max_forward");
-  spec.jaw.max_side = jaw.Number("max_side");
-  if (!(spec.jaw.max_open_deg > 0 && spec.jaw.max_open_deg <= 45)) {
-    throw Error(jaw.Where("max_open_deg") + ": expected 0 to 45 degrees");
-  }
-  spec.muscles = ParseMirrored<MuscleSpec>(f, "muscles", src, "muscle", "muscle", ParseMuscle);
+  const Field jaw = f.Get("jaw", "{\"pivot_left\": ..., \"pivot_right\": ..., ...}");
+  jaw.Object();
+  spec.jaw.pivot_left = Point(jaw, "pivot_left");
+  spec.jaw.pivot_right = Point(jaw, "pivot_right");
+  spec.jaw.max_open_deg = jaw.Float("max_open_deg", Range::OpenClosed(0.0, 45.0), {}, "degrees");
+  spec.jaw.max_forward = jaw.Float("max_forward", Range::Any(), {}, kUnits);
+  spec.jaw.max_side = jaw.Float("max_side", Range::Any(), {}, kUnits);
+  spec.muscles = ParseMirrored<MuscleSpec>(f, "muscles", "muscle", "muscle", ParseMuscle);
   if (f.Has("direct")) {
     spec.direct =
-        ParseMirrored<DirectSpec>(f, "direct", src, "parameter", "direct parameter", ParseDirect);
+        ParseMirrored<DirectSpec>(f, "direct", "parameter", "direct parameter", ParseDirect);
   }
   spec.action_units = ParseConfigs(f, "action_units");
   spec.arkit = ParseConfigs(f, "arkit");
   spec.visemes = ParseConfigs(f, "visemes");
-  if (f.Has("groups")) {
-    const json& groups = f.Get("groups");
-    if (!groups.is_object()) throw Error(f.Where("groups") + ": expected {name: [parameter, ...]}");
-    for (const auto& [name, members] : groups.items()) {
-      if (!members.is_array())
-        throw Error(f.Where("groups") + "." + name + ": expected an array of parameter names");
-      std::vector<std::string> params;
-      for (const json& member : members) {
-        if (!member.is_string())
-          throw Error(f.Where("groups") + "." + name + ": expected parameter names");
-        params.push_back(member.get<std::string>());
-      }
-      spec.groups.emplace_back(name, std::move(params));
-    }
+  if (const auto groups = f.Find("groups")) {
+    for (const auto& [name, members] : groups->Members("{name: [parameter, ...]}"))
+      spec.groups.emplace_back(name, members.AsStrings("an array of parameter names"));
   }
   return spec;
 }

@@ -11,4 +11,4 @@ facies_add_library(NAME speech
     synthesizer.cc
     visemes.cc
   PUBLIC_DEPS facies::core facies::rig facies::anim Eigen3::Eigen
-  PRIVATE_DEPS nlohmann_json::nlohmann_json PkgConfig::ESPEAK PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
+  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json PkgConfig::ESPEAK PkgConfig::SNDFILE PkgConfig::SAMPLERATE)

@@ -1,6 +1,8 @@
 #include "facies/speech/spoken_scene.h"
 
 #include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +11,7 @@
 #include "facies/core/file.h"
 #include "facies/core/json_text.h"
 #include "facies/core/limits.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies {
 namespace {
@@ -17,56 +20,41 @@ using nlohmann::json;
 
 constexpr double kRamp = 0.08;  // s: the speech layer's fade in and out around a line
 
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
-
 }  // namespace
 
 std::vector<SceneLine> ParseSceneLines(std::string_view text, std::string_view source_view) {
+  using internal::Field;
   const std::string source(source_view);
   CheckJsonNesting(text, source);
-  const json root = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
-  if (root.is_discarded() || !root.is_object() || !root.contains("say")) return {};
-  const json& say = root["say"];
-  if (!say.is_array()) Fail(source, "say: expected [{\"text\": ..., \"start\": seconds}, ...]");
+  // The scene reader has checked the rest of the file; without lines there is nothing to say.
+  const json document = json::parse(text.begin(), text.end(), nullptr, /*allow_exceptions=*/false);
+  if (document.is_discarded() || !document.is_object() || !document.contains("say")) return {};
+  const Field root(document, source);
   std::vector<SceneLine> lines;
   size_t total_text = 0;
-  for (size_t i = 0; i < say.size(); ++i) {
-    const json& j = say[i];
-    const std::string where = source + ": say[" + std::to_string(i) + "]";
-    if (!j.is_object()) Fail(where, "expected {\"text\": ..., \"start\": seconds}");
+  for (const Field& j : root.Get("say").Elements("[{\"text\": ..., \"start\": seconds}, ...]")) {
+    j.Object("{\"text\": ..., \"start\": seconds}");
     SceneLine line;
-    if (!j.contains("text") || !j["text"].is_string()) Fail(where, "text: expected a string");
-    line.text = j["text"].get<std::string>();
+    line.text = j.String("text");
     total_text += line.text.size();
     if (total_text > limits::kMaxSpeechTextBytes) {
-      Fail(where, "text: the scene's lines add up to more than the " +
-                      std::to_string(limits::kMaxSpeechTextBytes) + " bytes facies speaks at once");
+      j.Get("text").Fail("the scene's lines add up to more than the " +
+                         std::to_string(limits::kMaxSpeechTextBytes) +
+                         " bytes facies speaks at once");
     }
-    if (j.contains("start")) {
-      const json& start = j["start"];
-      const double max = limits::kMaxDurationSeconds;
-      line.start = start.is_number() ? start.get<double>() : -1.0;
-      if (!(line.start >= 0 && line.start <= max)) {
-        Fail(where, "start: expected seconds in 0.." + FormatNumber(max) + ", got " +
-                        Excerpt(start.dump()));
-      }
+    if (j.Has("start")) {
+      line.start = j.Number("start", internal::Range::Closed(0.0, limits::kMaxDurationSeconds),
+                            std::nullopt, "seconds");
     }
-    if (j.contains("voice")) {
-      if (!j["voice"].is_string()) Fail(where, "voice: expected a name (facies voices)");
-      line.synthesis.voice = j["voice"].get<std::string>();
-    }
-    for (const auto& [field, value] :
-         {std::pair{"rate", &line.synthesis.rate}, std::pair{"pitch", &line.synthesis.pitch}}) {
-      if (!j.contains(field)) continue;
-      if (!j[field].is_number_integer()) Fail(where, std::string(field) + ": expected an integer");
-      *value = j[field].get<int>();
-    }
+    if (j.Has("voice")) line.synthesis.voice = j.String("voice", std::nullopt, "a voice name");
+    if (j.Has("rate"))
+      line.synthesis.rate = static_cast<int>(j.Integer("rate", INT32_MIN, INT32_MAX));
+    if (j.Has("pitch"))
+      line.synthesis.pitch = static_cast<int>(j.Integer("pitch", INT32_MIN, INT32_MAX));
     try {
       line.synthesis.Check();
     } catch (const Error& e) {
-      Fail(where, e.what());
+      j.Fail(e.what());
     }
     lines.push_back(std::move(line));
   }

@@ -57,7 +57,7 @@ TEST(TimelineJsonTest, BadFilesNameTheField) {
   j = nlohmann::json::parse(TimelineToJson(Sample()));
   j["layers"][0]["tracks"][0]["keys"][0].erase("v");
   EXPECT_THAT(test::ErrorOf([&] { TimelineFromJson(j.dump(), "t.json"); }),
-              HasSubstr("t.json: layers[0].tracks[0] ('jaw_open').keys[0]: v: missing"));
+              HasSubstr("t.json: layers[0].tracks[0] ('jaw_open').keys[0].v: missing"));
   EXPECT_THAT(test::ErrorOf(
                   [] { TimelineFromJson(R"({"facies_timeline": 1, "duration": NaN})", "n.json"); }),
               HasSubstr("n.json: not valid JSON"));
@@ -65,7 +65,8 @@ TEST(TimelineJsonTest, BadFilesNameTheField) {
                 TimelineFromJson(R"({"facies_timeline": 3, "duration": 1, "layers": []})",
                                  "v.json");
               }),
-              HasSubstr("version 3"));
+              HasSubstr("v.json: facies_timeline: written by a newer facies (version 3; this one "
+                        "reads up to 1): upgrade facies"));
 }
 
 Timeline ArkitTimeline() {

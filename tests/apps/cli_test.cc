@@ -136,7 +136,7 @@ TEST(CliTest, SurfacesAndVoxels) {
   test::WriteText(dir / "broken.json", text);
   run = Facies("surface broken.json -o broken.obj", dir);
   EXPECT_EQ(run.code, 1);
-  EXPECT_THAT(run.err, HasSubstr("broken.json: overlays[0].rect: expected numbers"));
+  EXPECT_THAT(run.err, HasSubstr("broken.json: overlays[0].rect: missing (expected numbers)"));
 }
 
 TEST(CliTest, ConvertAndItsErrors) {

@@ -62,26 +62,32 @@ INSTANTIATE_TEST_SUITE_P(
                    "surf_implicit_sp_deep_union_100k.json:1: JSON nested more than 256 deep"},
         Regression{"landmarks_sp_point_1e300.json",
                    "rig fit '" FACIES_SOURCE_DIR "/data/head.glb' --landmarks FILE -o o.ply",
-                   "landmarks_sp_point_1e300.json: landmarks: nose_tip: expected coordinates "
+                   "landmarks_sp_point_1e300.json: landmarks.nose_tip: expected coordinates "
                    "within +-1e+06, got [1e+300,0,0]"},
         Regression{"ssml_sp_audio_src.txt", "say --ssml \"$(cat FILE)\" -o o.json",
                    "SSML at character 8: element <audio> is not accepted (it reads a file)"},
         Regression{"scene_sp_duration_1e9.json", "animate FILE -o o.json",
-                   "scene_sp_duration_1e9.json: duration: 1000000000.0 is outside 0..3600"},
+                   "scene_sp_duration_1e9.json: duration: expected seconds in (0, 3600], got "
+                   "1000000000.0"},
         Regression{"scene_sp_duration_1e300.json", "animate FILE -o o.json",
-                   "scene_sp_duration_1e300.json: duration: 1e+300 is outside 0..3600"},
+                   "scene_sp_duration_1e300.json: duration: expected seconds in (0, 3600], got "
+                   "1e+300"},
         Regression{"scene_type_duration_big.json", "animate FILE -o o.json",
-                   "scene_type_duration_big.json: duration: 2147483648 is outside 0..3600"},
+                   "scene_type_duration_big.json: duration: expected seconds in (0, 3600], got "
+                   "2147483648"},
         Regression{"scene_type_duration_num.json", "animate FILE -o o.json",
                    "scene_type_duration_num.json: duration: "},
         Regression{"scene_mut015.json", "animate FILE -o o.json",
-                   "scene_mut015.json: duration: 9223372036854775807 is outside 0..3600"},
+                   "scene_mut015.json: duration: expected seconds in (0, 3600], got "
+                   "9223372036854775807"},
         Regression{"scene_sp_say_start_1e6.json", "animate FILE -o o.json",
-                   "scene_sp_say_start_1e6.json: say[0]: start: expected seconds in 0..3600"},
+                   "scene_sp_say_start_1e6.json: say[0].start: expected seconds in [0, 3600], got "
+                   "1000000.0"},
         Regression{"scene_sp_say_start_1e300.json", "animate FILE -o o.json",
-                   "scene_sp_say_start_1e300.json: say[0]: start: expected seconds in 0..3600"},
+                   "scene_sp_say_start_1e300.json: say[0].start: expected seconds in [0, "
+                   "3600], got 1e+300"},
         Regression{"scene_sp_say_long_1MB.json", "animate FILE -o o.json",
-                   "scene_sp_say_long_1MB.json: say[0]: text: the scene's lines add up to more "
+                   "scene_sp_say_long_1MB.json: say[0].text: the scene's lines add up to more "
                    "than the 20000 bytes"},
         Regression{"gltf_sp_acc_count_2p31.gltf", "convert FILE o.obj",
                    "gltf_sp_acc_count_2p31.gltf: accessor 0 (primitive 0 POSITION): 2147483648 "

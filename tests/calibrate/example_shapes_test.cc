@@ -55,7 +55,7 @@ TEST(ExampleShapesTest, RefusesWhatDoesNotFit) {
                 .find("shapes[1]: 'a' is named twice"),
             std::string::npos);
   EXPECT_NE(ErrorOf(R"({"shape": [0, 2, 3], "shapes": []})", "", 2)
-                .find("shape[0]: expected a whole number from 1"),
+                .find("shape[0]: expected a whole number in [1, 10000], got 0"),
             std::string::npos);
   EXPECT_NE(
       ErrorOf(R"({"shape": [1, 2, 3], "shapes": ["a"]})", Floats({0, 0, 0, 0, std::nanf(""), 0}), 2)

@@ -78,7 +78,7 @@ TEST(ObjTest, BadRecordNamesTheField) {
       "# facies {\"facies\":1,\"parts\":[{\"name\":\"p\",\"vertices\":[[0,7]]}]}\n"
       "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   EXPECT_EQ(ErrorOf([&] { ReadObjFromString(text, "r.obj"); }),
-            "r.obj: facies record: parts[0].vertices: expected indices below 3");
+            "r.obj: facies record: parts[0].vertices[0]: expected indices below 3, got [0,7]");
 }
 
 }  // namespace

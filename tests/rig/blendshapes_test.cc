@@ -73,7 +73,7 @@ TEST(LandmarkFitTest, ErrorsNameTheLandmark) {
               HasSubstr("unknown landmark 'nose_tipp'; did you mean 'nose_tip'"));
   nlohmann::json far = {{"landmarks", std::vector<int>(68, 999999)}};
   EXPECT_THAT(test::ErrorOf([&] { ApplyLandmarkJson(far.dump(), "l.json", &mesh); }),
-              HasSubstr("l.json: landmarks: jaw_right_0: vertex 999999 is out of range"));
+              HasSubstr("l.json: landmarks[0] (jaw_right_0): vertex 999999 is out of range"));
 }
 
 }  // namespace

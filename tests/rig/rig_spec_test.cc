@@ -49,29 +49,32 @@ TEST(RigSpecTest, ParsesAndMirrors) {
 TEST(RigSpecTest, ErrorsNameTheMuscleAndField) {
   json missing = MinimalRig();
   missing["muscles"][0].erase("rf");
-  EXPECT_EQ(ErrorOf(missing), "r.json: muscles[0] (muscle 'zyg_left'): rf: missing");
+  EXPECT_EQ(
+      ErrorOf(missing),
+      "r.json: muscles[0] (muscle 'zyg_left').rf: missing (expected finite face-scale units)");
 
   json order = MinimalRig();
   order["muscles"][0]["rf"] = 0.9;
   EXPECT_EQ(ErrorOf(order),
-            "r.json: muscles[0] (muscle 'zyg_left'): rf: must be greater than rs (1.000000)");
+            "r.json: muscles[0] (muscle 'zyg_left').rf: must be greater than rs (1.000000)");
 
   json zero = MinimalRig();
   zero["muscles"][0]["bone"] = zero["muscles"][0]["skin"];
-  EXPECT_THAT(ErrorOf(zero), HasSubstr("muscle 'zyg_left'): skin: the muscle has zero length"));
+  EXPECT_THAT(ErrorOf(zero), HasSubstr("muscle 'zyg_left').skin: the muscle has zero length"));
 
   for (double angle : {0.0, 95.0}) {
     json zone = MinimalRig();
     zone["muscles"][0]["zone_angle_deg"] = angle;
-    EXPECT_THAT(ErrorOf(zone), HasSubstr("muscle 'zyg_left'): zone_angle_deg: ")) << angle;
-    EXPECT_THAT(ErrorOf(zone), HasSubstr("is outside (0, 90] degrees"));
+    EXPECT_THAT(ErrorOf(zone),
+                HasSubstr("muscle 'zyg_left').zone_angle_deg: expected degrees in (0, 90], got "))
+        << angle;
   }
 
   json type = MinimalRig();
   type["muscles"][1]["type"] = "spiral";
   EXPECT_EQ(ErrorOf(type),
-            "r.json: muscles[1] (muscle 'ring'): type: unknown value 'spiral' (expected linear, "
-            "sphincter, sheet, roll)");
+            "r.json: muscles[1] (muscle 'ring').type: expected one of linear, sphincter, sheet, "
+            "roll, got \"spiral\"");
 
   json twice = MinimalRig();
   twice["muscles"][1]["name"] = "zyg_right";
@@ -79,7 +82,11 @@ TEST(RigSpecTest, ErrorsNameTheMuscleAndField) {
 
   json version = MinimalRig();
   version["facies_rig"] = 7;
-  EXPECT_THAT(ErrorOf(version), HasSubstr("rig format version 7 is newer"));
+  EXPECT_EQ(ErrorOf(version),
+            "r.json: facies_rig: written by a newer facies (version 7; this one reads up to 1): "
+            "upgrade facies");
+  version["facies_rig"] = 0;
+  EXPECT_EQ(ErrorOf(version), "r.json: facies_rig: expected a version number from 1 to 1, got 0");
 
   EXPECT_THAT(test::ErrorOf([] { ParseRigSpec("{oops", "bad.json"); }),
               HasSubstr("bad.json: not valid JSON"));
@@ -116,7 +123,8 @@ TEST(RigSpecTest, DirectParameterErrorsNameTheParameterAndField) {
     return ErrorOf(rig);
   };
   EXPECT_EQ(with("falloff", 1.0),
-            "r.json: direct[0] (parameter 'brow_arch_left'): falloff: must be greater than 1");
+            "r.json: direct[0] (parameter 'brow_arch_left').falloff: expected a number > 1, got "
+            "1.0");
   EXPECT_THAT(with("radii", json::array({0.1, -0.1, 0.2})), HasSubstr("radii: must be positive"));
   EXPECT_THAT(with("radii", "wide"), HasSubstr("radii: expected [x, y, z]"));
   EXPECT_THAT(with("translate", json::array({0, 0, 0})), HasSubstr("needs a translate or a scale"));
@@ -127,7 +135,9 @@ TEST(RigSpecTest, DirectParameterErrorsNameTheParameterAndField) {
   EXPECT_THAT(ErrorOf(twice), HasSubstr("direct parameter 'brow_arch_right' is defined twice"));
   json missing = WithDirect();
   missing["direct"][1].erase("centre");
-  EXPECT_EQ(ErrorOf(missing), "r.json: direct[1] (parameter 'mouth_width'): centre: missing");
+  EXPECT_EQ(ErrorOf(missing),
+            "r.json: direct[1] (parameter 'mouth_width').centre: missing (expected "
+            "{\"landmark\": name, \"offset\": [x, y, z]})");
 }
 
 }  // namespace

@@ -70,7 +70,7 @@ TEST(SpokenSceneTest, LinesAreParsedWithTheirFieldsChecked) {
   EXPECT_DOUBLE_EQ(lines[0].start, 1.5);
   EXPECT_TRUE(ParseSceneLines(R"({"facies_scene": 1})", "s.json").empty());
   EXPECT_THAT(test::ErrorOf([] { ParseSceneLines(R"({"say": [{"start": 1}]})", "s.json"); }),
-              HasSubstr("s.json: say[0]: text: expected a string"));
+              HasSubstr("s.json: say[0].text: missing (expected a string)"));
   EXPECT_THAT(
       test::ErrorOf([] { ParseSceneLines(R"({"say": [{"text": "a", "rate": 9}]})", "s.json"); }),
       HasSubstr("s.json: say[0]: rate"));

@@ -3,7 +3,6 @@
 
 #include <array>
 #include <filesystem>
-#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,9 +18,6 @@ std::string TimelineToJson(const Timeline& timeline);
 // Throws facies::Error naming the file and the layer / track / key field that is wrong.
 Timeline TimelineFromJson(std::string_view text, std::string_view source);
 void WriteTimeline(const Timeline& timeline, const std::filesystem::path& path);
-// The "key_states" object of a timeline or scene file into timeline->key_states (shared by
-// both readers).
-void ReadKeyStates(const nlohmann::json& root, const std::string& source, Timeline* timeline);
 Timeline ReadTimeline(const std::filesystem::path& path);
 
 // Live Link Face CSV (the iPhone app's take files): Timecode, BlendShapeCount, then the 52

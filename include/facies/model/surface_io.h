@@ -14,6 +14,10 @@
 
 namespace facies {
 
+// The version of both surface formats ("facies_nurbs", "facies_implicit") this facies writes
+// and reads (files of versions 1 to this one are read).
+inline constexpr int kSurfaceVersion = 1;
+
 struct SurfaceReadOptions {
   // A NURBS surface tessellated adaptively within this distance, whatever its file says (an
   // implicit scene refuses it).

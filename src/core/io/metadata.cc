@@ -1,5 +1,8 @@
 #include "io/metadata.h"
 
+#include <cstdint>
+#include <optional>
+
 #include "facies/core/error.h"
 #include "facies/core/json_text.h"
 
@@ -8,45 +11,7 @@ namespace {
 
 using nlohmann::json;
 
-// Reads record fields with errors that name the field.
-class FieldReader {
- public:
-  explicit FieldReader(std::string_view source) : source_(source) {}
-
-  [[noreturn]] void Fail(std::string_view field, std::string_view expected) const {
-    throw Error(std::string(source_) + ": facies record: " + std::string(field) + ": expected " +
-                std::string(expected));
-  }
-  const json& Array(const json& value, std::string_view field) const {
-    if (!value.is_array()) Fail(field, "an array");
-    return value;
-  }
-  std::string String(const json& object, const char* key, std::string_view field) const {
-    const auto it = object.find(key);
-    if (it == object.end() || !it->is_string()) Fail(std::string(field) + "." + key, "a string");
-    return it->get<std::string>();
-  }
-  double Number(const json& value, std::string_view field) const {
-    if (!value.is_number()) Fail(field, "a number");
-    return value.get<double>();
-  }
-  int32_t Index(const json& value, std::string_view field) const {
-    if (!value.is_number_integer() || value.get<int64_t>() < 0 ||
-        value.get<int64_t>() > INT32_MAX) {
-      Fail(field, "a non-negative integer index");
-    }
-    return static_cast<int32_t>(value.get<int64_t>());
-  }
-  Vec3f Color(const json& value, std::string_view field) const {
-    if (!value.is_array() || value.size() != 3) Fail(field, "an array of 3 numbers");
-    return Vec3f(static_cast<float>(Number(value[0], field)),
-                 static_cast<float>(Number(value[1], field)),
-                 static_cast<float>(Number(value[2], field)));
-  }
-
- private:
-  std::string_view source_;
-};
+int32_t Index(const Field& value) { return static_cast<int32_t>(value.AsInteger(0, INT32_MAX)); }
 
 }  // namespace
 
@@ -61,19 +26,25 @@ json IndicesToRanges(const std::vector<int32_t>& indices) {
   return ranges;
 }
 
-std::vector<int32_t> RangesToIndices(const json& ranges, std::string_view source,
-                                     std::string_view field, int32_t limit) {
-  FieldReader reader(source);
+std::vector<int32_t> RangesToIndices(const Field& ranges, int32_t limit) {
+  // Read from the JSON directly (a part may have thousands of runs); a Field names the bad one.
+  if (!ranges.IsArray()) ranges.Expected("an array of [first, last] pairs");
+  const json& list = ranges.json();
   std::vector<int32_t> indices;
-  reader.Array(ranges, field);
-  for (const json& range : ranges) {
-    if (!range.is_array() || range.size() != 2) reader.Fail(field, "[first, last] pairs");
-    const int32_t first = reader.Index(range[0], field), last = reader.Index(range[1], field);
-    if (last < first || (!indices.empty() && first <= indices.back())) {
-      reader.Fail(field, "ascending, non-overlapping [first, last] pairs");
-    }
-    if (last >= limit) reader.Fail(field, "indices below " + std::to_string(limit));
-    for (int32_t i = first; i <= last; ++i) indices.push_back(i);
+  for (size_t i = 0; i < list.size(); ++i) {
+    const json& range = list[i];
+    if (!range.is_array() || range.size() != 2) ranges.At(i).Expected("[first, last]");
+    auto index = [&](size_t k) {
+      const json& value = range[k];
+      if (value.is_number_unsigned() && value.get<uint64_t>() <= INT32_MAX)
+        return static_cast<int32_t>(value.get<uint64_t>());
+      return Index(ranges.At(i).At(k));  // throws
+    };
+    const int32_t first = index(0), last = index(1);
+    if (last < first || (!indices.empty() && first <= indices.back()))
+      ranges.At(i).Expected("ascending, non-overlapping [first, last] pairs");
+    if (last >= limit) ranges.At(i).Expected("indices below " + std::to_string(limit));
+    for (int32_t v = first; v <= last; ++v) indices.push_back(v);
   }
   return indices;
 }
@@ -118,64 +89,49 @@ json ParseMetadata(std::string_view text, std::string_view source) {
 }
 
 void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
-  FieldReader reader(source);
-  const auto version = record.find("facies");
-  if (version == record.end() || !version->is_number_integer()) {
-    reader.Fail("facies", "the record's version number");
-  }
-  if (version->get<int>() > kMetadataVersion) {
-    throw Error(std::string(source) + ": facies record version " +
-                std::to_string(version->get<int>()) + " is newer than this facies reads (" +
-                std::to_string(kMetadataVersion) + ")");
-  }
-  if (const auto units = record.find("meters_per_unit"); units != record.end()) {
-    mesh->meters_per_unit = reader.Number(*units, "meters_per_unit");
-  }
-  if (const auto parts = record.find("parts"); parts != record.end() && !parts->is_null()) {
+  const Field root(record, std::string(source) + ": facies record");
+  root.Object();
+  root.Get("facies", "the record's version number").AsVersion(kMetadataVersion);
+  if (root.Has("meters_per_unit")) mesh->meters_per_unit = root.Number("meters_per_unit");
+  // An empty list may come back as null (tinygltf writes an empty array in extras as null).
+  auto list = [&](const char* key) {
+    std::optional<Field> value = root.Find(key);
+    return value && !value->IsNull() ? value : std::nullopt;
+  };
+  static const json kNoRanges = json::array();
+  auto ranges = [&](const Field& object, const char* key, int32_t limit) {
+    const std::optional<Field> value = object.Find(key);
+    return RangesToIndices(value ? *value : Field(kNoRanges, object.source()), limit);
+  };
+  if (const auto parts = list("parts")) {
     mesh->parts.clear();
-    reader.Array(*parts, "parts");
-    for (size_t i = 0; i < parts->size(); ++i) {
-      const json& part = (*parts)[i];
-      const std::string field = "parts[" + std::to_string(i) + "]";
-      if (!part.is_object()) reader.Fail(field, "an object");
+    for (const Field& part : parts->Elements()) {
+      part.Object();
       Part out;
-      out.name = reader.String(part, "name", field);
-      out.vertices = RangesToIndices(part.value("vertices", json::array()), source,
-                                     field + ".vertices", mesh->NumVertices());
-      out.faces = RangesToIndices(part.value("faces", json::array()), source, field + ".faces",
-                                  mesh->NumFaces());
+      out.name = part.String("name");
+      out.vertices = ranges(part, "vertices", mesh->NumVertices());
+      out.faces = ranges(part, "faces", mesh->NumFaces());
       mesh->parts.push_back(std::move(out));
     }
   }
-  if (const auto landmarks = record.find("landmarks");
-      landmarks != record.end() && !landmarks->is_null()) {
+  if (const auto landmarks = list("landmarks")) {
     mesh->landmarks.clear();
-    reader.Array(*landmarks, "landmarks");
-    for (size_t i = 0; i < landmarks->size(); ++i) {
-      const json& landmark = (*landmarks)[i];
-      const std::string field = "landmarks[" + std::to_string(i) + "]";
-      if (!landmark.is_object() || !landmark.contains("vertex"))
-        reader.Fail(field, "{name, vertex}");
-      mesh->landmarks.push_back({reader.String(landmark, "name", field),
-                                 reader.Index(landmark["vertex"], field + ".vertex")});
+    for (const Field& landmark : landmarks->Elements()) {
+      landmark.Object("{name, vertex}");
+      const std::string name = landmark.String("name");
+      mesh->landmarks.push_back({name, Index(landmark.Get("vertex", "a vertex index"))});
     }
   }
-  if (const auto materials = record.find("materials");
-      materials != record.end() && !materials->is_null()) {
+  if (const auto materials = list("materials")) {
     mesh->materials.clear();
-    reader.Array(*materials, "materials");
-    for (size_t i = 0; i < materials->size(); ++i) {
-      const json& m = (*materials)[i];
-      const std::string field = "materials[" + std::to_string(i) + "]";
-      if (!m.is_object()) reader.Fail(field, "an object");
+    for (const Field& m : materials->Elements()) {
+      m.Object();
       Material out;
-      out.name = reader.String(m, "name", field);
-      out.diffuse = reader.Color(m.value("diffuse", json()), field + ".diffuse");
-      out.specular = reader.Color(m.value("specular", json()), field + ".specular");
-      out.shininess =
-          static_cast<float>(reader.Number(m.value("shininess", json()), field + ".shininess"));
-      out.opacity =
-          static_cast<float>(reader.Number(m.value("opacity", json()), field + ".opacity"));
+      out.name = m.String("name");
+      out.diffuse = m.Get("diffuse", "[r, g, b]").AsVector<3>("[r, g, b]").cast<float>();
+      out.specular = m.Get("specular", "[r, g, b]").AsVector<3>("[r, g, b]").cast<float>();
+      out.shininess = static_cast<float>(m.Number("shininess"));
+      out.opacity = static_cast<float>(m.Number("opacity"));
       mesh->materials.push_back(std::move(out));
     }
   }

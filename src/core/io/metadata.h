@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "facies/core/mesh.h"
+#include "facies_internal/json_fields.h"
 
 namespace facies::internal {
 
@@ -14,9 +15,8 @@ inline constexpr int kMetadataVersion = 1;
 
 // Sorted, unique indices as inclusive [first, last] runs, and back.
 nlohmann::json IndicesToRanges(const std::vector<int32_t>& indices);
-// Indices must lie below `limit`; errors name `source` and `field`.
-std::vector<int32_t> RangesToIndices(const nlohmann::json& ranges, std::string_view source,
-                                     std::string_view field, int32_t limit);
+// Indices must lie below `limit`; errors name the file and field of `ranges`.
+std::vector<int32_t> RangesToIndices(const Field& ranges, int32_t limit);
 
 nlohmann::json MetadataToJson(const Mesh& mesh, bool with_materials);
 // Sets mesh's parts, landmarks, units (and materials when the record has them); call it once
