@@ -11,4 +11,4 @@ facies_add_library(NAME capture
     two_photo.cc
   PUBLIC_DEPS facies::core facies::model Eigen3::Eigen
   # reconstruct_head.cc fits the default rig to the head (docs/architecture.md: capture uses rig)
-  PRIVATE_DEPS facies::rig Ceres::ceres nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS facies::rig Ceres::ceres $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json)
