@@ -2,7 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "facies/anim/procedural.h"
+#include "facies/anim/life.h"
 #include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/core/file.h"
@@ -112,28 +112,25 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
   }
 
   // "blinks": true | {"seed": 7, "mean_interval": 3.5}; "saccades": true | {"seed": 3}.
-  Layer life{"life", LayerMode::kAdditive, 1.0f, {}, {}, {}};
+  LifeOptions life = LifeOptions::Still();
   if (const auto b = Switched(root, "blinks")) {
-    BlinkOptions options;
+    BlinkOptions& options = life.blinks.emplace();
     if (b->IsObject()) {
       options.seed = Seed(*b, 1);
       options.mean_interval = b->Number("mean_interval", Range::Any(), options.mean_interval);
     } else if (!b->IsBool()) {
       b->Expected("true, false or {\"seed\": N, \"mean_interval\": seconds}");
     }
-    life.tracks.push_back(MakeBlinkTrack(timeline.duration, options));
   }
   if (const auto s = Switched(root, "saccades")) {
-    SaccadeOptions options;
+    SaccadeOptions& options = life.saccades.emplace();
     if (s->IsObject())
       options.seed = Seed(*s, 2);
     else if (!s->IsBool())
       s->Expected("true, false or {\"seed\": N}");
-    for (Track& track : MakeSaccadeTracks(timeline.duration, options))
-      life.tracks.push_back(std::move(track));
   }
   if (const auto i = Switched(root, "idle")) {
-    IdleOptions options;
+    IdleOptions& options = life.idle.emplace();
     if (i->IsObject()) {
       options.seed = Seed(*i, 3);
       options.amplitude =
@@ -141,10 +138,9 @@ Timeline SceneFromJson(std::string_view text, std::string_view source_view) {
     } else if (!i->IsBool()) {
       i->Expected("true, false or {\"seed\": N, \"amplitude\": 0..1}");
     }
-    for (Track& track : MakeIdleHeadTracks(timeline.duration, options))
-      life.tracks.push_back(std::move(track));
   }
-  if (!life.tracks.empty()) timeline.layers.push_back(std::move(life));
+  Layer layer = MakeLifeLayer(timeline.duration, life);
+  if (!layer.tracks.empty()) timeline.layers.push_back(std::move(layer));
   internal::ReadKeyStates(root, &timeline);
   timeline.Validate(source);
   return timeline;

@@ -126,8 +126,7 @@ MuscleSpec ParseMuscle(const Field& f) {
   const Field named = f.Noted("muscle '" + Excerpt(m.name) + "'");
   const Field type = named.Get("type", "a muscle type");
   std::optional<MuscleKind> kind =
-      type.IsString() ? MuscleKindOfType(type.json().get_ref<const std::string&>())
-                      : std::nullopt;
+      type.IsString() ? MuscleKindOfType(type.json().get_ref<const std::string&>()) : std::nullopt;
   if (!kind) type.Expected("one of " + MuscleTypeNames());
   m.kind = std::move(*kind);
   if (named.Has("region")) m.region = Region(named);
@@ -288,16 +287,14 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
     spec.eyes.max_yaw_deg = eyes->Float("max_yaw_deg", kAngle, spec.eyes.max_yaw_deg, "degrees");
     spec.eyes.max_pitch_deg =
         eyes->Float("max_pitch_deg", kAngle, spec.eyes.max_pitch_deg, "degrees");
-    spec.eyes.max_wide_deg =
-        eyes->Float("max_wide_deg", kAngle, spec.eyes.max_wide_deg, "degrees");
+    spec.eyes.max_wide_deg = eyes->Float("max_wide_deg", kAngle, spec.eyes.max_wide_deg, "degrees");
   }
   if (const auto head = f.Find("head")) {
     head->Object();
     spec.head.max_yaw_deg = head->Float("max_yaw_deg", kAngle, spec.head.max_yaw_deg, "degrees");
     spec.head.max_pitch_deg =
         head->Float("max_pitch_deg", kAngle, spec.head.max_pitch_deg, "degrees");
-    spec.head.max_roll_deg =
-        head->Float("max_roll_deg", kAngle, spec.head.max_roll_deg, "degrees");
+    spec.head.max_roll_deg = head->Float("max_roll_deg", kAngle, spec.head.max_roll_deg, "degrees");
   }
   spec.muscles = ParseMirrored<MuscleSpec>(f, "muscles", "muscle", "muscle", ParseMuscle);
   if (f.Has("direct")) {
