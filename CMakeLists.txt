@@ -15,6 +15,14 @@ option(FACIES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FACIES_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FACIES_BUILD_EXAMPLES "Build the example programs" ON)
 option(FACIES_BUILD_FUZZERS "Build libFuzzer targets for the readers (needs clang)" OFF)
+# The optional modules, each with the dependencies only it needs: turn one off to build without
+# them (docs/architecture.md, "Optional modules"). core, model, rig and anim are always built.
+option(FACIES_WITH_SPEECH "Build the speech module (espeak-ng, libsndfile, libsamplerate; GPL)" ON)
+option(FACIES_WITH_RENDER "Build the render module (EGL, libepoxy)" ON)
+option(FACIES_WITH_CAPTURE "Build the capture and calibrate modules (Ceres)" ON)
+# calibrate follows capture: the option is there to drop a dependency, and the two are the
+# modules that need Ceres, so a switch of its own would drop nothing.
+set(FACIES_WITH_CALIBRATE ${FACIES_WITH_CAPTURE})
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -31,16 +39,30 @@ add_subdirectory(src/core)
 add_subdirectory(src/model)
 add_subdirectory(src/rig)
 add_subdirectory(src/anim)
-add_subdirectory(src/render)
-add_subdirectory(src/speech)
-add_subdirectory(src/capture)
-add_subdirectory(src/calibrate)
+if(FACIES_WITH_RENDER)
+  add_subdirectory(src/render)
+endif()
+if(FACIES_WITH_SPEECH)
+  add_subdirectory(src/speech)
+endif()
+if(FACIES_WITH_CAPTURE)
+  add_subdirectory(src/capture)
+endif()
+if(FACIES_WITH_CALIBRATE)
+  add_subdirectory(src/calibrate)
+endif()
+# The modules this build has, in the order they were added (facies_add_library records them).
+get_property(FACIES_MODULES GLOBAL PROPERTY FACIES_MODULES)
 
-# The umbrella target that users link: facies::facies.
+# The umbrella target that users link: facies::facies, every built module but speech. speech
+# links espeak-ng (GPL-3.0), so a program takes it in only by linking facies::speech itself.
+set(facies_umbrella_modules ${FACIES_MODULES})
+list(REMOVE_ITEM facies_umbrella_modules speech)
+list(TRANSFORM facies_umbrella_modules PREPEND facies::)
 add_library(facies_facies INTERFACE)
 add_library(facies::facies ALIAS facies_facies)
 set_target_properties(facies_facies PROPERTIES EXPORT_NAME facies)
-target_link_libraries(facies_facies INTERFACE facies::core facies::model facies::rig facies::anim facies::render facies::speech facies::capture facies::calibrate)
+target_link_libraries(facies_facies INTERFACE ${facies_umbrella_modules})
 install(TARGETS facies_facies EXPORT faciesTargets)
 
 add_subdirectory(apps/facies)

@@ -1,11 +1,17 @@
 facies_add_benchmark(NAME io SOURCES core/io_bench.cc DEPS facies::model tinyobjloader::tinyobjloader)
 facies_add_benchmark(NAME deform SOURCES rig/deform_bench.cc DEPS facies::rig)
 facies_add_benchmark(NAME timeline SOURCES anim/timeline_bench.cc DEPS facies::anim)
+if(FACIES_WITH_RENDER)
 facies_add_benchmark(NAME render SOURCES render/render_bench.cc DEPS facies::render facies::model)
+endif()
+if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)  # it also times `facies say`
 facies_add_benchmark(NAME speech SOURCES speech/speech_bench.cc DEPS facies::speech facies::model)
 target_compile_definitions(speech_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
 add_dependencies(speech_bench facies)
+endif()
+if(FACIES_WITH_CAPTURE)
 facies_add_benchmark(NAME triangulate SOURCES capture/triangulate_bench.cc DEPS facies::capture)
+endif()
 facies_add_benchmark(NAME model SOURCES model/model_bench.cc DEPS facies::model)
 # OpenCASCADE, where installed, is the outside baseline for NURBS evaluation (bench only).
 find_package(OpenCASCADE CONFIG QUIET COMPONENTS FoundationClasses ModelingData)

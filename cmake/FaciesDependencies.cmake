@@ -1,5 +1,6 @@
 # Every dependency is a Debian package found through its CMake config (scripts/deps installs
-# them). Why each one is here: docs/architecture.md.
+# them). Why each one is here: docs/architecture.md. Only what the enabled modules need is
+# looked for (FACIES_WITH_*, CMakeLists.txt).
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(TinyGLTF REQUIRED)
@@ -7,12 +8,18 @@ find_package(tinyobjloader REQUIRED)
 find_package(nanoflann REQUIRED)
 find_package(CLI11 2.1 REQUIRED)
 find_package(Threads REQUIRED)
-find_package(Ceres 2.1 REQUIRED)
+if(FACIES_WITH_CAPTURE OR FACIES_WITH_CALIBRATE)
+  find_package(Ceres 2.1 REQUIRED)
+endif()
 # libepoxy, stb, espeak-ng, libsndfile and libsamplerate ship pkg-config files but no CMake
 # configs.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
+if(FACIES_WITH_RENDER)
+  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy egl)
+endif()
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
-pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
-pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
-pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+if(FACIES_WITH_SPEECH)
+  pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+  pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+  pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+endif()

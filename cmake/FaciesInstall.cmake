@@ -1,7 +1,7 @@
 # cmake --install: libraries, headers, the CLI, data and a package config, so that another
-# project can find_package(facies) and link facies::facies.
+# project can find_package(facies) and link facies::facies. Only the built modules' libraries
+# and headers are installed (facies_add_library installs each).
 include(CMakePackageConfigHelpers)
-install(DIRECTORY include/facies DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/facies)
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/facies)
 install(EXPORT faciesTargets NAMESPACE facies:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/facies)

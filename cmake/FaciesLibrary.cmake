@@ -1,6 +1,6 @@
 # facies_add_library(NAME <module> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
 # Adds the static library facies_<module> with the alias facies::<module>; its public headers
-# live in include/facies/<module>/.
+# live in include/facies/<module>/ and are installed with it.
 function(facies_add_library)
   cmake_parse_arguments(ARG "" "NAME" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   set(target facies_${ARG_NAME})
@@ -13,4 +13,8 @@ function(facies_add_library)
   target_link_libraries(${target} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS}
     $<BUILD_INTERFACE:facies_flags>)
   install(TARGETS ${target} EXPORT faciesTargets)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/facies/${ARG_NAME}
+    DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/facies)
+  # The umbrella target, the package config and the header checks take the modules from here.
+  set_property(GLOBAL APPEND PROPERTY FACIES_MODULES ${ARG_NAME})
 endfunction()

@@ -22,12 +22,16 @@ facies_add_test(NAME cli
   SOURCES apps/cli_test.cc apps/regressions_test.cc
   DEPS facies_cli_test_support facies::model)
 add_dependencies(cli_test facies)
-target_compile_definitions(cli_test PRIVATE FACIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(cli_test PRIVATE FACIES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FACIES_WITH_SPEECH=$<BOOL:${FACIES_WITH_SPEECH}>
+  FACIES_WITH_RENDER=$<BOOL:${FACIES_WITH_RENDER}>
+  FACIES_WITH_CAPTURE=$<BOOL:${FACIES_WITH_CAPTURE}>)
 
 # cmake --install, then find_package(facies) from another project (examples/01_load_head).
+string(REPLACE ";" "," built_modules "${FACIES_MODULES}")
 add_test(NAME install.FindPackageConsumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+    -DWORK_DIR=${PROJECT_BINARY_DIR}/install-test -DMODULES=${built_modules} -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install.FindPackageConsumer PROPERTIES LABELS install
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
 
@@ -43,40 +47,55 @@ facies_add_test(NAME anim
   SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc anim/key_states_test.cc
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)
 
+if(FACIES_WITH_RENDER)
 facies_add_test(NAME render
   SOURCES render/renderer_test.cc render/video_writer_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+endif()
 
+if(FACIES_WITH_SPEECH)
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
     speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc
   DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
+endif()
+if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)  # the say verb (apps/facies/CMakeLists.txt)
 facies_add_test(NAME say
   SOURCES apps/say_test.cc
   DEPS facies_cli_test_support facies::speech)
 add_dependencies(say_test facies)
+endif()
 
+if(FACIES_WITH_CAPTURE)
 add_library(facies_capture_test_support STATIC support/synthetic_capture.cc)
 target_link_libraries(facies_capture_test_support PUBLIC facies_rig_test_support facies::capture PRIVATE facies_flags)
 facies_add_test(NAME capture
   SOURCES capture/camera_test.cc capture/calibration_test.cc capture/triangulation_test.cc
     capture/bundle_adjustment_test.cc capture/face_fit_test.cc
   DEPS facies_capture_test_support)
+endif()
+if(FACIES_WITH_CAPTURE AND FACIES_WITH_RENDER)  # photos of the head to reconstruct it from
 facies_add_test(NAME reconstruct
   SOURCES capture/reconstruct_test.cc
   DEPS facies_capture_test_support facies_cli_test_support facies::render nlohmann_json::nlohmann_json)
 add_dependencies(reconstruct_test facies)
+endif()
 
 # The Khronos glTF validator on every kind of glTF/GLB the CLI writes (scripts/test installs it).
+if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER AND FACIES_WITH_CAPTURE)  # say and reconstruct_test
 add_test(NAME validate.GltfOutputs
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/validate/gltf_outputs.sh $<TARGET_FILE:facies> ${PROJECT_SOURCE_DIR}
     $<TARGET_FILE:reconstruct_test>)
 set_tests_properties(validate.GltfOutputs PROPERTIES LABELS validate
   ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()
 
+if(FACIES_WITH_CALIBRATE)
 facies_add_test(NAME calibrate
   SOURCES calibrate/rig_calibration_test.cc calibrate/example_shapes_test.cc
     calibrate/expression_targets_test.cc
   DEPS facies_rig_test_support facies::calibrate facies::model)
 target_compile_definitions(calibrate_test PRIVATE FACIES_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+endif()
+

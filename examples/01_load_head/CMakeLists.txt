@@ -7,4 +7,5 @@ if(NOT TARGET facies::facies)
 endif()
 add_executable(01_load_head main.cc)
 target_compile_features(01_load_head PRIVATE cxx_std_20)
-target_link_libraries(01_load_head PRIVATE facies::facies)
+# Only the modules it calls (facies::facies would bring every built module but speech).
+target_link_libraries(01_load_head PRIVATE facies::core facies::model)

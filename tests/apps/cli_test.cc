@@ -41,6 +41,28 @@ TEST(CliTest, UsageErrorsExitTwo) {
   EXPECT_EQ(dir.CountEntries(), 0);
 }
 
+// A build without an optional module (FACIES_WITH_*) lists the verbs it left out in --help and
+// answers each with a usage error naming the option that brings it back; a full build has all.
+TEST(CliTest, VerbsLeftOutOfTheBuildNameTheirOption) {
+  test::TempDir dir;
+  int left_out = 0;
+  for (const char* verb : {"rig calibrate", "animate", "render", "sheet", "say", "voices",
+                           "calibrate", "triangulate", "reconstruct"}) {
+    if (test::InThisBuild(verb)) continue;
+    ++left_out;
+    const CliRun run = Facies(std::string(verb) + " --help", dir);
+    EXPECT_EQ(run.code, 2) << verb;
+    EXPECT_THAT(run.err,
+                HasSubstr("' is not in this build of facies (configure with -DFACIES_WITH_"))
+        << verb;
+  }
+  const bool full = FACIES_WITH_SPEECH && FACIES_WITH_RENDER && FACIES_WITH_CAPTURE;
+  EXPECT_EQ(left_out == 0, full);
+  const CliRun help = Facies("--help", dir);
+  EXPECT_EQ(help.out.find("Left out of this build") == std::string::npos, full) << help.out;
+  EXPECT_EQ(dir.CountEntries(), 0);
+}
+
 TEST(CliTest, InfoDescribesTheBuiltInHead) {
   test::TempDir dir;
   const CliRun info = Facies("info --landmarks", dir);
@@ -202,6 +224,7 @@ TEST(CliTest, PoseAndRigVerbs) {
 }
 
 TEST(CliTest, RenderAndSheet) {
+  if (!test::InThisBuild("render") || !test::InThisBuild("sheet")) GTEST_SKIP() << "left out";
   test::TempDir dir;
   const CliRun still =
       Facies("render --emotion happiness --camera three-quarter --size 160x120 -o face.png", dir);
@@ -232,6 +255,7 @@ TEST(CliTest, RenderAndSheet) {
 }
 
 TEST(CliTest, AnimateWritesEveryFormat) {
+  if (!test::InThisBuild("animate")) GTEST_SKIP() << "left out of this build";
   test::TempDir dir;
   test::WriteText(dir / "scene.json", R"({"facies_scene": 1, "duration": 1, "fps": 4,
     "emotions": [{"emotion": "surprise", "start": 0, "end": 1}], "blinks": true})");

@@ -43,6 +43,7 @@ class RegressionTest : public ::testing::TestWithParam<Regression> {};
 
 TEST_P(RegressionTest, EndsInACleanErrorAndWritesNothing) {
   const Regression& r = GetParam();
+  if (!test::InThisBuild(r.args)) GTEST_SKIP() << "left out of this build: " << r.args;
   test::TempDir dir;
   const test::CliRun run = Bounded(Expand(r.args, r.name), dir);
   EXPECT_EQ(run.code, 1) << run.err;
@@ -115,6 +116,7 @@ INSTANTIATE_TEST_SUITE_P(
 
 // make_csv_rows_500k.py's take: take_seed.csv's header and 500,000 rows (65 MB).
 TEST(RegressionTest, AHalfMillionRowTakeIsRefusedBeforeItIsRead) {
+  if (!test::InThisBuild("animate")) GTEST_SKIP() << "left out of this build";
   test::TempDir dir;
   std::ifstream seed(kData + "take_seed.csv");
   std::string header, row;
@@ -144,11 +146,13 @@ TEST(RegressionTest, AFifoIsRefusedNotWaitedOn) {
   ASSERT_EQ(test::Shell("mkfifo pipe", dir), 0);
   for (const char* args : {"info pipe", "say --audio pipe --text 'Hi.' -o o.json",
                            "animate pipe -o o.json", "rig fit pipe --landmarks pipe -o o.ply"}) {
+    if (!test::InThisBuild(args)) continue;
     const test::CliRun run = Bounded(args, dir);
     EXPECT_EQ(run.code, 1) << args << ": " << run.err;
     EXPECT_THAT(run.err, HasSubstr("pipe: is a FIFO (named pipe), expected a regular file"))
         << args;
   }
+  if (!test::InThisBuild("say")) return;
   const test::CliRun run = Bounded("say --audio /dev/zero --text 'Hi.' -o o.json", dir);
   EXPECT_EQ(run.code, 1);
   EXPECT_THAT(run.err, HasSubstr("/dev/zero: is a character device, expected a regular file"));
@@ -175,6 +179,7 @@ TEST(RegressionTest, WrongValuesAreRefusedNamingTheOption) {
        "--muscle: expected NAME=VALUE with a finite number, got 'jaw_open=nan'"},
   };
   for (const auto& [args, message] : cases) {
+    if (!test::InThisBuild(args)) continue;
     const test::CliRun run = Bounded(args, dir);
     EXPECT_NE(run.code, 0) << args;
     EXPECT_NE(run.code, 3) << args << ": " << run.err;
@@ -187,11 +192,13 @@ TEST(RegressionTest, LongValuesAreCutInMessages) {
   test::TempDir dir;
   const std::string long_value(5000, 'q');
   for (const std::string option : {"--camera", "--shading"}) {
+    if (!test::InThisBuild("render")) break;
     const test::CliRun run = Bounded("render " + option + " " + long_value + " -o f.png", dir);
     EXPECT_EQ(run.code, 1) << run.err;
     EXPECT_THAT(run.err, HasSubstr("... (5000 characters)"));
     EXPECT_LT(run.err.size(), 400u);
   }
+  if (!test::InThisBuild("say")) return;
   const test::CliRun run = Bounded("say --voice " + long_value + " 'Hi.' -o o.json", dir);
   EXPECT_EQ(run.code, 1) << run.err;
   EXPECT_LT(run.err.size(), 400u);

@@ -1,6 +1,8 @@
 # Installs the build tree into a scratch prefix, builds examples/01_load_head against it with
 # find_package(facies), and runs it: what a project using facies does.
 # -DBUILD_DIR=<facies build> -DSOURCE_DIR=<facies source> -DWORK_DIR=<scratch folder>
+# -DMODULES=<the built modules, comma-separated>: the install has these modules' headers and
+# libraries and no others (a build with FACIES_WITH_*=OFF offers only what it built).
 file(REMOVE_RECURSE "${WORK_DIR}")
 execute_process(COMMAND ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${WORK_DIR}/prefix"
   RESULT_VARIABLE result OUTPUT_QUIET)
@@ -24,5 +26,17 @@ if(result OR NOT output MATCHES "26719 vertices, [0-9]+ parts" OR NOT EXISTS "${
 endif()
 if(NOT EXISTS "${WORK_DIR}/prefix/share/facies/head.glb" OR NOT EXISTS "${WORK_DIR}/prefix/bin/facies")
   message(FATAL_ERROR "the install lacks the data or the CLI")
+endif()
+string(REPLACE "," ";" expected "${MODULES}")
+list(SORT expected)
+file(GLOB installed_headers LIST_DIRECTORIES true RELATIVE "${WORK_DIR}/prefix/include/facies"
+  "${WORK_DIR}/prefix/include/facies/*")
+list(SORT installed_headers)
+file(GLOB_RECURSE installed_libraries "${WORK_DIR}/prefix/libfacies_*.a")
+list(TRANSFORM installed_libraries REPLACE ".*/libfacies_(.*)\\.a$" "\\1")
+list(SORT installed_libraries)
+if(NOT installed_headers STREQUAL expected OR NOT installed_libraries STREQUAL expected)
+  message(FATAL_ERROR "the install has the headers of '${installed_headers}' and the libraries "
+    "of '${installed_libraries}', expected those of the built modules, '${expected}'")
 endif()
 file(REMOVE_RECURSE "${WORK_DIR}")

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <sstream>
+#include <vector>
 
 namespace facies::test {
 
@@ -21,6 +23,30 @@ CliRun Facies(const std::string& args, const TempDir& dir, const std::string& pr
   run.err = ReadBytes(err_path);
   std::filesystem::remove(err_path);
   return run;
+}
+
+bool InThisBuild(const std::string& args) {
+  // The lines after the footer's heading: "  VERB [SUBCOMMAND]   -DFACIES_WITH_...=ON ...".
+  static const std::vector<std::string> left_out = [] {
+    std::vector<std::string> verbs;
+    const TempDir dir;
+    std::istringstream help(Facies("--help", dir).out);
+    bool listing = false;
+    for (std::string line; std::getline(help, line);) {
+      if (line.starts_with("Left out of this build")) {
+        listing = true;
+      } else if (listing && line.starts_with("  ") && line.find(" -D") != std::string::npos) {
+        std::string verb = line.substr(2, line.find(" -D") - 2);
+        verb.erase(verb.find_last_not_of(' ') + 1);
+        verbs.push_back(verb);
+      }
+    }
+    return verbs;
+  }();
+  for (const std::string& verb : left_out) {
+    if (args == verb || args.starts_with(verb + " ")) return false;
+  }
+  return true;
 }
 
 int Shell(const std::string& command, const TempDir& dir) {

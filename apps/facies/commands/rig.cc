@@ -7,7 +7,9 @@
 #include "commands/commands.h"
 #include "commands/common.h"
 #include "commands/rig_common.h"
+#if FACIES_WITH_CALIBRATE
 #include "facies/calibrate/rig_calibration.h"
+#endif
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/io/gltf.h"
@@ -99,6 +101,7 @@ void RunFit(const FitOptions& options) {
               moving, spec.muscles.size());
 }
 
+#if FACIES_WITH_CALIBRATE  // `rig calibrate` needs the calibrate module (main.cc names the option)
 struct CalibrateOptions {
   std::string mesh;
   std::string rig;
@@ -137,11 +140,14 @@ void RunCalibrate(const CalibrateOptions& options) {
               options.report.empty() ? "" : ("wrote " + options.report).c_str(),
               options.output.c_str());
 }
+#endif
 
 }  // namespace
 
 void AddRigCommand(CLI::App& app) {
-  CLI::App* rig = app.add_subcommand("rig", "Rigs: info, blendshapes, fit, calibrate");
+  CLI::App* rig =
+      app.add_subcommand("rig", FACIES_WITH_CALIBRATE ? "Rigs: info, blendshapes, fit, calibrate"
+                                                      : "Rigs: info, blendshapes, fit");
   rig->require_subcommand(1);
   auto options = std::make_shared<RigInfoOptions>();
   CLI::App* info = rig->add_subcommand(
@@ -178,6 +184,7 @@ void AddRigCommand(CLI::App& app) {
       ->required();
   fit_command->callback([fit] { RunFit(*fit); });
 
+#if FACIES_WITH_CALIBRATE
   auto calibrate = std::make_shared<CalibrateOptions>();
   CLI::App* calibrate_command = rig->add_subcommand(
       "calibrate",
@@ -202,6 +209,7 @@ void AddRigCommand(CLI::App& app) {
       ->check(WholeNumber(1, limits::kMaxThreads))
       ->capture_default_str();
   calibrate_command->callback([calibrate] { RunCalibrate(*calibrate); });
+#endif
 }
 
 }  // namespace facies::cli
