@@ -15,6 +15,7 @@ option(FACIES_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(FACIES_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FACIES_BUILD_EXAMPLES "Build the example programs" ON)
 option(FACIES_BUILD_FUZZERS "Build libFuzzer targets for the readers (needs clang)" OFF)
+option(FACIES_WERROR "Treat compiler warnings as errors (CI turns it on: .ci/run)" OFF)
 # The optional modules, each with the dependencies only it needs: turn one off to build without
 # them (docs/architecture.md, "Optional modules"). core, model, rig and anim are always built.
 option(FACIES_WITH_SPEECH "Build the speech module (espeak-ng, libsndfile, libsamplerate; GPL)" ON)

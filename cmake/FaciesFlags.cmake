@@ -7,6 +7,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_G
    AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(facies_flags INTERFACE -Wno-restrict)
 endif()
+if(FACIES_WERROR)
+  target_compile_options(facies_flags INTERFACE -Werror)
+endif()
 if(FACIES_SANITIZE)
   target_compile_options(facies_flags INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -17,7 +17,8 @@ namespace {
 constexpr int64_t kMaxShapes = 10000;
 
 int64_t Count(const nlohmann::json& value, const std::string& where, int64_t max) {
-  if (!value.is_number_unsigned() || value.get<uint64_t>() < 1 || value.get<uint64_t>() > max) {
+  if (!value.is_number_unsigned() || value.get<uint64_t>() < 1 ||
+      value.get<uint64_t>() > static_cast<uint64_t>(max)) {  // max > 0
     throw Error(where + ": expected a whole number from 1 to " + std::to_string(max) + ", got " +
                 Excerpt(value.dump()));
   }
