@@ -87,38 +87,44 @@ bool Names(const char* verb, int argc, char** argv) {
   return false;
 }
 
+// The footer of `facies --help` that lists the verbs left out.
+std::string LeftOutFooter(const std::vector<LeftOut>& left_out) {
+  std::string footer = "Left out of this build (configure with the options to have them):";
+  for (const LeftOut& verb : left_out) {
+    const size_t width = std::strlen(verb.verb);
+    footer += "\n  " + std::string(verb.verb) + std::string(width < 16 ? 16 - width : 1, ' ');
+    footer += verb.options;
+  }
+  return footer;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app("facies: a facial animation engine. Run 'facies VERB --help' for a verb's options.",
-               "facies");
-  app.set_version_flag("--version", "facies " FACIES_VERSION);
-  app.require_subcommand(1);
-  for (auto add : kVerbs) add(app);
-  const std::vector<LeftOut> left_out = LeftOutVerbs();
-  if (!left_out.empty()) {
-    std::string footer = "Left out of this build (configure with the options to have them):";
-    for (const LeftOut& verb : left_out) {
-      const size_t width = std::strlen(verb.verb);
-      footer += "\n  " + std::string(verb.verb) + std::string(width < 16 ? 16 - width : 1, ' ');
-      footer += verb.options;
-    }
-    app.footer(footer);
-  }
-  for (const LeftOut& verb : left_out) {
-    if (Names(verb.verb, argc, argv)) {
-      std::fprintf(stderr,
-                   "facies: error: '%s' is not in this build of facies (configure with %s)\n",
-                   verb.verb, verb.options);
-      return 2;
-    }
-  }
   try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    // Help and version exit 0; every usage error exits 2.
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    CLI::App app(
+        "facies: a facial animation engine. Run 'facies VERB --help' for a verb's options.",
+        "facies");
+    app.set_version_flag("--version", "facies " FACIES_VERSION);
+    app.require_subcommand(1);
+    for (auto add : kVerbs) add(app);
+    const std::vector<LeftOut> left_out = LeftOutVerbs();
+    if (!left_out.empty()) app.footer(LeftOutFooter(left_out));
+    for (const LeftOut& verb : left_out) {
+      if (Names(verb.verb, argc, argv)) {
+        std::fprintf(stderr,
+                     "facies: error: '%s' is not in this build of facies (configure with %s)\n",
+                     verb.verb, verb.options);
+        return 2;
+      }
+    }
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      // Help and version exit 0; every usage error exits 2.
+      const int code = app.exit(e);
+      return code == 0 ? 0 : 2;
+    }
   } catch (const facies::Error& e) {
     std::fprintf(stderr, "facies: error: %s\n", e.what());
     return 1;

@@ -42,7 +42,9 @@ bool BitEqual(const Eigen::Ref<const Eigen::MatrixXf>& a,
   for (Eigen::Index c = 0; c < a.cols(); ++c) {
     for (Eigen::Index r = 0; r < a.rows(); ++r) {
       float x = a(r, c), y = b(r, c);
-      if (std::memcmp(&x, &y, sizeof(float)) != 0) return false;
+      // Bits, not values, are the point: -0 differs from 0, and a NaN equals its own copy.
+      if (std::memcmp(&x, &y, sizeof(float)) != 0)  // NOLINT(bugprone-suspicious-memory-comparison)
+        return false;
     }
   }
   return true;
