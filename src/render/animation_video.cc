@@ -4,6 +4,7 @@
 
 #include "facies/anim/animation_export.h"
 #include "facies/anim/timeline_sampler.h"
+#include "facies/core/error.h"
 #include "facies/render/video_writer.h"
 
 namespace facies {
@@ -41,6 +42,8 @@ void AddVideoFormat(AnimationFormats* formats, const RenderOptions& options, Ren
   video.write = [options, renderer](const Animation& animation, const Rig& rig,
                                     const std::filesystem::path& path,
                                     const AnimationWriteOptions& write) {
+    if (renderer == nullptr)
+      throw Error(path.string() + ": this table lists videos but was given no renderer to draw them");
     const double fps = write.fps > 0 ? write.fps : animation.timeline.fps;
     const int frames =
         RenderAnimationVideo(animation, rig, options, fps, path, renderer, write.progress);

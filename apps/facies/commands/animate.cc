@@ -34,9 +34,13 @@ void RunAnimate(const AnimateOptions& options) {
       AnimationFormatFor(options.output, write, CliAnimationFormats()).name() == "mp4";
   CheckNotAnInput(options.output, {options.input, options.mesh, options.rig});
   const Rig rig = LoadRig(options.mesh, options.rig);
+#if FACIES_WITH_RENDER
   std::unique_ptr<Renderer> renderer;
-  if (video) renderer = std::make_unique<Renderer>();
+  if (video) renderer = std::make_unique<Renderer>();  // before any output: no EGL, no file
   const AnimationFormats formats = CliAnimationFormats({}, renderer.get());
+#else
+  const AnimationFormats formats = CliAnimationFormats();
+#endif
   const Animation animation = ReadAnimation(options.input, rig, formats);
   WriteAnimationFile(animation, rig, options.output, write, formats,
                      {options.input, options.mesh, options.rig}, video);

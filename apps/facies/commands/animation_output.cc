@@ -9,14 +9,27 @@
 #include "commands/progress.h"
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
+#if FACIES_WITH_RENDER
 #include "facies/render/animation_video.h"
+#endif
+#if FACIES_WITH_SPEECH
 #include "facies/speech/speech_formats.h"
+#endif
 
 namespace facies::cli {
 
+#if FACIES_WITH_RENDER
 AnimationFormats CliAnimationFormats(const RenderOptions& video, Renderer* renderer) {
-  AnimationFormats formats = SpeechAnimationFormats();
+#else
+AnimationFormats CliAnimationFormats() {
+#endif
+  AnimationFormats formats = AnimationFormats::Builtin();
+#if FACIES_WITH_SPEECH
+  AddSpeechFormats(&formats);
+#endif
+#if FACIES_WITH_RENDER
   AddVideoFormat(&formats, video, renderer);
+#endif
   return formats;
 }
 
@@ -48,6 +61,7 @@ void WriteAnimationFile(const Animation& animation, const Rig& rig,
   }
 }
 
+#if FACIES_WITH_RENDER
 void ParseSize(const std::string& size, RenderOptions* options) {
   // Strictly WIDTHxHEIGHT in digits: sscanf's %d would wrap 4294967360 to 64.
   const size_t x = size.find('x');
@@ -77,5 +91,7 @@ void ParseSize(const std::string& size, RenderOptions* options) {
   options->width = size_only.width;
   options->height = size_only.height;
 }
+
+#endif
 
 }  // namespace facies::cli

@@ -7,13 +7,20 @@
 #include <vector>
 
 #include "facies/anim/animation_io.h"
+#if FACIES_WITH_RENDER
 #include "facies/render/renderer.h"
+#endif
 
 namespace facies::cli {
 
-// Every animation format: anim's, speech's and the video (rendered with `video` on `renderer`,
-// which must outlive the table's use; null when no video is written).
+// Every animation format of this build: anim's, speech's (FACIES_WITH_SPEECH) and the video
+// (FACIES_WITH_RENDER: rendered with `video` on `renderer`, which must outlive the table's use;
+// null: listed but not written).
+#if FACIES_WITH_RENDER
 AnimationFormats CliAnimationFormats(const RenderOptions& video = {}, Renderer* renderer = nullptr);
+#else
+AnimationFormats CliAnimationFormats();
+#endif
 
 // Writes the animation (and its sound beside, where the format holds none) after checking that
 // no output is one of `inputs` and that the folder exists; prints "wrote PATH (what)" for each
@@ -23,7 +30,9 @@ void WriteAnimationFile(const Animation& animation, const Rig& rig,
                         const AnimationFormats& formats, const std::vector<std::string>& inputs,
                         bool progress);
 
+#if FACIES_WITH_RENDER
 // "--size WxH" into options.width/height, checked (names the option on error).
 void ParseSize(const std::string& size, RenderOptions* options);
+#endif
 
 }  // namespace facies::cli
