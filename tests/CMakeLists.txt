@@ -1,4 +1,4 @@
-add_library(facies_test_support STATIC support/test_meshes.cc)
+add_library(facies_test_support STATIC support/test_meshes.cc support/ffprobe.cc)
 target_include_directories(facies_test_support PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(facies_test_support PUBLIC facies::core PRIVATE facies_flags)
 

@@ -8,25 +8,14 @@
 
 #include "facies/render/video_writer.h"
 #include "support/default_rig.h"
+#include "support/ffprobe.h"
 #include "support/test_meshes.h"
 
 namespace facies {
 namespace {
 
 using ::testing::HasSubstr;
-
-// ffprobe's duration of the video or audio stream, in seconds; -1 without the stream.
-double StreamDuration(const std::filesystem::path& path, const char* stream) {
-  const std::string command = std::string("ffprobe -v error -select_streams ") + stream +
-                              " -show_entries stream=duration -of csv=p=0 '" + path.string() + "'";
-  FILE* pipe = popen(command.c_str(), "r");
-  double duration = -1.0;
-  if (pipe != nullptr) {
-    if (std::fscanf(pipe, "%lf", &duration) != 1) duration = -1.0;
-    pclose(pipe);
-  }
-  return duration;
-}
+using test::StreamDuration;
 
 TEST(AnimationVideoTest, TheMp4FormatRendersTheMotionWithItsSoundInMemory) {
   ASSERT_FALSE(FindFfmpeg().empty()) << "ffmpeg is needed (scripts/deps installs it)";

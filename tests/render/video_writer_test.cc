@@ -7,12 +7,14 @@
 #include <cstdio>
 
 #include "facies/render/contact_sheet.h"
+#include "support/ffprobe.h"
 #include "support/test_meshes.h"
 
 namespace facies {
 namespace {
 
 using ::testing::HasSubstr;
+using test::StreamDuration;
 
 // A mono 16-bit WAV of a sine tone.
 void WriteWav(const std::filesystem::path& path, double seconds, int rate = 22050) {
@@ -29,19 +31,6 @@ void WriteWav(const std::filesystem::path& path, double seconds, int rate = 2205
   for (uint32_t i = 0; i < samples; ++i)
     u16(static_cast<uint16_t>(static_cast<int16_t>(8000 * std::sin(0.05 * i))));
   test::WriteText(path, out);
-}
-
-// ffprobe's duration of the video or audio stream, in seconds.
-double StreamDuration(const std::filesystem::path& path, const char* stream) {
-  const std::string command = std::string("ffprobe -v error -select_streams ") + stream +
-                              " -show_entries stream=duration -of csv=p=0 '" + path.string() + "'";
-  FILE* pipe = popen(command.c_str(), "r");
-  double duration = -1.0;
-  if (pipe != nullptr) {
-    if (std::fscanf(pipe, "%lf", &duration) != 1) duration = -1.0;
-    pclose(pipe);
-  }
-  return duration;
 }
 
 Image Frame(int width, int height, uint8_t shade) {
