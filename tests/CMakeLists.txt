@@ -9,7 +9,7 @@ facies_add_test(NAME core_io
   DEPS facies_test_support facies::core nlohmann_json::nlohmann_json
   LABELS io)
 facies_add_test(NAME core
-  SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc
+  SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc core/roles_test.cc
   DEPS facies_test_support facies::core)
 facies_add_test(NAME model
   SOURCES model/ict_head_test.cc model/morphable_head_test.cc model/nurbs_test.cc model/implicit_test.cc

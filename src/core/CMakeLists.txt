@@ -11,6 +11,7 @@ facies_add_library(NAME core
     mesh.cc
     morph_animation.cc
     names.cc
+    roles.cc
     thread_pool.cc
     normals.cc
     triangulation.cc

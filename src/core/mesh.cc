@@ -86,6 +86,14 @@ Vec2f Mesh::CornerUv(int corner) const {
 
 const Part* Mesh::FindPart(std::string_view name) const { return FindByName(parts, name); }
 
+const Part* Mesh::FindPart(PartRole role, Side side) const {
+  if (role == PartRole::kNone) return nullptr;
+  for (const Part& part : parts) {
+    if (part.role == role && (side == Side::kNone || part.side == side)) return &part;
+  }
+  return nullptr;
+}
+
 const Part& Mesh::GetPart(std::string_view name) const {
   const Part* part = FindPart(name);
   if (part == nullptr) throw Error("the mesh has no part named '" + std::string(name) + "'");

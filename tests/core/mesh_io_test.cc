@@ -50,6 +50,24 @@ TEST(MeshIoTest, EveryFormatToEveryOther) {
   }
 }
 
+TEST(MeshIoTest, RolesAndLooksTravelInEveryFormat) {
+  test::TempDir dir;
+  Mesh cube = test::MakeCube();
+  cube.morph_targets.clear();
+  cube.parts[0].role = PartRole::kEyeball;
+  cube.parts[0].side = Side::kLeft;
+  cube.parts[1].role = PartRole::kFace;
+  cube.materials[1].look = Look::kSclera;
+  for (const char* name : {"m.obj", "m.ply", "m.gltf", "m.glb"}) {
+    WriteMesh(cube, dir / name);
+    const Mesh read = ReadMesh(dir / name);
+    EXPECT_EQ(DescribeDifference(cube, read), "") << name;
+    EXPECT_EQ(read.FindPart(PartRole::kEyeball, Side::kLeft), &read.parts[0]) << name;
+    EXPECT_EQ(read.materials[1].look, Look::kSclera) << name;
+    EXPECT_EQ(read.materials[0].look, Look::kNone) << name;
+  }
+}
+
 TEST(MeshIoTest, MissingEmptyAndDirectoryInputs) {
   test::TempDir dir;
   EXPECT_EQ(ErrorOf([&] { ReadMesh(dir / "missing.obj"); }),

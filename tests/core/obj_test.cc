@@ -81,5 +81,36 @@ TEST(ObjTest, BadRecordNamesTheField) {
             "r.obj: facies record: parts[0].vertices: expected indices below 3");
 }
 
+TEST(ObjTest, RecordRolesAreReadAndBadOnesNamed) {
+  const std::string mesh = "v 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl white\nf 1 2 3\n";
+  auto with = [&](const std::string& record) { return "# facies " + record + "\n" + mesh; };
+  // Without roles in the record, parts and materials have none (the kit's names give them in
+  // the model module's AssignIctRoles).
+  const Mesh plain = ReadObjFromString(
+      with(R"({"facies":1,"parts":[{"name":"eyeball_left","vertices":[[0,2]]}]})"), "p.obj");
+  EXPECT_EQ(plain.parts[0].role, PartRole::kNone);
+  const Mesh read = ReadObjFromString(
+      with(
+          R"({"facies":1,"parts":[{"name":"e","vertices":[[0,2]],"role":"iris","side":"right"}]})"),
+      "r.obj");
+  EXPECT_EQ(read.parts[0].role, PartRole::kIris);
+  EXPECT_EQ(read.parts[0].side, Side::kRight);
+  EXPECT_EQ(ErrorOf([&] {
+              ReadObjFromString(with(R"({"facies":1,"parts":[{"name":"e","role":"eye"}]})"),
+                                "b.obj");
+            }),
+            "b.obj: facies record: parts[0].role: expected one of " + PartRoleNames());
+  EXPECT_EQ(ErrorOf([&] {
+              ReadObjFromString(with(R"({"facies":1,"parts":[{"name":"e","side":1}]})"), "s.obj");
+            }),
+            "s.obj: facies record: parts[0].side: expected one of none, left, right");
+  // Looks are keyed by material name; this OBJ's material has no MTL, so it is not one.
+  EXPECT_EQ(
+      ErrorOf([&] { ReadObjFromString(with(R"({"facies":1,"looks":{"x":"skin"}})"), "l.obj"); }),
+      "l.obj: facies record: looks.x: expected the name of one of the mesh's materials");
+  EXPECT_EQ(ErrorOf([&] { ReadObjFromString(with(R"({"facies":1,"looks":["skin"]})"), "a.obj"); }),
+            "a.obj: facies record: looks: expected an object of material names and looks");
+}
+
 }  // namespace
 }  // namespace facies

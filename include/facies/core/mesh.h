@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "facies/core/roles.h"
 #include "facies/core/types.h"
 
 namespace facies {
@@ -23,16 +24,20 @@ struct Material {
   // A colour texture over the UVs (OBJ map_Kd, glTF baseColorTexture): an image file,
   // relative to the mesh file's folder; empty for none.
   std::string diffuse_map;
+  // How it looks untextured (the renderer's palette, render/appearance.h); kNone: as above.
+  Look look = Look::kNone;
 
   bool operator==(const Material&) const = default;
 };
 
 // A named region: sorted, unique vertex and face indices. Parts may overlap (the teeth
-// contain the upper teeth).
+// contain the upper teeth). Generic code finds parts by role and side, never by name.
 struct Part {
   std::string name;
   std::vector<int32_t> vertices;
   std::vector<int32_t> faces;
+  PartRole role = PartRole::kNone;  // what it is (core/roles.h)
+  Side side = Side::kNone;          // which one, for paired parts (eyes, lashes)
 
   bool operator==(const Part&) const = default;
 };
@@ -91,6 +96,8 @@ struct Mesh {
   Vec2f CornerUv(int corner) const;
 
   const Part* FindPart(std::string_view name) const;
+  // The first part with this role and side (Side::kNone: any side), or nullptr.
+  const Part* FindPart(PartRole role, Side side = Side::kNone) const;
   // Throws facies::Error naming the part when there is none of that name.
   const Part& GetPart(std::string_view name) const;
   const Landmark* FindLandmark(std::string_view name) const;

@@ -2,6 +2,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/json_text.h"
+#include "facies/core/limits.h"
 
 namespace facies::internal {
 namespace {
@@ -48,6 +49,21 @@ class FieldReader {
   std::string_view source_;
 };
 
+// An optional name from one of the roles' vocabularies (core/roles.h): absent is kNone, which
+// model/ict_head.h's AssignIctRoles fills from the kit's names.
+template <typename Enum>
+Enum ReadRole(const FieldReader& reader, const json& object, const char* key,
+              std::string_view field, std::optional<Enum> (*from_string)(std::string_view),
+              std::string (*names)()) {
+  const auto it = object.find(key);
+  if (it == object.end()) return Enum{};
+  const std::string where = std::string(field) + "." + key;
+  const std::optional<Enum> value =
+      it->is_string() ? from_string(it->get<std::string>()) : std::nullopt;
+  if (!value) reader.Fail(where, "one of " + names());
+  return *value;
+}
+
 }  // namespace
 
 json IndicesToRanges(const std::vector<int32_t>& indices) {
@@ -86,6 +102,8 @@ json MetadataToJson(const Mesh& mesh, bool with_materials) {
     parts.push_back({{"name", part.name},
                      {"vertices", IndicesToRanges(part.vertices)},
                      {"faces", IndicesToRanges(part.faces)}});
+    if (part.role != PartRole::kNone) parts.back()["role"] = ToString(part.role);
+    if (part.side != Side::kNone) parts.back()["side"] = ToString(part.side);
   }
   // Empty lists are left out: tinygltf writes an empty array in extras as null.
   if (!parts.empty()) record["parts"] = std::move(parts);
@@ -94,6 +112,11 @@ json MetadataToJson(const Mesh& mesh, bool with_materials) {
     landmarks.push_back({{"name", landmark.name}, {"vertex", landmark.vertex}});
   }
   if (!landmarks.empty()) record["landmarks"] = std::move(landmarks);
+  json looks = json::object();  // by material name, for every format (OBJ has its MTL)
+  for (const Material& m : mesh.materials) {
+    if (m.look != Look::kNone) looks[m.name] = ToString(m.look);
+  }
+  if (!looks.empty()) record["looks"] = std::move(looks);
   if (with_materials) {
     json materials = json::array();
     for (const Material& m : mesh.materials) {
@@ -144,6 +167,8 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
                                      field + ".vertices", mesh->NumVertices());
       out.faces = RangesToIndices(part.value("faces", json::array()), source, field + ".faces",
                                   mesh->NumFaces());
+      out.role = ReadRole(reader, part, "role", field, PartRoleFromString, PartRoleNames);
+      out.side = ReadRole(reader, part, "side", field, SideFromString, SideNames);
       mesh->parts.push_back(std::move(out));
     }
   }
@@ -177,6 +202,20 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
       out.opacity =
           static_cast<float>(reader.Number(m.value("opacity", json()), field + ".opacity"));
       mesh->materials.push_back(std::move(out));
+    }
+  }
+  if (const auto looks = record.find("looks"); looks != record.end() && !looks->is_null()) {
+    if (!looks->is_object()) reader.Fail("looks", "an object of material names and looks");
+    for (const auto& [name, look] : looks->items()) {
+      const std::string field = "looks." + Excerpt(name);
+      const std::optional<Look> value =
+          look.is_string() ? LookFromString(look.get<std::string>()) : std::nullopt;
+      if (!value) reader.Fail(field, "one of " + LookNames());
+      bool found = false;
+      for (Material& m : mesh->materials) {
+        if (m.name == name) m.look = *value, found = true;
+      }
+      if (!found) reader.Fail(field, "the name of one of the mesh's materials");
     }
   }
 }
