@@ -174,9 +174,27 @@ Mesh BuildHeadFromKit(const std::filesystem::path& kit_dir) {
     // Lash cards without their alpha texture read as a black band; half see-through is closer.
     if (material.name == "M_EyeLashes") material.opacity = 0.5f;
   }
+  AssignIctRoles(&mesh);
   mesh.meters_per_unit = 0.01;
   mesh.Validate(obj.string());
   return mesh;
+}
+
+void AssignIctRoles(Mesh* mesh) {
+  for (Part& part : mesh->parts) {
+    for (const IctPartRole& entry : kIctPartRoles) {
+      if (part.role == PartRole::kNone && part.name == entry.part) {
+        part.role = entry.role;
+        if (part.side == Side::kNone) part.side = entry.side;
+      }
+    }
+  }
+  for (Material& material : mesh->materials) {
+    for (const IctMaterialLook& entry : kIctMaterialLooks) {
+      if (material.look == Look::kNone && material.name == entry.material)
+        material.look = entry.look;
+    }
+  }
 }
 
 Mesh LoadBuiltinHead() { return LoadBuiltinHead(DataDir()); }
@@ -185,6 +203,8 @@ Mesh LoadBuiltinHead(const std::filesystem::path& data_dir) {
   const std::filesystem::path path = data_dir / "head.glb";
   Mesh mesh = ReadGltf(path).mesh;
   CheckCounts(mesh, path.string());
+  // The stored head keeps the kit's names only; its roles follow from them.
+  AssignIctRoles(&mesh);
   return mesh;
 }
 

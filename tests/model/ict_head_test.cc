@@ -70,6 +70,41 @@ TEST(IctHeadTest, PartsFollowTheKitsTable) {
   EXPECT_EQ(covered, head.NumFaces());
 }
 
+TEST(IctHeadTest, EveryPartAndMaterialHasItsRole) {
+  const Mesh& head = Head();
+  for (const Part& part : head.parts) EXPECT_NE(part.role, PartRole::kNone) << part.name;
+  for (const Material& m : head.materials) EXPECT_NE(m.look, Look::kNone) << m.name;
+  EXPECT_EQ(head.FindPart(PartRole::kEyeball, Side::kLeft), &head.GetPart(ict_part::kEyeballLeft));
+  EXPECT_EQ(head.FindPart(PartRole::kSclera, Side::kRight), &head.GetPart(ict_part::kScleraRight));
+  EXPECT_EQ(head.FindPart(PartRole::kFace), &head.GetPart(ict_part::kFace));
+  EXPECT_EQ(head.FindPart(PartRole::kTeeth), &head.GetPart(ict_part::kTeeth));
+  EXPECT_EQ(head.FindPart(PartRole::kSkull), &head.GetPart(ict_part::kRigid));
+  EXPECT_EQ(head.GetPart(ict_part::kEyelashesRight).side, Side::kRight);
+  for (const IctPartRole& entry : kIctPartRoles) EXPECT_NE(head.FindPart(entry.part), nullptr);
+}
+
+TEST(IctHeadTest, RolesAreInferredFromTheKitsNamesOnly) {
+  Mesh mesh;
+  mesh.parts = {{"iris_left", {}, {}},
+                {"face", {}, {}, PartRole::kHeadAndNeck},  // declared: kept
+                {"my_eye", {}, {}}};
+  for (const char* name : {"M_Teeth", "M_Face", "Skin"}) mesh.materials.emplace_back().name = name;
+  mesh.materials[1].look = Look::kCut;
+  AssignIctRoles(&mesh);
+  EXPECT_EQ(mesh.parts[0].role, PartRole::kIris);
+  EXPECT_EQ(mesh.parts[0].side, Side::kLeft);
+  EXPECT_EQ(mesh.parts[1].role, PartRole::kHeadAndNeck);
+  EXPECT_EQ(mesh.parts[2].role, PartRole::kNone);
+  EXPECT_EQ(mesh.materials[0].look, Look::kTeeth);
+  EXPECT_EQ(mesh.materials[1].look, Look::kCut);
+  EXPECT_EQ(mesh.materials[2].look, Look::kNone);
+  // The stored head keeps no roles: they all come from its names.
+  Mesh read = ReadGltf(kData / "head.glb").mesh;
+  EXPECT_EQ(read.FindPart(PartRole::kFace), nullptr);
+  AssignIctRoles(&read);
+  EXPECT_EQ(DescribeDifference(read, Head()), "");
+}
+
 TEST(IctHeadTest, LandmarksAreNamedAndWhereTheKitSays) {
   const Mesh& head = Head();
   ASSERT_EQ(head.landmarks.size(), 68u);

@@ -1,7 +1,8 @@
 // The built-in head: the ICT-FaceKit neutral face (USC ICT, MIT licence), 26,719 vertices in
 // centimetres, +y up, +z forward (the face looks toward +z), +x toward the subject's left.
-// Its parts and its 68 landmarks (Multi-PIE order) are named here, so that the rest of facies
-// refers to them by name, never by raw index.
+// Its parts, materials and 68 landmarks (Multi-PIE order) are named here, so that the rest of
+// facies refers to them by name, never by raw index, and its parts and materials get their
+// roles and looks (core/roles.h) here, so that generic code asks for roles, not these names.
 #pragma once
 
 #include <array>
@@ -56,6 +57,64 @@ inline constexpr std::string_view kEyelashesRight = "eyelashes_right";
 // idx_to_rigid_verts): not a range, so it is not in kIctParts.
 inline constexpr std::string_view kRigid = "rigid";
 }  // namespace ict_part
+
+// The role of each of the kit's parts and the look of each of its materials (core/roles.h): the
+// one place where the kit's names meet the generic vocabulary.
+struct IctPartRole {
+  std::string_view part;
+  PartRole role;
+  Side side = Side::kNone;
+};
+inline constexpr std::array<IctPartRole, 25> kIctPartRoles = {{
+    {ict_part::kFace, PartRole::kFace},
+    {ict_part::kNarrowFace, PartRole::kCentralFace},
+    {ict_part::kHeadAndNeck, PartRole::kHeadAndNeck},
+    {ict_part::kMouthSocket, PartRole::kMouthSocket},
+    {ict_part::kEyeSocketLeft, PartRole::kEyeSocket, Side::kLeft},
+    {ict_part::kEyeSocketRight, PartRole::kEyeSocket, Side::kRight},
+    {ict_part::kGumsAndTongue, PartRole::kGumsAndTongue},
+    {ict_part::kTeeth, PartRole::kTeeth},
+    {ict_part::kUpperTeeth, PartRole::kUpperTeeth},
+    {ict_part::kLowerTeeth, PartRole::kLowerTeeth},
+    {ict_part::kEyeballLeft, PartRole::kEyeball, Side::kLeft},
+    {ict_part::kScleraLeft, PartRole::kSclera, Side::kLeft},
+    {ict_part::kIrisLeft, PartRole::kIris, Side::kLeft},
+    {ict_part::kEyeballRight, PartRole::kEyeball, Side::kRight},
+    {ict_part::kScleraRight, PartRole::kSclera, Side::kRight},
+    {ict_part::kIrisRight, PartRole::kIris, Side::kRight},
+    {ict_part::kLacrimalFluidLeft, PartRole::kTearFilm, Side::kLeft},
+    {ict_part::kLacrimalFluidRight, PartRole::kTearFilm, Side::kRight},
+    {ict_part::kEyeBlendLeft, PartRole::kEyeBlend, Side::kLeft},
+    {ict_part::kEyeBlendRight, PartRole::kEyeBlend, Side::kRight},
+    {ict_part::kEyeOcclusionLeft, PartRole::kEyeOcclusion, Side::kLeft},
+    {ict_part::kEyeOcclusionRight, PartRole::kEyeOcclusion, Side::kRight},
+    {ict_part::kEyelashesLeft, PartRole::kLashes, Side::kLeft},
+    {ict_part::kEyelashesRight, PartRole::kLashes, Side::kRight},
+    {ict_part::kRigid, PartRole::kSkull},
+}};
+struct IctMaterialLook {
+  std::string_view material;
+  Look look;
+};
+inline constexpr std::array<IctMaterialLook, 12> kIctMaterialLooks = {{
+    {"M_Face", Look::kSkin},
+    {"M_BackHead", Look::kSkin},
+    {"M_ScleraLeft", Look::kSclera},
+    {"M_ScleraRight", Look::kSclera},
+    {"M_IrisLeft", Look::kIris},
+    {"M_IrisRight", Look::kIris},
+    {"M_Teeth", Look::kTeeth},
+    {"M_GumsTongue", Look::kGums},
+    {"M_EyeLashes", Look::kLashes},
+    {"M_EyeOcclusion", Look::kEyeOcclusion},
+    {"M_EyeBlend", Look::kHidden},  // untextured, the blend cards would show as skin patches
+    {"M_LacrimalFluid", Look::kTearFilm},
+}};
+
+// Gives every part and material that has none (PartRole::kNone, Look::kNone) and one of the
+// kit's names its role, side and look from the tables above; others are left as they are.
+// How a head read from the kit's files, or from a file that stores no roles, gets them.
+void AssignIctRoles(Mesh* mesh);
 
 // The kit's parts (its README's table), in vertex order; nested parts follow their parent.
 inline constexpr std::array<IctPartRange, 24> kIctParts = {{
@@ -166,7 +225,8 @@ int IctLandmarkVertex(IctLandmark landmark);
 
 // Loads the built-in head from the stored GLB in the data folder (DataDir()/head.glb): 26,719
 // vertices in the kit's order, per-corner UVs, 12 materials, the parts and landmarks above,
-// meters_per_unit 0.01. Throws facies::Error naming the file when it is missing or not the kit.
+// the roles and looks of AssignIctRoles, meters_per_unit 0.01. Throws facies::Error naming the file
+// when it is missing or not the kit.
 Mesh LoadBuiltinHead();
 Mesh LoadBuiltinHead(const std::filesystem::path& data_dir);
 
