@@ -44,7 +44,7 @@ facies_add_test(NAME anim
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME render
-  SOURCES render/renderer_test.cc render/video_writer_test.cc
+  SOURCES render/renderer_test.cc render/video_writer_test.cc render/appearance_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

@@ -1,5 +1,6 @@
 facies_add_library(NAME render
   SOURCES
+    appearance.cc
     contact_sheet.cc
     egl_context.cc
     face_paint.cc

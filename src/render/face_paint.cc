@@ -72,7 +72,7 @@ void PaintFaceDetails(const Mesh& mesh, std::vector<float>* rgba) {
   // occlusion by depth behind the lips: the front teeth bright, the molars and the back of
   // the tongue in shadow).
   const Vec3f interior(0.24f, 0.08f, 0.08f);
-  if (const Part* socket = mesh.FindPart("mouth_socket")) {
+  if (const Part* socket = mesh.FindPart(PartRole::kMouthSocket)) {
     for (int32_t v : socket->vertices) Tint(rgba, v, interior, 1.0f);
   }
   const Landmark* inner_lip = mesh.FindLandmark("upper_lip_inner_center");
@@ -81,15 +81,16 @@ void PaintFaceDetails(const Mesh& mesh, std::vector<float>* rgba) {
   if (inner_lip != nullptr && left_eye_corner != nullptr && right_eye_corner != nullptr) {
     // Depth behind the front teeth (or the lips, for a head without teeth).
     float front = mesh.positions(inner_lip->vertex, 2);
-    if (const Part* teeth = mesh.FindPart("teeth"); teeth != nullptr && !teeth->vertices.empty()) {
+    if (const Part* teeth = mesh.FindPart(PartRole::kTeeth);
+        teeth != nullptr && !teeth->vertices.empty()) {
       front = -1e30f;
       for (int32_t v : teeth->vertices) front = std::max(front, mesh.positions(v, 2));
     }
     const float reach = 0.25f * (mesh.positions.row(left_eye_corner->vertex) -
                                  mesh.positions.row(right_eye_corner->vertex))
                                     .norm();  // about 2 cm on the built-in head
-    for (const char* name : {"teeth", "gums_and_tongue"}) {
-      const Part* part = mesh.FindPart(name);
+    for (const PartRole role : {PartRole::kTeeth, PartRole::kGumsAndTongue}) {
+      const Part* part = mesh.FindPart(role);
       if (part == nullptr) continue;
       for (int32_t v : part->vertices) {
         const float depth = std::max(0.0f, front - mesh.positions(v, 2));
@@ -99,7 +100,7 @@ void PaintFaceDetails(const Mesh& mesh, std::vector<float>* rgba) {
     }
   }
   const std::vector<Vec2> uv = VertexUvs(mesh);
-  const Part* skin = mesh.FindPart("face");
+  const Part* skin = mesh.FindPart(PartRole::kFace);
   if (uv.empty() || skin == nullptr) return;
   auto at = [&](const char* name) -> const Vec2* {
     const Landmark* landmark = mesh.FindLandmark(name);

@@ -9,8 +9,9 @@
 
 namespace facies::internal {
 
-// `rgba` holds 4 floats per vertex (sRGB, alpha); skin vertices are tinted in place. Needs
-// texture coordinates and the landmarks by name; does nothing without them.
+// `rgba` holds 4 floats per vertex (sRGB, alpha); vertices are tinted in place. Finds the
+// parts by role (the face, mouth socket, teeth, gums and tongue); needs texture coordinates
+// and the landmarks by name for the lips and brows, and does without what is missing.
 void PaintFaceDetails(const Mesh& mesh, std::vector<float>* rgba);
 
 }  // namespace facies::internal

@@ -12,6 +12,7 @@
 #include "facies/core/limits.h"
 #include "facies/core/normals.h"
 #include "facies/core/triangulation.h"
+#include "facies/render/appearance.h"
 
 namespace facies {
 namespace {
@@ -27,36 +28,6 @@ constexpr const char* kCameraNames[] = {"front",
                                         "mouth",
                                         "face",
                                         "portrait"};
-
-// How the built-in head's materials look without textures. Other meshes use their own
-// material colours.
-struct Look {
-  Vec3f color;
-  float alpha = 1.0f;
-  float specular = 0.1f;
-  float shininess = 20.0f;
-  // Wrap lighting: light reaches this far past the terminator (0 is Lambert), as light
-  // scattered under the skin does; plastic has none.
-  float wrap = 0.0f;
-};
-
-Look LookOf(const Material& m) {
-  const std::string& n = m.name;
-  if (n == "M_Face" || n == "M_BackHead")
-    return {Vec3f(0.80f, 0.61f, 0.51f), 1.0f, 0.10f, 18.0f, 0.45f};
-  if (n == "M_ScleraLeft" || n == "M_ScleraRight")
-    return {Vec3f(0.93f, 0.91f, 0.88f), 1.0f, 0.5f, 80.0f};
-  if (n == "M_IrisLeft" || n == "M_IrisRight")
-    return {Vec3f(0.30f, 0.42f, 0.52f), 1.0f, 0.6f, 90.0f};
-  if (n == "M_Teeth") return {Vec3f(0.90f, 0.87f, 0.78f), 1.0f, 0.35f, 60.0f, 0.2f};
-  if (n == "M_GumsTongue") return {Vec3f(0.66f, 0.30f, 0.32f), 1.0f, 0.35f, 40.0f, 0.35f};
-  if (n == "M_EyeLashes") return {Vec3f(0.10f, 0.07f, 0.05f), 0.6f, 0.05f, 10.0f};
-  if (n == "M_EyeOcclusion") return {Vec3f(0.05f, 0.03f, 0.03f), 0.35f, 0.0f, 10.0f};
-  if (n == "M_EyeBlend") return {Vec3f(0.8f, 0.6f, 0.5f), 0.0f, 0.0f, 10.0f};
-  if (n == "M_LacrimalFluid") return {Vec3f(0.9f, 0.9f, 0.95f), 0.12f, 1.0f, 120.0f};
-  return {m.diffuse, m.opacity, std::max(m.specular.maxCoeff(), 0.05f),
-          std::max(m.shininess, 4.0f)};
-}
 
 // Also in two builds: with per-vertex lighting (Gouraud) and without, since llvmpipe runs the
 // vertex shader on one thread and would light every vertex even where it is not used.
@@ -373,7 +344,7 @@ struct Renderer::Impl {
   size_t topology_key = 0;
   Triangles triangles;
   struct Range {
-    Look look;
+    Appearance look;
     GLsizei first = 0, count = 0;
     bool alpha_test = false;  // some of its vertices are cut (cornea, lower lashes)
   };
@@ -420,16 +391,21 @@ void Renderer::Impl::Resize(int w, int h, int s) {
 }
 
 void Renderer::Impl::Upload(const Mesh& mesh) {
-  const size_t key = static_cast<size_t>(mesh.NumVertices()) * 1000003u +
-                     mesh.corner_vertices.size() * 31u + mesh.materials.size();
+  size_t key = static_cast<size_t>(mesh.NumVertices()) * 1000003u +
+               mesh.corner_vertices.size() * 31u + mesh.materials.size();
+  // The looks and roles choose the colours and the eye paint: another mesh of the same size
+  // with other looks must be uploaded again.
+  for (const Material& m : mesh.materials) key = key * 31u + static_cast<size_t>(m.look);
+  for (const Part& p : mesh.parts)
+    key = key * 31u + 3u * static_cast<size_t>(p.role) + static_cast<size_t>(p.side);
   if (key == topology_key && triangles.rows() > 0) return;
   topology_key = key;
   const TriangulatedMesh t = Triangulate(mesh);
   // Group the triangles by material, opaque ones first, see-through ones after.
-  std::vector<Look> looks;
-  for (const Material& m : mesh.materials) looks.push_back(LookOf(m));
+  std::vector<Appearance> looks;
+  for (const Material& m : mesh.materials) looks.push_back(AppearanceOf(m));
   const int default_material = static_cast<int>(looks.size());
-  looks.push_back({Vec3f(0.75f, 0.72f, 0.70f), 1.0f, 0.2f, 30.0f});
+  looks.push_back(AppearanceOf(Look::kNone));
   std::vector<int> material_of(t.triangles.rows());
   for (Eigen::Index i = 0; i < t.triangles.rows(); ++i) {
     const int f = t.face_of_triangle[i];
@@ -454,18 +430,19 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
   // Per-vertex colours: the material's, with a darker pupil in the middle of each iris.
   std::vector<float> colors(4 * static_cast<size_t>(mesh.NumVertices()), 1.0f);
   for (Eigen::Index i = 0; i < t.triangles.rows(); ++i) {
-    const Look& look = looks[material_of[i]];
+    const Appearance& look = looks[material_of[i]];
     for (int k = 0; k < 3; ++k) {
       for (int c = 0; c < 3; ++c) colors[4 * t.triangles(i, k) + c] = look.color[c];
     }
   }
-  // The kit's eyes are textured spheres: an inner iris sphere inside a sclera sphere whose
-  // front cap is the clear cornea. Without the textures, colour them by the angle from the
-  // eye's forward axis (+z at rest; the colours then turn with the eye): pupil within 7
-  // degrees, iris to 28, a dark limbal ring to 30; the sclera's cap within 30 degrees is cut.
-  for (const char* side : {"left", "right"}) {
-    const Part* iris = mesh.FindPart(std::string("iris_") + side);
-    const Part* sclera = mesh.FindPart(std::string("sclera_") + side);
+  // Eyes as the kit makes them, textured spheres: an inner iris sphere (the part with the iris
+  // role, per side) inside a sclera sphere whose front cap is the clear cornea. Without the
+  // textures, colour them by the angle from the eye's forward axis (+z at rest; the colours
+  // then turn with the eye): pupil within 7 degrees, iris to 28, a dark limbal ring to 30; the
+  // sclera's cap within 30 degrees is cut.
+  for (const Side side : {Side::kLeft, Side::kRight}) {
+    const Part* iris = mesh.FindPart(PartRole::kIris, side);
+    const Part* sclera = mesh.FindPart(PartRole::kSclera, side);
     if (iris == nullptr || sclera == nullptr || sclera->vertices.empty()) continue;
     Vec3f centre = Vec3f::Zero();
     for (int32_t v : sclera->vertices) centre += mesh.positions.row(v).transpose();
@@ -492,7 +469,7 @@ void Renderer::Impl::Upload(const Mesh& mesh) {
     }
     // The lower lash cards, untextured, read as a grey crescent under the eye: leave them out
     // and keep the upper lashes' dark line.
-    if (const Part* lashes = mesh.FindPart(std::string("eyelashes_") + side)) {
+    if (const Part* lashes = mesh.FindPart(PartRole::kLashes, side)) {
       for (int32_t v : lashes->vertices) {
         if (mesh.positions(v, 1) < centre.y()) colors[4 * v + 3] = 0.0f;
       }

@@ -132,6 +132,57 @@ TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
   EXPECT_GT(right, mouth.x());
 }
 
+TEST(RendererTest, LooksComeFromRolesNotNames) {
+  // The built-in head with every part and material renamed, roles and looks kept, renders
+  // exactly as the head does (a pinhole camera, since the presets frame the face by name).
+  const Mesh& head = test::BuiltinHead();
+  Mesh renamed = head;
+  for (size_t i = 0; i < renamed.parts.size(); ++i) renamed.parts[i].name = "p" + std::to_string(i);
+  for (size_t i = 0; i < renamed.materials.size(); ++i)
+    renamed.materials[i].name = "m" + std::to_string(i);
+  RenderOptions options = Small();
+  options.pinhole = PinholeCamera{};
+  options.pinhole->camera_from_world.block<3, 1>(0, 3) = Vec3f(0.0f, 3.0f, 80.0f);
+  options.pinhole->camera_from_world.block<3, 3>(0, 0) = Vec3f(1.0f, -1.0f, -1.0f).asDiagonal();
+  options.pinhole->fx = options.pinhole->fy = 500.0f;
+  options.pinhole->cx = options.pinhole->cy = 128.0f;
+  const Image expected = SharedRenderer().Render(head, options);
+  SharedRenderer().Render(test::MakeCube(), options);  // so that the next upload is fresh
+  const Image image = SharedRenderer().Render(renamed, options);
+  EXPECT_EQ(image.rgb, expected.rgb);
+  // Without looks the materials show their own (grey) colours: the skin is no longer skin.
+  Mesh plain = renamed;
+  for (Material& m : plain.materials) m.look = Look::kNone;
+  const Image grey = SharedRenderer().Render(plain, options);
+  EXPECT_NE(grey.rgb, expected.rgb);
+}
+
+TEST(RendererTest, AMeshWithLooksGetsTheirColours) {
+  // The test cube (materials "red" and "blue") seen from the front, as itself and with looks.
+  RenderOptions options = Small();
+  auto centre = [&](const Mesh& mesh) {
+    const Image image = SharedRenderer().Render(mesh, options);
+    const uint8_t* p = image.Pixel(128, 128);
+    return Eigen::Vector3i(p[0], p[1], p[2]);
+  };
+  Mesh cube = test::MakeCube();
+  const Eigen::Vector3i own = centre(cube);
+  for (Material& m : cube.materials) m.look = Look::kIris;
+  const Eigen::Vector3i iris = centre(cube);
+  for (Material& m : cube.materials) m.look = Look::kTeeth;
+  const Eigen::Vector3i teeth = centre(cube);
+  EXPECT_NE(own, iris);
+  EXPECT_GT(iris[2], iris[0] + 20);  // bluish grey
+  EXPECT_GT(teeth.minCoeff(), 150);  // ivory
+  EXPECT_GT(teeth[0], teeth[2]);
+  // A mesh with neither materials nor looks is drawn in a neutral grey.
+  Mesh bare = test::MakeCube();
+  bare.materials.clear();
+  bare.face_materials.clear();
+  const Eigen::Vector3i grey = centre(bare);
+  EXPECT_LT((grey - Eigen::Vector3i::Constant(grey[1])).cwiseAbs().maxCoeff(), 12);
+}
+
 TEST(RendererTest, OptionsAndNamesAreChecked) {
   RenderOptions options;
   options.width = 5000;
