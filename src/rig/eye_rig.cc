@@ -65,11 +65,13 @@ void Rotate(const Vec3f& centre, const Eigen::AngleAxisf& rotation, Positions* p
 }  // namespace
 
 EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
-  const std::string side = left ? "left" : "right";
-  const Part* eyeball = mesh.FindPart("eyeball_" + side);
-  if (eyeball == nullptr)
-    throw Error("the mesh has no part 'eyeball_" + side + "' (needed for the eyes)");
-  const Part* sclera = mesh.FindPart("sclera_" + side);
+  const Side side = left ? Side::kLeft : Side::kRight;
+  const Part* eyeball = mesh.FindPart(PartRole::kEyeball, side);
+  if (eyeball == nullptr) {
+    throw Error("the mesh has no part with role 'eyeball' and side '" +
+                std::string(ToString(side)) + "' (needed for the eyes)");
+  }
+  const Part* sclera = mesh.FindPart(PartRole::kSclera, side);
   EyeRig eye;
   std::tie(eye.centre, eye.radius) = FitSphere(mesh, sclera ? sclera->vertices : eyeball->vertices);
   eye.eyeball = eyeball->vertices;
@@ -104,7 +106,7 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
   // Lid skin: the face part around the eye opening.
   std::vector<float> up_blink(mesh.NumVertices(), 0.0f), low_blink(mesh.NumVertices(), 0.0f);
   std::vector<float> up_weight(mesh.NumVertices(), 0.0f), low_weight(mesh.NumVertices(), 0.0f);
-  const Part* face = mesh.FindPart("face");
+  const Part* face = mesh.FindPart(PartRole::kFace);
   std::vector<int32_t> skin;
   if (face) {
     skin = face->vertices;
@@ -141,9 +143,9 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
     for (size_t i = 0; i < lid_skin.size(); ++i)
       lid_points.row(i) = mesh.positions.row(lid_skin[i]);
     const KdTree tree(lid_points);
-    for (const std::string& name : {"eyelashes_" + side, "eye_blend_" + side,
-                                    "eye_occlusion_" + side, "lacrimal_fluid_" + side}) {
-      const Part* part = mesh.FindPart(name);
+    for (const PartRole role :
+         {PartRole::kLashes, PartRole::kEyeBlend, PartRole::kEyeOcclusion, PartRole::kTearFilm}) {
+      const Part* part = mesh.FindPart(role, side);
       if (part == nullptr) continue;
       for (int32_t v : part->vertices) {
         // A smooth average of the lid skin nearby (a kernel of radius r), so that the lashes

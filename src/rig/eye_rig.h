@@ -24,9 +24,10 @@ struct EyeControls {
   float yaw = 0, pitch = 0;  // -1..1: toward the subject's left, up
 };
 
-// `left`: the subject's left eye. Needs the eye landmarks and the parts "eyeball_<side>",
-// "sclera_<side>" (or the eyeball) and "face"; lashes, eye blend, eye occlusion and lacrimal
-// fluid follow the nearest lid skin. Throws facies::Error when the eyeball part is missing.
+// `left`: the subject's left eye. Needs the eye landmarks and, by role and side (core/roles.h),
+// the eyeball, the sclera (else the eyeball gives the sphere) and the face (else every vertex
+// is lid skin); the lashes, eye blend, eye occlusion and tear film of that side follow the
+// nearest lid skin. Throws facies::Error when there is no eyeball of that side.
 EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale);
 
 // Applies lids then gaze to the vertices in [begin, end) of `positions` (the rest pose plus

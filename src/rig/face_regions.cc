@@ -13,9 +13,9 @@
 namespace facies {
 namespace {
 
-std::vector<uint8_t> PartMask(const Mesh& mesh, std::string_view name, bool all_if_missing) {
+std::vector<uint8_t> PartMask(const Mesh& mesh, PartRole role, bool all_if_missing) {
   std::vector<uint8_t> mask(mesh.NumVertices(), 0);
-  const Part* part = mesh.FindPart(name);
+  const Part* part = mesh.FindPart(role);
   if (part == nullptr) {
     if (all_if_missing) mask.assign(mesh.NumVertices(), 1);
     return mask;
@@ -95,7 +95,7 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
   regions.fixed.assign(n, 0);
   regions.tongue.assign(n, 0.0f);
 
-  const std::vector<uint8_t> skin = PartMask(mesh, "face", true);
+  const std::vector<uint8_t> skin = PartMask(mesh, PartRole::kFace, true);
   std::vector<int> upper_seeds, lower_seeds;
   for (IctLandmark l :
        {kUpperLipRightOuter, kUpperLipRightPeak, kUpperLipOuterCenter, kUpperLipLeftPeak,
@@ -109,8 +109,8 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
   }
   // Distances run over the whole outer skin (the face and the head and neck), so that every
   // face vertex is reached; the head and neck itself never moves.
-  const std::vector<uint8_t> back = PartMask(mesh, "head_and_neck", false);
-  const std::vector<uint8_t> socket = PartMask(mesh, "mouth_socket", false);
+  const std::vector<uint8_t> back = PartMask(mesh, PartRole::kHeadAndNeck, false);
+  const std::vector<uint8_t> socket = PartMask(mesh, PartRole::kMouthSocket, false);
   std::vector<uint8_t> outer = skin;
   for (int v = 0; v < n; ++v) outer[v] = outer[v] || socket[v];
   std::vector<int> back_seeds;
@@ -169,8 +169,8 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
   }
 
   // Inside the mouth: follow the nearer row of teeth.
-  const std::vector<uint8_t> upper_teeth = PartMask(mesh, "upper_teeth", false);
-  const std::vector<uint8_t> lower_teeth = PartMask(mesh, "lower_teeth", false);
+  const std::vector<uint8_t> upper_teeth = PartMask(mesh, PartRole::kUpperTeeth, false);
+  const std::vector<uint8_t> lower_teeth = PartMask(mesh, PartRole::kLowerTeeth, false);
   auto positions_of = [&](const std::vector<uint8_t>& mask) {
     Positions p(std::count(mask.begin(), mask.end(), 1), 3);
     int row = 0;
@@ -183,7 +183,7 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
       std::count(lower_teeth.begin(), lower_teeth.end(), 1) > 0) {
     const KdTree upper_tree(positions_of(upper_teeth)), lower_tree(positions_of(lower_teeth));
     {
-      const std::vector<uint8_t> mask = PartMask(mesh, "gums_and_tongue", false);
+      const std::vector<uint8_t> mask = PartMask(mesh, PartRole::kGumsAndTongue, false);
       float z_min = std::numeric_limits<float>::infinity(), z_max = -z_min;
       for (int v = 0; v < n; ++v) {
         if (mask[v])
@@ -207,7 +207,7 @@ FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& 
       if (upper_teeth[v]) regions.fixed[v] = 1;
     }
   }
-  const std::vector<uint8_t> rigid = PartMask(mesh, "rigid", false);
+  const std::vector<uint8_t> rigid = PartMask(mesh, PartRole::kSkull, false);
   for (int v = 0; v < n; ++v) {
     if (rigid[v] && !skin[v])
       regions.fixed[v] = 1;  // the skull, not the kit's few rigid skin points

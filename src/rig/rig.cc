@@ -7,6 +7,7 @@
 #include "facies/core/check.h"
 #include "facies/core/error.h"
 #include "facies/core/normals.h"
+#include "facies/model/ict_head.h"
 
 namespace facies {
 namespace {
@@ -112,6 +113,8 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   Rig rig;
   rig.spec_ = spec;
   rig.rest_ = mesh;
+  // Parts and materials that declare no role get the kit's, where they have the kit's names.
+  AssignIctRoles(&rig.rest_);
   const std::string name = spec.name.empty() ? "rig" : "rig '" + spec.name + "'";
   const Landmark* from = mesh.FindLandmark(spec.scale_from);
   const Landmark* to = mesh.FindLandmark(spec.scale_to);
@@ -128,7 +131,7 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     throw Error(name + ": jaw: the pivots coincide");
   rig.jaw_pivot_ = 0.5f * (left + right);
   rig.jaw_axis_ = (left - right).normalized();  // toward the subject's left
-  rig.regions_ = ComputeFaceRegions(mesh, rig.face_scale_, rig.jaw_pivot_);
+  rig.regions_ = ComputeFaceRegions(rig.rest_, rig.face_scale_, rig.jaw_pivot_);
   rig.rest_normals_ = ComputePolygonVertexNormals(mesh);
   const int n = mesh.NumVertices();
   for (const MuscleSpec& muscle : spec.muscles) {
@@ -156,15 +159,16 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   rig.params_.push_back({std::string(kTongueOut), 0.0f, 1.0f});
   rig.first_eye_param_ = static_cast<int>(rig.params_.size());
   for (const char* side : {"left", "right"}) {
+    const bool left = side == std::string("left");
     for (const char* control : {"eyelid_blink_", "eyelid_wide_", "eyelid_squint_"}) {
       rig.params_.push_back({std::string(control) + side, 0.0f, 1.0f});
     }
     rig.params_.push_back({std::string("eye_yaw_") + side, -1.0f, 1.0f});
     rig.params_.push_back({std::string("eye_pitch_") + side, -1.0f, 1.0f});
-    const bool has_eye = mesh.FindPart(std::string("eyeball_") + side) != nullptr;
-    rig.eyes_.push_back(
-        has_eye ? internal::BuildEyeRig(mesh, side == std::string("left"), rig.face_scale_)
-                : internal::EyeRig{});
+    const bool has_eye =
+        rig.rest_.FindPart(PartRole::kEyeball, left ? Side::kLeft : Side::kRight) != nullptr;
+    rig.eyes_.push_back(has_eye ? internal::BuildEyeRig(rig.rest_, left, rig.face_scale_)
+                                : internal::EyeRig{});
   }
   // The head turns about a point behind the jaw joints, low in the skull; the neck carries it
   // fully to just below the chin and not at all at the base of the neck.

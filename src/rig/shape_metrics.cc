@@ -10,8 +10,8 @@ namespace facies {
 ShapeArea FaceShapeArea(const Mesh& rest, float mm_per_unit) {
   ShapeArea area;
   area.mm_per_unit = mm_per_unit;
-  const Part* part = rest.FindPart("narrow_face");
-  if (part == nullptr) part = rest.FindPart("face");
+  const Part* part = rest.FindPart(PartRole::kCentralFace);
+  if (part == nullptr) part = rest.FindPart(PartRole::kFace);
   if (part != nullptr) {
     area.vertices = part->vertices;
   } else {

@@ -288,6 +288,38 @@ TEST_F(RigTest, BlinkClosesTheLidOverTheEye) {
   EXPECT_EQ(At(kRightEyeUpperInner, closed), At(kRightEyeUpperInner, head_->positions));
 }
 
+TEST_F(RigTest, TheRigFindsItsPartsByRole) {
+  // The head with every part but the face (which the rig file's muscles name) and every
+  // material renamed, roles kept: the eyes, lids, lips, jaw and tongue move exactly as before.
+  Mesh renamed = *head_;
+  for (size_t i = 0; i < renamed.parts.size(); ++i) {
+    if (renamed.parts[i].name != ict_part::kFace)
+      renamed.parts[i].name = "part " + std::to_string(i);
+  }
+  for (size_t i = 0; i < renamed.materials.size(); ++i)
+    renamed.materials[i].name = "material " + std::to_string(i);
+  const Rig rig = Rig::Build(*spec_, renamed);
+  const RigParams params = With({{"eyelid_blink_left", 0.7f},
+                                 {"eye_yaw_right", 0.5f},
+                                 {"eye_pitch_left", -0.4f},
+                                 {"jaw_open", 0.6f},
+                                 {"tongue_out", 0.5f},
+                                 {"zygomaticus_major_left", 0.8f}});
+  Positions expected, posed;
+  rig_->Deform(params, &expected);
+  rig.Deform(params, &posed);
+  EXPECT_EQ((expected - posed).cwiseAbs().maxCoeff(), 0.0f);
+  EXPECT_NE((expected - head_->positions).cwiseAbs().maxCoeff(), 0.0f);
+  // Without the eyeballs' roles the rig has no eyes: their parameters move nothing.
+  Mesh no_eyes = renamed;
+  for (Part& part : no_eyes.parts) {
+    if (part.role == PartRole::kEyeball) part.role = PartRole::kNone;
+  }
+  Positions still;
+  Rig::Build(*spec_, no_eyes).Deform(With({{"eye_yaw_left", 1.0f}}), &still);
+  EXPECT_EQ((still - head_->positions).cwiseAbs().maxCoeff(), 0.0f);
+}
+
 TEST_F(RigTest, ThreadsGiveTheSameResult) {
   RigParams params = rig_->Neutral();
   for (size_t i = 0; i < params.values.size(); ++i) params.values[i] = 0.5f * rig_->params()[i].max;

@@ -12,7 +12,10 @@ namespace facies::cli {
 namespace fs = std::filesystem;
 
 Mesh LoadMeshOrBuiltin(const std::string& path) {
-  return path.empty() ? LoadBuiltinHead() : ReadMesh(path);
+  if (path.empty()) return LoadBuiltinHead();
+  Mesh mesh = ReadMesh(path);
+  AssignIctRoles(&mesh);  // a file that stores no roles but has the kit's names
+  return mesh;
 }
 
 void CheckNotAnInput(const fs::path& output, const std::vector<std::string>& inputs) {

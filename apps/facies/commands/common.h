@@ -14,7 +14,8 @@
 
 namespace facies::cli {
 
-// The mesh at `path`, or the built-in head when `path` is empty.
+// The mesh at `path` (parts and materials that declare no role get the kit's where they have
+// its names: AssignIctRoles), or the built-in head when `path` is empty.
 Mesh LoadMeshOrBuiltin(const std::string& path);
 // Refuses to write over an input file (same file, whatever the spelling of the path).
 void CheckNotAnInput(const std::filesystem::path& output, const std::vector<std::string>& inputs);

@@ -27,10 +27,10 @@ struct FaceRegions {
   std::vector<uint8_t> fixed;
 };
 
-// Needs the 68 landmarks by name (model/ict_head.h). Uses the parts "face" (the skin; all
-// vertices when absent), "upper_teeth", "lower_teeth", "gums_and_tongue", "mouth_socket" and
-// "rigid" when the mesh has them. `face_scale` sets the widths of the soft transitions;
-// `jaw_pivot` is the midpoint of the temporomandibular joints.
+// Needs the 68 landmarks by name (model/ict_head.h). Uses the parts by role (core/roles.h):
+// the face (the skin; all vertices when absent), and the head and neck, mouth socket, upper
+// and lower teeth, gums and tongue and skull when the mesh has them. `face_scale` sets the
+// widths of the soft transitions; `jaw_pivot` is the midpoint of the temporomandibular joints.
 FaceRegions ComputeFaceRegions(const Mesh& mesh, float face_scale, const Vec3f& jaw_pivot);
 
 // 3t^2 - 2t^3 of t = (x - edge0) / (edge1 - edge0) clamped to [0, 1] (edge0 > edge1 allowed).

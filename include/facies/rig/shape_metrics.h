@@ -20,8 +20,8 @@ struct ShapeArea {
   float mm_per_unit = 10.0f;
 };
 
-// The built-in head's area: the "narrow_face" part (else "face", else every vertex), the
-// mesh's landmarks and its rest normals.
+// A head's area: the part with the central_face role (else the face, else every vertex;
+// core/roles.h), the mesh's landmarks and its rest normals.
 ShapeArea FaceShapeArea(const Mesh& rest, float mm_per_unit = 10.0f);
 
 struct ShapeComparison {
