@@ -36,21 +36,24 @@ target_link_libraries(facies_rig_test_support PUBLIC facies_test_support facies:
 target_compile_definitions(facies_rig_test_support PRIVATE FACIES_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 facies_add_test(NAME rig
-  SOURCES rig/muscle_models_test.cc rig/rig_spec_test.cc rig/rig_test.cc rig/expressions_test.cc rig/blendshapes_test.cc
+  SOURCES rig/muscle_models_test.cc rig/muscle_kinds_test.cc rig/rig_spec_test.cc rig/rig_test.cc
+    rig/skin_stage_test.cc rig/expressions_test.cc rig/blendshapes_test.cc rig/pose_catalog_test.cc
   DEPS facies_rig_test_support nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME anim
   SOURCES anim/track_test.cc anim/timeline_test.cc anim/timeline_io_test.cc anim/export_test.cc anim/key_states_test.cc
+    anim/animation_io_test.cc
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)
 
 facies_add_test(NAME render
-  SOURCES render/renderer_test.cc render/video_writer_test.cc render/appearance_test.cc
+  SOURCES render/renderer_test.cc render/video_writer_test.cc render/animation_video_test.cc
+    render/pose_sheet_test.cc render/appearance_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
-    speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc
+    speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc speech/speak_test.cc
   DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
 facies_add_test(NAME say
   SOURCES apps/say_test.cc
@@ -60,7 +63,7 @@ add_dependencies(say_test facies)
 add_library(facies_capture_test_support STATIC support/synthetic_capture.cc)
 target_link_libraries(facies_capture_test_support PUBLIC facies_rig_test_support facies::capture PRIVATE facies_flags)
 facies_add_test(NAME capture
-  SOURCES capture/camera_test.cc capture/calibration_test.cc capture/triangulation_test.cc
+  SOURCES capture/camera_test.cc capture/calibration_test.cc capture/point_triangulation_test.cc
     capture/bundle_adjustment_test.cc capture/face_fit_test.cc
   DEPS facies_capture_test_support)
 facies_add_test(NAME reconstruct

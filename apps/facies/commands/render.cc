@@ -1,18 +1,12 @@
 // facies render [MESH] [pose options] [--camera C] [--shading S] [--size WxH] -o face.png
 #include <cstdio>
 
+#include "commands/animation_output.h"
 #include "commands/commands.h"
 #include "commands/common.h"
-#include "commands/progress.h"
 #include "commands/rig_common.h"
-#include "commands/video_job.h"
-#include "facies/anim/animation_export.h"
-#include "facies/anim/scene.h"
-#include "facies/anim/timeline_io.h"
 #include "facies/core/error.h"
 #include "facies/render/renderer.h"
-#include "facies/render/video_writer.h"
-#include "facies/speech/spoken_scene.h"
 
 namespace facies::cli {
 namespace {
@@ -49,23 +43,15 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 // an MP4, with the sound track when given.
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
   const Rig rig = LoadRig(o.mesh, o.rig);
-  Audio lines;  // what a scene's "say" lines speak
-  const Timeline timeline = ReadSpokenAnimation(o.input, rig, &lines);
-  const KeyStates states(timeline, AnimationFolder(o.input), rig.rest().NumVertices());
-  VideoOptions video;
-  video.fps = o.fps > 0 ? o.fps : timeline.fps;
-  video.audio = o.audio;
-  std::unique_ptr<TemporaryWav> voice;
-  if (o.audio.empty() && !lines.samples.empty()) {
-    voice = std::make_unique<TemporaryWav>(lines);
-    video.audio = voice->path();
-  }
   Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
-  const int frames =
-      RenderTimelineVideo(timeline, rig, &states, options, video, o.output, &renderer, true);
-  std::printf("wrote %s (%d frames, %dx%d at %g fps%s; %s)\n", o.output.c_str(), frames,
-              options.width, options.height, video.fps, video.audio.empty() ? "" : ", with sound",
-              renderer.Description().c_str());
+  const AnimationFormats formats = CliAnimationFormats(options, &renderer);
+  Animation animation = ReadAnimation(o.input, rig, formats);
+  if (!o.audio.empty()) animation.sound_file = o.audio;  // the given sound instead of the lines'
+  AnimationWriteOptions write;
+  write.format = "mp4";
+  write.fps = o.fps;
+  WriteAnimationFile(animation, rig, o.output, write, formats, {o.input, o.mesh, o.rig, o.audio},
+                     true);
 }
 
 void RunRender(const RenderCommandOptions& o) {
@@ -89,10 +75,10 @@ void RunRender(const RenderCommandOptions& o) {
     const Rig rig = LoadRig(mesh_path, o.rig);
     for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
       // Linear muscles red, sphincters cyan, sheets yellow.
-      const MuscleType type = rig.spec().muscles[m].type;
-      const Vec3f color = type == MuscleType::kSphincter ? Vec3f(0.2f, 0.9f, 1.0f)
-                          : type == MuscleType::kSheet   ? Vec3f(1.0f, 0.85f, 0.2f)
-                                                         : Vec3f(1.0f, 0.35f, 0.2f);
+      const MuscleSpec& muscle = rig.spec().muscles[m];
+      const Vec3f color = muscle.Is<SphincterMuscleSpec>() ? Vec3f(0.2f, 0.9f, 1.0f)
+                          : muscle.Is<SheetMuscleSpec>()   ? Vec3f(1.0f, 0.85f, 0.2f)
+                                                           : Vec3f(1.0f, 0.35f, 0.2f);
       for (const auto& [from, to] : rig.MuscleOutline(static_cast<int>(m)))
         with_overlay.overlay.push_back({from, to, color});
     }
