@@ -14,7 +14,7 @@ facies_add_test(NAME formats
   DEPS facies_test_support facies::rig facies::anim facies::speech facies::capture facies::model
   LABELS io)
 facies_add_test(NAME core
-  SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc
+  SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc core/roles_test.cc
   DEPS facies_test_support facies::core)
 facies_add_test(NAME model
   SOURCES model/ict_head_test.cc model/morphable_head_test.cc model/nurbs_test.cc model/implicit_test.cc
@@ -57,7 +57,7 @@ facies_add_test(NAME anim
 if(FACIES_WITH_RENDER)
 facies_add_test(NAME render
   SOURCES render/renderer_test.cc render/video_writer_test.cc render/animation_video_test.cc
-    render/pose_sheet_test.cc
+    render/pose_sheet_test.cc render/appearance_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

@@ -1,6 +1,7 @@
 facies_add_library(NAME render
   SOURCES
     animation_video.cc
+    appearance.cc
     contact_sheet.cc
     egl_context.cc
     face_paint.cc

@@ -7,6 +7,7 @@
 #include "facies/core/check.h"
 #include "facies/core/error.h"
 #include "facies/core/normals.h"
+#include "facies/model/ict_head.h"
 
 namespace facies {
 namespace {
@@ -56,6 +57,8 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   Rig rig;
   rig.spec_ = spec;
   rig.rest_ = mesh;
+  // Parts and materials that declare no role get the kit's, where they have the kit's names.
+  AssignIctRoles(&rig.rest_);
   const std::string name = spec.name.empty() ? "rig" : "rig '" + spec.name + "'";
   const Landmark* from = mesh.FindLandmark(spec.scale_from);
   const Landmark* to = mesh.FindLandmark(spec.scale_to);
@@ -72,7 +75,7 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     throw Error(name + ": jaw: the pivots coincide");
   rig.jaw_pivot_ = 0.5f * (left + right);
   rig.jaw_axis_ = (left - right).normalized();  // toward the subject's left
-  rig.regions_ = ComputeFaceRegions(mesh, rig.face_scale_, rig.jaw_pivot_);
+  rig.regions_ = ComputeFaceRegions(rig.rest_, rig.face_scale_, rig.jaw_pivot_);
   rig.rest_normals_ = ComputePolygonVertexNormals(mesh);
   const int n = mesh.NumVertices();
   // Each stage's parameters, laid out one stage after another.
@@ -105,11 +108,12 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
   rig.first_jaw_param_ = add_stage("jaw", JawParams());
   rig.first_tongue_param_ = add_stage("tongue", TongueParams());
   for (const char* side : {"left", "right"}) {
+    const bool left = side == std::string("left");
     rig.first_eye_params_.push_back(add_stage(std::string("eye_") + side, EyeParams(side)));
-    const bool has_eye = mesh.FindPart(std::string("eyeball_") + side) != nullptr;
-    rig.eyes_.push_back(
-        has_eye ? internal::BuildEyeRig(mesh, side == std::string("left"), rig.face_scale_)
-                : internal::EyeRig{});
+    const bool has_eye =
+        rig.rest_.FindPart(PartRole::kEyeball, left ? Side::kLeft : Side::kRight) != nullptr;
+    rig.eyes_.push_back(has_eye ? internal::BuildEyeRig(rig.rest_, left, rig.face_scale_)
+                                : internal::EyeRig{});
     rig.eyes_.back().limits = {spec.eyes.max_yaw_deg * kDegrees, spec.eyes.max_pitch_deg * kDegrees,
                                spec.eyes.max_wide_deg * kDegrees};
   }

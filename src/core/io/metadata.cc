@@ -5,6 +5,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/json_text.h"
+#include "facies/core/limits.h"
 
 namespace facies::internal {
 namespace {
@@ -12,6 +13,19 @@ namespace {
 using nlohmann::json;
 
 int32_t Index(const Field& value) { return static_cast<int32_t>(value.AsInteger(0, INT32_MAX)); }
+
+// An optional name from one of the roles' vocabularies (core/roles.h): absent is kNone, which
+// model/ict_head.h's AssignIctRoles fills from the kit's names.
+template <typename Enum>
+Enum ReadRole(const Field& object, const char* key,
+              std::optional<Enum> (*from_string)(std::string_view), std::string (*names)()) {
+  const std::optional<Field> field = object.Find(key);
+  if (!field) return Enum{};
+  const std::optional<Enum> value =
+      field->IsString() ? from_string(field->json().get_ref<const std::string&>()) : std::nullopt;
+  if (!value) field->Expected("one of " + names());
+  return *value;
+}
 
 }  // namespace
 
@@ -57,6 +71,8 @@ json MetadataToJson(const Mesh& mesh, bool with_materials) {
     parts.push_back({{"name", part.name},
                      {"vertices", IndicesToRanges(part.vertices)},
                      {"faces", IndicesToRanges(part.faces)}});
+    if (part.role != PartRole::kNone) parts.back()["role"] = ToString(part.role);
+    if (part.side != Side::kNone) parts.back()["side"] = ToString(part.side);
   }
   // Empty lists are left out: tinygltf writes an empty array in extras as null.
   if (!parts.empty()) record["parts"] = std::move(parts);
@@ -65,6 +81,11 @@ json MetadataToJson(const Mesh& mesh, bool with_materials) {
     landmarks.push_back({{"name", landmark.name}, {"vertex", landmark.vertex}});
   }
   if (!landmarks.empty()) record["landmarks"] = std::move(landmarks);
+  json looks = json::object();  // by material name, for every format (OBJ has its MTL)
+  for (const Material& m : mesh.materials) {
+    if (m.look != Look::kNone) looks[m.name] = ToString(m.look);
+  }
+  if (!looks.empty()) record["looks"] = std::move(looks);
   if (with_materials) {
     json materials = json::array();
     for (const Material& m : mesh.materials) {
@@ -111,6 +132,8 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
       out.name = part.String("name");
       out.vertices = ranges(part, "vertices", mesh->NumVertices());
       out.faces = ranges(part, "faces", mesh->NumFaces());
+      out.role = ReadRole(part, "role", PartRoleFromString, PartRoleNames);
+      out.side = ReadRole(part, "side", SideFromString, SideNames);
       mesh->parts.push_back(std::move(out));
     }
   }
@@ -135,6 +158,18 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
       mesh->materials.push_back(std::move(out));
     }
   }
-}
+  if (const auto looks = list("looks")) {
+    for (const auto& [name, look] : looks->Members("an object of material names and looks")) {
+      const std::optional<Look> value =
+          look.IsString() ? LookFromString(look.json().get_ref<const std::string&>())
+                          : std::nullopt;
+      if (!value) look.Expected("one of " + LookNames());
+      bool found = false;
+      for (Material& m : mesh->materials) {
+        if (m.name == name) m.look = *value, found = true;
+      }
+      if (!found) look.Fail("expected the name of one of the mesh's materials");
+    }
+  }
 
 }  // namespace facies::internal
