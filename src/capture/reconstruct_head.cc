@@ -5,6 +5,7 @@
 #include "facies/core/check.h"
 #include "facies/core/error.h"
 #include "facies/core/names.h"
+#include "facies/model/ict_head.h"
 #include "facies/model/morphable_head.h"
 #include "facies/rig/rig.h"
 #include "facies/rig/rig_spec.h"
@@ -41,8 +42,8 @@ std::vector<MeasuredLandmark> HeadLandmarks(const CaptureSolution& solution, con
 // The skin's faces: the texture covers them and their materials name it.
 std::vector<int32_t> SkinFaces(const Mesh& head) {
   std::vector<int32_t> skin;
-  for (const char* part : {"face", "head_and_neck"}) {
-    if (const Part* p = head.FindPart(part))
+  for (const PartRole role : {PartRole::kFace, PartRole::kHeadAndNeck}) {
+    if (const Part* p = head.FindPart(role))
       skin.insert(skin.end(), p->faces.begin(), p->faces.end());
   }
   return skin;
@@ -105,6 +106,7 @@ PersonalHead ReconstructHead(const CaptureProject& project, const CaptureSolutio
   }
   summary.landmarks = static_cast<int>(landmarks.size());
   out.mesh = FitPersonalHead(model, landmarks, options.fit, &summary.fit);
+  AssignIctRoles(&out.mesh);  // the kit's parts, by the kit's names, where the model gave none
   summary.face_scale = Rig::Build(DefaultRigSpec(), out.mesh).face_scale();  // the rig fits it
   if (!textured) return out;
   // The skin's texture from the photos that have images.

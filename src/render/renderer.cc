@@ -264,12 +264,12 @@ namespace {
 Framing FramePreset(const Mesh& mesh, const RenderOptions& options) {
   // Frame the face when the mesh has one, else everything.
   Box3f box;
-  const Part* narrow = mesh.FindPart("narrow_face");
+  const Part* narrow = mesh.FindPart(PartRole::kCentralFace);
   const bool face_framed =
       options.camera == CameraPreset::kFace || options.camera == CameraPreset::kPortrait;
   if (face_framed && narrow != nullptr) {
     for (int32_t v : narrow->vertices) box.extend(mesh.positions.row(v).transpose());
-  } else if (const Part* face = mesh.FindPart("face")) {
+  } else if (const Part* face = mesh.FindPart(PartRole::kFace)) {
     for (int32_t v : face->vertices) box.extend(mesh.positions.row(v).transpose());
   } else {
     box = BoundingBox(mesh.positions);
