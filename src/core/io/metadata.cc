@@ -171,5 +171,6 @@ void ApplyMetadata(const json& record, std::string_view source, Mesh* mesh) {
       if (!found) look.Fail("expected the name of one of the mesh's materials");
     }
   }
+}
 
 }  // namespace facies::internal
