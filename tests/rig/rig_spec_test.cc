@@ -171,13 +171,13 @@ TEST(RigSpecTest, StageLimitsReadAndWriteBack) {
 
   json bad = MinimalRig();
   bad["head"] = {{"max_roll_deg", 0}};
-  EXPECT_EQ(ErrorOf(bad), "r.json: head: max_roll_deg: expected 0 to 90 degrees");
+  EXPECT_EQ(ErrorOf(bad), "r.json: head.max_roll_deg: expected degrees in (0, 90], got 0");
   bad = MinimalRig();
   bad["tongue"] = {{"max_out", 2}};
-  EXPECT_EQ(ErrorOf(bad), "r.json: tongue: max_out: expected 0 to 1 face-scale units");
+  EXPECT_EQ(ErrorOf(bad), "r.json: tongue.max_out: expected face-scale units in (0, 1], got 2");
   bad = MinimalRig();
   bad["eyes"] = {{"max_yaw_deg", "far"}};
-  EXPECT_EQ(ErrorOf(bad), "r.json: eyes: max_yaw_deg: expected a number");
+  EXPECT_EQ(ErrorOf(bad), "r.json: eyes.max_yaw_deg: expected degrees in (0, 90], got \"far\"");
 }
 
 }  // namespace
