@@ -1,2 +1,4 @@
 add_subdirectory(01_load_head)
-add_subdirectory(02_say)
+if(FACIES_WITH_SPEECH)  # it speaks
+  add_subdirectory(02_say)
+endif()
