@@ -8,11 +8,14 @@ facies_add_test(NAME core_io
     core/file_test.cc core/corrupt_input_test.cc core/json_fields_test.cc
   DEPS facies_test_support facies::core facies_internal nlohmann_json::nlohmann_json
   LABELS io)
-# Every JSON format's error messages and version rule (docs/formats.md, "Reading rules").
+# Every JSON format's error messages and version rule (docs/formats.md, "Reading rules"); it
+# reads the speech and capture formats too.
+if(FACIES_WITH_SPEECH AND FACIES_WITH_CAPTURE)
 facies_add_test(NAME formats
   SOURCES formats/reading_rules_test.cc
   DEPS facies_test_support facies::rig facies::anim facies::speech facies::capture facies::model
   LABELS io)
+endif()
 facies_add_test(NAME core
   SOURCES core/mesh_test.cc core/geometry_test.cc core/kd_tree_test.cc core/roles_test.cc
   DEPS facies_test_support facies::core)
