@@ -12,7 +12,11 @@ namespace {
 
 constexpr const char* kNames[] = {"step", "linear", "cubic", "bezier"};
 
-bool SameFloat(float a, float b) { return std::memcmp(&a, &b, sizeof(float)) == 0 || a == b; }
+bool SameFloat(float a, float b) {
+  // Bit for bit (two equal NaNs), or equal values (-0 and 0).
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
+  return std::memcmp(&a, &b, sizeof(float)) == 0 || a == b;
+}
 
 // The y of a CSS cubic-bezier timing curve at x in [0, 1]: solve x(u) = x for u by Newton's
 // method (x(u) is monotonic for x1, x2 in [0, 1]), falling back to bisection where the slope

@@ -717,7 +717,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       }
       for (const auto& [param, value] : whole) {
         if (std::none_of(recipe.begin(), recipe.end(),
-                         [&](const auto& entry) { return entry.first == param; })) {
+                         [&, key = param](const auto& entry) { return entry.first == key; })) {
           recipe.emplace_back(param, value);
         }
       }
@@ -732,8 +732,9 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       if (config == nullptr) return;
       for (const auto& [name, value] : *config) {
         if (!IsMuscle(seed, name)) continue;
-        const auto it = std::find_if(both.begin(), both.end(),
-                                     [&](const auto& entry) { return entry.first == name; });
+        const auto it = std::find_if(both.begin(), both.end(), [key = name](const auto& entry) {
+          return entry.first == key;
+        });
         if (it == both.end()) {
           both.emplace_back(name, value);
         } else {

@@ -189,7 +189,8 @@ void SolveNormal4(const Eigen::Array4d& s00, const Eigen::Array4d& s01, const Ei
   A y = -(c01 * s03 + c11 * s13 + c12 * s23) * inverse_det;
   A z = -(c02 * s03 + c12 * s13 + c22 * s23) * inverse_det;
   if (method == TriangulationMethod::kSvd) {
-    const A d0 = s00, l10 = s01 / d0, l20 = s02 / d0, l30 = s03 / d0;
+    const A& d0 = s00;
+    const A l10 = s01 / d0, l20 = s02 / d0, l30 = s03 / d0;
     const A d1 = s11 - l10 * l10 * d0;
     const A l21 = (s12 - l20 * l10 * d0) / d1, l31 = (s13 - l30 * l10 * d0) / d1;
     const A d2 = s22 - l20 * l20 * d0 - l21 * l21 * d1;

@@ -17,8 +17,8 @@ struct Triangle {
 
 // Calls visit(x, y, barycentric) for each pixel centre of a w x h grid inside the triangle.
 template <typename Visit>
-void Raster(const Eigen::Vector2d a, const Eigen::Vector2d b, const Eigen::Vector2d c, int w, int h,
-            Visit&& visit) {
+void Raster(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c, int w,
+            int h, Visit&& visit) {
   const double area = (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
   if (std::abs(area) < 1e-12) return;
   const int x0 = std::max(0, static_cast<int>(std::floor(std::min({a.x(), b.x(), c.x()}))));

@@ -76,7 +76,7 @@ const std::vector<Definition>& Definitions() {
   static const std::vector<Definition> table = [] {
     std::vector<Definition> d;
     auto scale = [](const char* name, float lo, float hi, const char* text, auto weight, auto pivot,
-                    Vec3d axes) {
+                    const Vec3d& axes) {
       return Definition{
           {name, lo, hi, 1.0f, text}, weight, [=](const Frame& f, const Vec3d& p, double s) {
             const Vec3d factors = Vec3d::Ones() + (s - 1.0) * axes;

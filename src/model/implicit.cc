@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
@@ -62,25 +63,31 @@ ImplicitField Plane(const Eigen::Vector3d& normal, double offset) {
 
 ImplicitField Transform(ImplicitField field, const Eigen::Matrix4d& world_from_local) {
   const Eigen::Matrix4d local_from_world = world_from_local.inverse();
-  return [=](const Eigen::Vector3d& p) {
+  return [field = std::move(field), local_from_world](const Eigen::Vector3d& p) {
     return field((local_from_world * p.homogeneous()).head<3>());
   };
 }
 
 ImplicitField Union(ImplicitField a, ImplicitField b) {
-  return [=](const Eigen::Vector3d& p) { return std::min(a(p), b(p)); };
+  return [a = std::move(a), b = std::move(b)](const Eigen::Vector3d& p) {
+    return std::min(a(p), b(p));
+  };
 }
 
 ImplicitField Intersection(ImplicitField a, ImplicitField b) {
-  return [=](const Eigen::Vector3d& p) { return std::max(a(p), b(p)); };
+  return [a = std::move(a), b = std::move(b)](const Eigen::Vector3d& p) {
+    return std::max(a(p), b(p));
+  };
 }
 
 ImplicitField Difference(ImplicitField a, ImplicitField b) {
-  return [=](const Eigen::Vector3d& p) { return std::max(a(p), -b(p)); };
+  return [a = std::move(a), b = std::move(b)](const Eigen::Vector3d& p) {
+    return std::max(a(p), -b(p));
+  };
 }
 
 ImplicitField SmoothUnion(ImplicitField a, ImplicitField b, double radius) {
-  return [=](const Eigen::Vector3d& p) {
+  return [a = std::move(a), b = std::move(b), radius](const Eigen::Vector3d& p) {
     const double da = a(p), db = b(p);
     const double h = std::clamp(0.5 + 0.5 * (db - da) / radius, 0.0, 1.0);
     return db + (da - db) * h - radius * h * (1.0 - h);

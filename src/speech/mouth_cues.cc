@@ -66,10 +66,11 @@ std::vector<MouthCue> MouthCues(const VisemeSequence& visemes, const std::vector
     const char shape = Basic(ShapeOf(segment.viseme, ipa), options.extended);
     const double start = Round2(segment.start), end = Round2(std::min(segment.end, duration));
     if (end <= start) continue;
-    if (!cues.empty() && cues.back().shape == shape) {
+    // The same shape goes on; a shape too short to see lets the shape before hold (closures
+    // stay).
+    if (!cues.empty() &&
+        (cues.back().shape == shape || (end - start < options.min_duration && shape != 'A'))) {
       cues.back().end = end;
-    } else if (!cues.empty() && end - start < options.min_duration && shape != 'A') {
-      cues.back().end = end;  // too short to see: the shape before holds
     } else {
       if (!cues.empty()) cues.back().end = start;
       cues.push_back({start, end, shape});

@@ -425,7 +425,11 @@ struct VertexSet {
   size_t count = 0;
 };
 
-bool BitEqual3(const float* a, const float* b) { return std::memcmp(a, b, 3 * sizeof(float)) == 0; }
+// Bit for bit on purpose: -0 and 0 (or two NaNs) are not the same stored value.
+bool BitEqual3(const float* a, const float* b) {
+  // NOLINTNEXTLINE(bugprone-suspicious-memory-comparison)
+  return std::memcmp(a, b, 3 * sizeof(float)) == 0;
+}
 
 }  // namespace
 
