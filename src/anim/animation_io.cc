@@ -85,29 +85,12 @@ std::string WriteArkitCsv(const Animation& animation, const Rig& rig, const fs::
                 IsArkitOnly(animation.timeline) ? "" : ", retargeted onto ARKit's shapes");
 }
 
-// Each frame's posed positions, key states included.
-template <typename Visit>
-int ForEachFrame(const Animation& animation, const Rig& rig, double fps,
-                 const AnimationWriteOptions& options, Visit visit) {
-  const TimelineSampler sampler(animation.timeline, rig);
-  const int frames = sampler.NumFrames(fps);
-  RigParams params;
-  Positions positions;
-  if (options.progress) options.progress(0, frames);
-  for (int f = 0; f < frames; ++f) {
-    PoseAt(rig, sampler, StatesOf(animation), f / fps, &params, &positions);
-    visit(f, positions);
-    if (options.progress) options.progress(f + 1, frames);
-  }
-  return frames;
-}
-
 std::string WritePc2(const Animation& animation, const Rig& rig, const fs::path& path,
                      const AnimationWriteOptions& options) {
   const double fps = FpsOf(animation, options);
   std::vector<Positions> frames;
-  ForEachFrame(animation, rig, fps, options,
-               [&](int, const Positions& positions) { frames.push_back(positions); });
+  ForEachPosedFrame(animation, rig, fps, options.progress,
+                    [&](int, const Positions& positions) { frames.push_back(positions); });
   WritePointCache(frames, fps, path);
   return Printf("%zu frames of %d points at %g fps", frames.size(), rig.rest().NumVertices(), fps);
 }
@@ -131,10 +114,11 @@ std::string WriteObjSequence(const Animation& animation, const Rig& rig, const f
                              const AnimationWriteOptions& options) {
   const double fps = FpsOf(animation, options);
   Mesh frame = rig.rest();
-  const int frames = ForEachFrame(animation, rig, fps, options, [&](int f, const Positions& p) {
-    frame.positions = p;
-    WriteObj(frame, SequenceFrame(path, f));
-  });
+  const int frames =
+      ForEachPosedFrame(animation, rig, fps, options.progress, [&](int f, const Positions& p) {
+        frame.positions = p;
+        WriteObj(frame, SequenceFrame(path, f));
+      });
   return Printf("OBJ sequence %s .. %s, %d frames at %g fps",
                 SequenceFrame(path, 0).filename().c_str(),
                 SequenceFrame(path, frames - 1).filename().c_str(), frames, fps);
@@ -148,6 +132,22 @@ Animation WithStates(Timeline timeline, const fs::path& path, const Rig& rig) {
 }
 
 }  // namespace
+
+int ForEachPosedFrame(const Animation& animation, const Rig& rig, double fps,
+                      const std::function<void(int, int)>& progress,
+                      const std::function<void(int, const Positions&)>& visit) {
+  const TimelineSampler sampler(animation.timeline, rig);
+  const int frames = sampler.NumFrames(fps);
+  RigParams params;
+  Positions positions;
+  if (progress) progress(0, frames);
+  for (int f = 0; f < frames; ++f) {
+    PoseAt(rig, sampler, StatesOf(animation), f / fps, &params, &positions);
+    visit(f, positions);
+    if (progress) progress(f + 1, frames);
+  }
+  return frames;
+}
 
 bool IsArkitOnly(const Timeline& timeline) {
   for (const Layer& layer : timeline.layers) {
@@ -243,14 +243,22 @@ const AnimationFormat& AnimationFormats::Named(std::string_view name) const {
               ")");
 }
 
+const AnimationFormat* AnimationFormats::FindForPath(const fs::path& path) const {
+  const std::string extension = Lower(path.extension().string());
+  for (const AnimationFormat& format : formats_) {
+    if (std::find(format.extensions.begin(), format.extensions.end(), extension) !=
+        format.extensions.end())
+      return &format;
+  }
+  return nullptr;
+}
+
 const AnimationFormat& AnimationFormats::ForPath(const fs::path& path) const {
+  if (const AnimationFormat* format = FindForPath(path)) return *format;
   const std::string extension = Lower(path.extension().string());
   std::string known;
   for (const AnimationFormat& format : formats_) {
-    for (const std::string& e : format.extensions) {
-      if (e == extension) return format;
-      known += (known.empty() ? "" : ", ") + e;
-    }
+    for (const std::string& e : format.extensions) known += (known.empty() ? "" : ", ") + e;
   }
   throw Error(path.string() + ": unknown animation format '" + Excerpt(extension) + "' (expected " +
               known + ")");
@@ -325,15 +333,7 @@ AnimationWriteSummary WriteAnimation(const Animation& animation, const Rig& rig,
 Animation ReadAnimation(const fs::path& path, const Rig& rig, const AnimationFormats& formats) {
   // Any other extension is read as JSON, by content (a scene or a timeline): scripts are
   // often kept as .scene or without an extension, and the reader's errors name the file.
-  const AnimationFormat* known = nullptr;
-  const std::string extension = Lower(path.extension().string());
-  for (const AnimationFormat& format : formats.all()) {
-    if (std::find(format.extensions.begin(), format.extensions.end(), extension) !=
-        format.extensions.end()) {
-      known = &format;
-      break;
-    }
-  }
+  const AnimationFormat* known = formats.FindForPath(path);
   const AnimationFormat& format = known != nullptr ? *known : formats.Named("json");
   if (!format.read) {
     throw Error(path.string() + ": facies writes " + format.name() +

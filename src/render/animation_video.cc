@@ -2,8 +2,6 @@
 
 #include <cstdio>
 
-#include "facies/anim/animation_export.h"
-#include "facies/anim/timeline_sampler.h"
 #include "facies/core/error.h"
 #include "facies/render/video_writer.h"
 
@@ -16,18 +14,13 @@ int RenderAnimationVideo(const Animation& animation, const Rig& rig, const Rende
   video.fps = fps;
   video.audio = animation.sound_file;
   if (animation.sound_file.empty()) video.sound = animation.sound;
-  const TimelineSampler sampler(animation.timeline, rig);
   VideoWriter writer(path, options.width, options.height, video);
-  const int frames = sampler.NumFrames(fps);
-  const KeyStates* states = animation.states.empty() ? nullptr : &animation.states;
   Mesh frame = rig.rest();
-  RigParams params;
-  if (progress) progress(0, frames);
-  for (int f = 0; f < frames; ++f) {
-    PoseAt(rig, sampler, states, f / fps, &params, &frame.positions);
-    writer.Write(renderer->Render(frame, options));
-    if (progress) progress(f + 1, frames);
-  }
+  const int frames =
+      ForEachPosedFrame(animation, rig, fps, progress, [&](int, const Positions& positions) {
+        frame.positions = positions;
+        writer.Write(renderer->Render(frame, options));
+      });
   writer.Finish();
   return frames;
 }
@@ -43,7 +36,8 @@ void AddVideoFormat(AnimationFormats* formats, const RenderOptions& options, Ren
                                     const std::filesystem::path& path,
                                     const AnimationWriteOptions& write) {
     if (renderer == nullptr)
-      throw Error(path.string() + ": this table lists videos but was given no renderer to draw them");
+      throw Error(path.string() +
+                  ": this table lists videos but was given no renderer to draw them");
     const double fps = write.fps > 0 ? write.fps : animation.timeline.fps;
     const int frames =
         RenderAnimationVideo(animation, rig, options, fps, path, renderer, write.progress);

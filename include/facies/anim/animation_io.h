@@ -71,6 +71,8 @@ class AnimationFormats {
   // By the path's extension (any case); throws facies::Error naming the path and listing the
   // extensions when it is unknown.
   const AnimationFormat& ForPath(const std::filesystem::path& path) const;
+  // By the path's extension (any case); nullptr when no format has it.
+  const AnimationFormat* FindForPath(const std::filesystem::path& path) const;
   // The names, comma-separated ("mp4, glb, gltf, ..."), for help texts.
   std::string Names() const;
   // One line per format: name, extensions, motion, key states, sound, read.
@@ -109,6 +111,13 @@ AnimationWriteSummary WriteAnimation(const Animation& animation, const Rig& rig,
 // loaded (relative to the file's folder) and must have the rig's vertex count.
 Animation ReadAnimation(const std::filesystem::path& path, const Rig& rig,
                         const AnimationFormats& formats = AnimationFormats::Builtin());
+
+// Poses every frame at `fps` (key states included) and calls visit(frame, positions); `progress`
+// (may be empty) gets (0, frames) first and (done, frames) after each. Returns the frame count.
+// What the sampled formats (PC2, OBJ sequences, video) share.
+int ForEachPosedFrame(const Animation& animation, const Rig& rig, double fps,
+                      const std::function<void(int, int)>& progress,
+                      const std::function<void(int, const Positions&)>& visit);
 
 // True when every track of the timeline is an ARKit shape ("arkit:jawOpen").
 bool IsArkitOnly(const Timeline& timeline);
