@@ -154,3 +154,7 @@ list(TRANSFORM FACIES_MODULES PREPEND facies:: OUTPUT_VARIABLE header_check_modu
 facies_add_test(NAME headers
   SOURCES ${CMAKE_CURRENT_BINARY_DIR}/header_checks/headers_test.cc ${header_checks}
   DEPS ${header_check_modules})
+
+facies_add_test(NAME physics
+  SOURCES physics/tissue_test.cc
+  DEPS facies_rig_test_support facies::physics)

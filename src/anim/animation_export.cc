@@ -116,6 +116,7 @@ GltfScene MakeBakedAnimation(const Rig& rig, const TimelineSampler& sampler, dou
   const int frames = sampler.NumFrames(fps);
   RigParams params;
   Positions posed;
+  const SkinSequence sequence(rig, fps);
   for (int f = 0; f < frames; ++f) {
     PoseAt(rig, sampler, states, f / fps, &params, &posed);
     scene.mesh.morph_targets.push_back(

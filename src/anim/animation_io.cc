@@ -47,9 +47,17 @@ Timeline ArkitTimeline(const Animation& animation, const Rig& rig, double fps) {
 std::string WriteGltfAnimation(const Animation& animation, const Rig& rig, const fs::path& path,
                                const AnimationWriteOptions& options) {
   const double fps = FpsOf(animation, options);
-  const std::string targets = options.targets.empty()
-                                  ? (IsArkitOnly(animation.timeline) ? "arkit" : "params")
-                                  : options.targets;
+  // A skin stage (tissue physics) moves the skin in ways no fixed shape holds: its frames are
+  // baked.
+  const bool staged = !rig.skin_stages().empty();
+  const std::string targets =
+      !options.targets.empty()
+          ? options.targets
+          : (staged ? "baked" : (IsArkitOnly(animation.timeline) ? "arkit" : "params"));
+  if (staged && targets != "baked") {
+    throw Error(path.string() + ": targets " + Excerpt(targets) +
+                ": the rig's skin stages (physics) move the skin beyond its shapes; use baked");
+  }
   const TimelineSampler sampler(animation.timeline, rig);
   GltfScene scene;
   if (targets == "baked") {
@@ -140,6 +148,7 @@ int ForEachPosedFrame(const Animation& animation, const Rig& rig, double fps,
   const int frames = sampler.NumFrames(fps);
   RigParams params;
   Positions positions;
+  const SkinSequence sequence(rig, fps);
   if (progress) progress(0, frames);
   for (int f = 0; f < frames; ++f) {
     PoseAt(rig, sampler, StatesOf(animation), f / fps, &params, &positions);

@@ -327,6 +327,13 @@ void Rig::DeformRange(const RigParams& params, int begin, int end, Positions* po
 }
 
 void Rig::Deform(const RigParams& params, Positions* positions, ThreadPool* pool) const {
+  DeformGeometry(params, positions, pool);
+  // The producers after the geometric stages see the whole posed skin (skin_stage.h).
+  for (const std::shared_ptr<SkinStage>& stage : skin_stages_)
+    stage->Apply(*this, params, positions, pool);
+}
+
+void Rig::DeformGeometry(const RigParams& params, Positions* positions, ThreadPool* pool) const {
   FACIES_CHECK(params.values.size() == params_.size());
   positions->resize(rest_.positions.rows(), 3);  // no allocation when the size matches
   // Every stage moves each vertex from its own position only, so vertex ranges are
@@ -337,9 +344,14 @@ void Rig::Deform(const RigParams& params, Positions* positions, ThreadPool* pool
     pool->ParallelFor(rest_.NumVertices(),
                       [&](int begin, int end) { DeformRange(params, begin, end, positions); });
   }
-  // The producers after the geometric stages see the whole posed skin (skin_stage.h).
-  for (const std::shared_ptr<SkinStage>& stage : skin_stages_)
-    stage->Apply(*this, params, positions, pool);
+}
+
+void Rig::BeginSequence(double fps) const {
+  for (const std::shared_ptr<SkinStage>& stage : skin_stages_) stage->BeginSequence(fps);
+}
+
+void Rig::EndSequence() const {
+  for (const std::shared_ptr<SkinStage>& stage : skin_stages_) stage->EndSequence();
 }
 
 void Rig::AddSkinStage(std::shared_ptr<SkinStage> stage) {

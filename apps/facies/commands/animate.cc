@@ -20,6 +20,7 @@ struct AnimateOptions {
   double fps = 0.0;
   std::string targets;
   bool baked = false;
+  PhysicsFlags physics;
   std::string output;
 };
 
@@ -32,8 +33,9 @@ void RunAnimate(const AnimateOptions& options) {
     throw Error("--targets: unknown value '" + write.targets + "' (expected params or arkit)");
   const bool video =
       AnimationFormatFor(options.output, write, CliAnimationFormats()).name() == "mp4";
-  CheckNotAnInput(options.output, {options.input, options.mesh, options.rig});
-  const Rig rig = LoadRig(options.mesh, options.rig);
+  CheckNotAnInput(options.output,
+                  {options.input, options.mesh, options.rig, options.physics.config});
+  const Rig rig = LoadRig(options.mesh, options.rig, options.physics);
 #if FACIES_WITH_RENDER
   std::unique_ptr<Renderer> renderer;
   if (video) renderer = std::make_unique<Renderer>();  // before any output: no EGL, no file
@@ -43,7 +45,7 @@ void RunAnimate(const AnimateOptions& options) {
 #endif
   const Animation animation = ReadAnimation(options.input, rig, formats);
   WriteAnimationFile(animation, rig, options.output, write, formats,
-                     {options.input, options.mesh, options.rig}, video);
+                     {options.input, options.mesh, options.rig, options.physics.config}, video);
 }
 
 }  // namespace
@@ -68,7 +70,9 @@ void AddAnimateCommand(CLI::App& app) {
       "glTF morph targets: params (the rig's own shapes) or arkit (the 52; needs arkit: tracks). "
       "Default: arkit for ARKit-only animations, else params");
   command->add_flag("--baked", options->baked,
-                    "glTF with one exact morph target per frame (large; docs/formats.md)");
+                    "glTF with one exact morph target per frame (large; docs/formats.md; "
+                    "always with --physics)");
+  AddPhysicsOptions(command, &options->physics);
   command
       ->add_option("-o,--output", options->output,
                    "Output (.glb, .gltf, .json, .csv, .pc2, .obj for an OBJ sequence, .mp4; "

@@ -18,13 +18,14 @@ struct PoseOptions {
   std::vector<std::string> emotions;
   std::vector<std::string> arkit;
   bool clamp = false;
+  PhysicsFlags physics;
   std::string output;
 };
 
 void RunPose(const PoseOptions& options) {
   MeshFormatForPath(options.output);  // refuse an unknown extension before any work
-  CheckNotAnInput(options.output, {options.mesh, options.rig});
-  const Rig rig = LoadRig(options.mesh, options.rig);
+  CheckNotAnInput(options.output, {options.mesh, options.rig, options.physics.config});
+  const Rig rig = LoadRig(options.mesh, options.rig, options.physics);
   const RigParams params = BuildExpression(rig, options.aus, options.emotions, options.arkit,
                                            options.muscles, options.clamp);
   const Mesh posed = rig.Pose(params);
@@ -64,6 +65,7 @@ void AddPoseCommand(CLI::App& app) {
   command->add_flag("--clamp", options->clamp,
                     "Clamp out-of-range values instead of refusing them (sums of several "
                     "expressions are always clamped to each parameter's range)");
+  AddPhysicsOptions(command, &options->physics);
   command->add_option("-o,--output", options->output, "Mesh to write (.obj, .ply, .gltf, .glb)")
       ->required();
   command->callback([options] { RunPose(*options); });

@@ -25,6 +25,7 @@ struct RenderCommandOptions {
   float yaw = 0.0f, pitch = 0.0f;
   bool wireframe = false;
   bool muscles_overlay = false;
+  PhysicsFlags physics;
   std::string output;
 };
 
@@ -42,7 +43,7 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 // An animation (scene, timeline, Live Link CSV or animated glTF) rendered frame by frame into
 // an MP4, with the sound track when given.
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
-  const Rig rig = LoadRig(o.mesh, o.rig);
+  const Rig rig = LoadRig(o.mesh, o.rig, o.physics);
   Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
   const AnimationFormats formats = CliAnimationFormats(options, &renderer);
   Animation animation = ReadAnimation(o.input, rig, formats);
@@ -50,15 +51,15 @@ void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
   AnimationWriteOptions write;
   write.format = "mp4";
   write.fps = o.fps;
-  WriteAnimationFile(animation, rig, o.output, write, formats, {o.input, o.mesh, o.rig, o.audio},
-                     true);
+  WriteAnimationFile(animation, rig, o.output, write, formats,
+                     {o.input, o.mesh, o.rig, o.audio, o.physics.config}, true);
 }
 
 void RunRender(const RenderCommandOptions& o) {
   const std::string extension = std::filesystem::path(o.output).extension().string();
   if (extension != ".png" && extension != ".mp4")
     throw Error(o.output + ": facies render writes .png or .mp4");
-  CheckNotAnInput(o.output, {o.input, o.mesh, o.rig, o.audio});
+  CheckNotAnInput(o.output, {o.input, o.mesh, o.rig, o.audio, o.physics.config});
   const RenderOptions options = ParseOptions(o);
   if (extension == ".mp4") {
     if (o.input.empty())
@@ -83,10 +84,11 @@ void RunRender(const RenderCommandOptions& o) {
         with_overlay.overlay.push_back({from, to, color});
     }
   }
-  if (o.aus.empty() && o.emotions.empty() && o.arkit.empty() && o.muscles.empty()) {
+  const bool posed = !o.aus.empty() || !o.emotions.empty() || !o.arkit.empty() || !o.muscles.empty();
+  if (!posed && !o.physics.on && o.physics.config.empty()) {
     mesh = LoadMeshOrBuiltin(mesh_path);
   } else {
-    const Rig rig = LoadRig(mesh_path, o.rig);
+    const Rig rig = LoadRig(mesh_path, o.rig, o.physics);
     mesh = rig.Pose(BuildExpression(rig, o.aus, o.emotions, o.arkit, o.muscles, o.clamp));
   }
   Renderer renderer;
@@ -129,6 +131,7 @@ void AddRenderCommand(CLI::App& app) {
   command->add_option("--pitch", o->pitch, "Orbit the camera, degrees up")
       ->check(FiniteNumber(-90.0, 90.0));
   command->add_flag("--wireframe", o->wireframe, "Draw the mesh's edges over the shading");
+  AddPhysicsOptions(command, &o->physics);
   command->add_flag(
       "--muscle-overlay", o->muscles_overlay,
       "Draw the rig's muscles over the face: linear ones (red) from bone to skin with "

@@ -7,14 +7,30 @@
 #include "commands/common.h"
 #include "facies/core/error.h"
 #include "facies/core/names.h"
+#include "facies/physics/tissue_stage.h"
 #include "facies/rig/expressions.h"
 
 namespace facies::cli {
 
-Rig LoadRig(const std::string& mesh_path, const std::string& rig_path) {
+void AddPhysicsOptions(CLI::App* command, PhysicsFlags* flags) {
+  command->add_flag("--physics", flags->on,
+                    "Simulate the layered skin tissue under the rig's muscles (slower; "
+                    "docs/physics.md)");
+  command->add_option("--physics-config", flags->config,
+                      "Physics configuration JSON: thicknesses, stiffness, damping, integrator, "
+                      "substeps (implies --physics)");
+}
+
+Rig LoadRig(const std::string& mesh_path, const std::string& rig_path,
+            const PhysicsFlags& physics) {
+  // The configuration is read before the slow work, so that a bad one fails at once.
+  const PhysicsConfig config =
+      physics.config.empty() ? PhysicsConfig{} : ReadPhysicsConfig(physics.config);
   const Mesh mesh = LoadMeshOrBuiltin(mesh_path);
   const RigSpec spec = rig_path.empty() ? DefaultRigSpec() : ReadRigSpec(rig_path);
-  return Rig::Build(spec, mesh);
+  Rig rig = Rig::Build(spec, mesh);
+  if (physics.on || !physics.config.empty()) AddTissuePhysics(&rig, config);
+  return rig;
 }
 
 std::vector<std::pair<std::string, float>> ParseAssignments(const std::vector<std::string>& items,

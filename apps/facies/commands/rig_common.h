@@ -5,12 +5,23 @@
 #include <utility>
 #include <vector>
 
+#include "CLI/CLI.hpp"
 #include "facies/rig/rig.h"
 
 namespace facies::cli {
 
-// The rig (a file, or the default rig) fitted to the mesh (a file, or the built-in head).
-Rig LoadRig(const std::string& mesh_path, const std::string& rig_path);
+// --physics and --physics-config (docs/physics.md): the layered tissue simulation after the
+// rig's geometric stages.
+struct PhysicsFlags {
+  bool on = false;
+  std::string config;  // a physics configuration file (implies on)
+};
+void AddPhysicsOptions(CLI::App* command, PhysicsFlags* flags);
+
+// The rig (a file, or the default rig) fitted to the mesh (a file, or the built-in head), with
+// the tissue physics as its skin stage when the flags ask for it.
+Rig LoadRig(const std::string& mesh_path, const std::string& rig_path,
+            const PhysicsFlags& physics = {});
 // "name=value" items; throws facies::Error naming the option and the item.
 std::vector<std::pair<std::string, float>> ParseAssignments(const std::vector<std::string>& items,
                                                             const std::string& option);

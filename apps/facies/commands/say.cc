@@ -33,6 +33,7 @@ struct SayOptions {
   bool still = false;
   bool basic_shapes = false;
   int jobs = 0;
+  PhysicsFlags physics;
 };
 
 SpeakOptions SpeakOptionsOf(const SayOptions& o) {
@@ -98,7 +99,9 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
       todo.push_back(i);
   }
   const size_t skipped = lines.size() - todo.size();
-  const int jobs = std::max(
+  // One tissue simulation steps one sequence at a time (physics/tissue_stage.h).
+  const bool simulated = !rig.skin_stages().empty();
+  const int jobs = simulated ? 1 : std::max(
       1, std::min<int>(o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
                        static_cast<int>(todo.size())));
   std::atomic<size_t> next{0};
@@ -144,8 +147,8 @@ void RunSay(const SayOptions& o) {
   const std::string text = o.text.empty() ? o.text_argument : o.text;
   if (!o.batch.empty()) {
     if (!text.empty()) throw Error("--batch: the lines come from the file; give no text");
-    CheckNotAnInput(o.output, {o.batch, o.mesh, o.rig});
-    RunBatch(o, LoadRig(o.mesh, o.rig));
+    CheckNotAnInput(o.output, {o.batch, o.mesh, o.rig, o.physics.config});
+    RunBatch(o, LoadRig(o.mesh, o.rig, o.physics));
     return;
   }
   if (!o.audio.empty() && text.empty()) {
@@ -159,15 +162,15 @@ void RunSay(const SayOptions& o) {
   // options.
   const AnimationWriteOptions write = WriteOptionsOf(o, o.format);
   const bool video = AnimationFormatFor(o.output, write, CliAnimationFormats()).name() == "mp4";
-  CheckNotAnInput(o.output, {o.audio, o.mesh, o.rig});
+  CheckNotAnInput(o.output, {o.audio, o.mesh, o.rig, o.physics.config});
   CheckOutputFolder(o.output);
   const RenderOptions render = video ? RenderOptionsOf(o) : RenderOptions{};
-  const Rig rig = LoadRig(o.mesh, o.rig);
+  const Rig rig = LoadRig(o.mesh, o.rig, o.physics);
   std::unique_ptr<Renderer> renderer;
   if (video) renderer = std::make_unique<Renderer>();  // before any output: no EGL, no file
   const Animation said = Said(o, text, rig, true);
   WriteAnimationFile(said, rig, o.output, write, CliAnimationFormats(render, renderer.get()),
-                     {o.audio, o.mesh, o.rig}, true);
+                     {o.audio, o.mesh, o.rig, o.physics.config}, true);
 }
 
 }  // namespace
@@ -207,7 +210,9 @@ void AddSayCommand(CLI::App& app) {
   command->add_option("--format", o->format,
                       "mp4, glb, gltf, json (timeline), csv (ARKit), tsv or rhubarb-json "
                       "(mouth cues), wav; default: by the output's extension (batch: mp4)");
-  command->add_option("-j,--jobs", o->jobs, "Batch: lines at once (default: all cores)")
+  AddPhysicsOptions(command, &o->physics);
+  command->add_option("-j,--jobs", o->jobs,
+                      "Batch: lines at once (default: all cores; one with --physics)")
       ->check(WholeNumber(1, limits::kMaxThreads));
   command->add_option("-o,--output", o->output, "Output file (batch: folder)")->required();
   command->callback([o] { RunSay(*o); });

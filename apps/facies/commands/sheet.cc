@@ -26,6 +26,7 @@ struct SheetCommandOptions {
   std::string camera = "face";
   int size = 256;
   int columns = 6;
+  PhysicsFlags physics;
   std::string output;
 };
 
@@ -46,7 +47,7 @@ std::vector<std::string> Split(const std::string& list) {
 void RunSheet(const SheetCommandOptions& o) {
   if (std::filesystem::path(o.output).extension() != ".png")
     throw Error(o.output + ": a contact sheet is a .png");
-  CheckNotAnInput(o.output, {o.mesh, o.rig, o.examples});
+  CheckNotAnInput(o.output, {o.mesh, o.rig, o.examples, o.physics.config});
   const int chosen = !o.aus.empty() + !o.emotions.empty() + !o.arkit.empty() + !o.visemes.empty() +
                      !o.params.empty() + !o.examples.empty();
   if (chosen != 1) {
@@ -58,7 +59,8 @@ void RunSheet(const SheetCommandOptions& o) {
   render.width = render.height = o.size;
   render.camera = CameraPresetFromString(o.camera);
   render.Check();
-  const Rig rig = LoadRig(o.mesh, o.rig);
+  const Rig rig = LoadRig(o.mesh, o.rig, o.physics);
+  const bool physics = !rig.skin_stages().empty();
   std::unique_ptr<Progress> progress;
   SheetOptions options;
   options.render = render;
@@ -102,8 +104,24 @@ void RunSheet(const SheetCommandOptions& o) {
     } catch (const Error& e) {
       throw Error(std::string(option) + ": " + e.what());
     }
-    sheet = RenderPoseSheet(rig, poses, options, &renderer);
-    renders = poses.size();
+    if (physics) {
+      // Each pose as the geometric rig makes it, beside the simulated tissue's.
+      std::vector<Mesh> meshes;
+      std::vector<std::string> labels;
+      for (const NamedPose& pose : poses) {
+        Mesh geometric = rig.rest();
+        rig.DeformGeometry(pose.params, &geometric.positions);
+        meshes.push_back(std::move(geometric));
+        labels.push_back(pose.label);
+        meshes.push_back(rig.Pose(pose.params));
+        labels.push_back(pose.label + " physics");
+      }
+      sheet = RenderMeshSheet(meshes, labels, options, &renderer);
+      renders = meshes.size();
+    } else {
+      sheet = RenderPoseSheet(rig, poses, options, &renderer);
+      renders = poses.size();
+    }
   }
   WritePng(sheet, o.output);
   std::printf("wrote %s (%zu renders, %dx%d)\n", o.output.c_str(), renders, sheet.width,
@@ -135,6 +153,7 @@ void AddSheetCommand(CLI::App& app) {
   command->add_option("--size", o->size, "Size of each render, pixels")
       ->check(WholeNumber(32, 1024))
       ->capture_default_str();
+  AddPhysicsOptions(command, &o->physics);
   command->add_option("--columns", o->columns, "Renders per row")
       ->check(WholeNumber(1, 20))
       ->capture_default_str();

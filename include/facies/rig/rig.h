@@ -49,6 +49,10 @@ class Rig {
   // size (nor do the stages, by their contract). With a pool, vertex ranges of the geometric
   // stages are deformed in parallel (the result is the same) and the skin stages get the pool.
   void Deform(const RigParams& params, Positions* positions, ThreadPool* pool = nullptr) const;
+  // The geometric stages only (what the skin stages start from): a skin stage that needs
+  // another pose of the same rig (the skull under a simulated skin) asks for it here.
+  void DeformGeometry(const RigParams& params, Positions* positions,
+                      ThreadPool* pool = nullptr) const;
   // Deform() into a copy of the rest mesh.
   Mesh Pose(const RigParams& params) const;
 
@@ -56,6 +60,11 @@ class Rig {
   // when it runs, on which thread, and who owns it). Copies of this rig share it.
   void AddSkinStage(std::shared_ptr<SkinStage> stage);
   const std::vector<std::shared_ptr<SkinStage>>& skin_stages() const { return skin_stages_; }
+  // Tells every skin stage that the frames of one sequence at `fps` follow, in order (a
+  // simulation steps in time between them), until EndSequence. Callers that pose a sequence
+  // frame by frame (animation writers, the video) bracket it with SkinSequence below.
+  void BeginSequence(double fps) const;
+  void EndSequence() const;
 
   float face_scale() const { return face_scale_; }
   const Mesh& rest() const { return rest_; }
@@ -125,6 +134,18 @@ class Rig {
   std::vector<int32_t> head_vertices_;  // every vertex above the base of the neck, sorted
   std::vector<float> head_weights_;
   std::vector<std::shared_ptr<SkinStage>> skin_stages_;
+};
+
+// Begins a sequence of frames on a rig's skin stages and ends it when it goes out of scope.
+class SkinSequence {
+ public:
+  SkinSequence(const Rig& rig, double fps) : rig_(rig) { rig_.BeginSequence(fps); }
+  ~SkinSequence() { rig_.EndSequence(); }
+  SkinSequence(const SkinSequence&) = delete;
+  SkinSequence& operator=(const SkinSequence&) = delete;
+
+ private:
+  const Rig& rig_;
 };
 
 }  // namespace facies

@@ -32,6 +32,12 @@ class SkinStage {
   // Deform passes on.
   virtual void Apply(const Rig& rig, const RigParams& params, Positions* positions,
                      ThreadPool* pool) = 0;
+  // Between BeginSequence(fps) and EndSequence() the calls to Apply are the frames of one
+  // sequence, 1 / fps apart and in order (a simulation steps in time); outside, each Apply is
+  // a pose of its own (a simulation solves for its rest under the pose). Rig::BeginSequence
+  // calls these on every stage (SkinSequence in rig.h brackets a sequence).
+  virtual void BeginSequence(double /*fps*/) {}
+  virtual void EndSequence() {}
 };
 
 }  // namespace facies

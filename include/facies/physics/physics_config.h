@@ -1,0 +1,45 @@
+// How the tissue physics is set up and stepped: the tissue's materials and depths
+// (tissue_options.h), the integrator and its steps per frame, the static solve's limits. Read
+// from a JSON file (`--physics-config`, docs/physics.md):
+//   {"facies_physics": 1, "integrator": "implicit", "substeps": 2,
+//    "layers": {"fat": {"young_pa": 2000, "damping_ratio": 0.3}}, "muscle_gain": 1.0, ...}
+// Every member is optional; absent ones keep the defaults below.
+#pragma once
+
+#include <filesystem>
+#include <string_view>
+
+#include "facies/physics/tissue_options.h"
+
+namespace facies {
+
+enum class TissueIntegrator {
+  kImplicit,    // linearized backward Euler with a constant stiffness bound (any step size)
+  kSymplectic,  // semi-implicit Euler as Lee et al. 1995 (steps below the stability limit)
+};
+
+struct PhysicsConfig {
+  TissueOptions tissue;
+  TissueIntegrator integrator = TissueIntegrator::kImplicit;
+  // Steps per animation frame; 0: the implicit integrator takes 2, the symplectic one as many
+  // as keep it under `safety` times its (damped) stability limit.
+  int substeps = 0;
+  double safety = 0.9;
+  // A single pose (and a sequence's first frame): iterations of the static solve, and the move
+  // below which it has converged.
+  int static_iterations = 60;
+  double static_tolerance_mm = 1e-2;
+  // Conjugate-gradient iterations refining each linear solve (tissue_simulation.h), for the
+  // static solve and for each implicit step.
+  int static_linear_iterations = 0;
+  int implicit_linear_iterations = 4;
+};
+
+inline constexpr int kPhysicsConfigVersion = 1;
+
+// Throws facies::Error "<file>: <field>: expected ..., got ..." (docs/formats.md, "Reading
+// rules"); the version field is facies_physics.
+PhysicsConfig PhysicsConfigFromJson(std::string_view text, std::string_view source);
+PhysicsConfig ReadPhysicsConfig(const std::filesystem::path& path);
+
+}  // namespace facies

@@ -1,0 +1,67 @@
+// The forces inside the layered tissue (physics/tissue_mesh.h) and the energy they derive from:
+//  - biphasic springs (Lee et al. 1995, eq. 1): f = k s up to the knee stretch s_c, then
+//    k s_c + k_high (s - s_c), along the spring; damping c (v_b - v_a) on the relative velocity;
+//  - volume preservation per prism (Lee et al. 1995, section 4.3, as an energy):
+//    E = bulk (V - V0)^2 / (2 V0), so f_i = -bulk (V - V0) / V0 dV/dx_i, V the sum of the
+//    prism's three tetrahedra;
+//  - the skull (section 4.4): each column's bone node slides on the skull, tied to its anchor
+//    there (the posed skull point, `anchors`) by a tether, soft along the skull (the loose
+//    areolar plane under the facial muscles lets the skin slide a centimetre) and across it
+//    above, and TissueMesh::skull_ratio times stiffer below it: a non-penetration penalty.
+//    E = k_t |offset_t|^2 / 2 + k_n h^2 / 2.
+// Conservative but for the damping, so that an undamped integrator's energy can be checked.
+#pragma once
+
+#include <vector>
+
+#include "facies/core/thread_pool.h"
+#include "facies/core/types.h"
+#include "facies/physics/tissue_mesh.h"
+
+namespace facies {
+
+// Per-thread force buffers, kept across calls so that a step allocates nothing.
+struct TissueForceScratch {
+  std::vector<Positions> buffers;
+  Positions predicted;  // the implicit step's x + h v
+  Positions direction, product;  // a conjugate-gradient direction and its stiffness product
+};
+
+// f (#nodes by 3) = the elastic, volume and contact forces at x, plus damping at v when v is
+// not null; `anchors` (#nodes by 3; the bone nodes' rows) are the bone nodes' points on the
+// posed skull and `bone_normals` (#columns by 3) its outward normals there. With a pool the
+// springs and prisms are split over its threads (the sum order changes, so results agree to
+// rounding, not bit for bit).
+void TissueForces(const TissueMesh& mesh, const Positions& x, const Positions* v,
+                  const Positions& anchors, const Positions& bone_normals, Positions* f,
+                  ThreadPool* pool = nullptr, TissueForceScratch* scratch = nullptr);
+
+// The potential energy of those forces at x (J times mesh units per metre, as the forces).
+double TissueEnergy(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
+                    const Positions& bone_normals);
+
+// The rest stiffness times u (the Hessian of TissueEnergy at rest, tethers at their stiffer
+// normal), on every
+// node (kinematic rows of u are taken as given). For the stability limit.
+void RestStiffnessTimes(const TissueMesh& mesh, const Eigen::MatrixX3d& u, Eigen::MatrixX3d* ku);
+
+// K(x) u: the Gauss-Newton stiffness of TissueForces at x times u (#nodes by 3; kinematic rows
+// of u taken as given): each spring's k' n n^T plus its tension over length across it (none
+// under compression), each prism's bulk grad V grad V^T / V0, each touching fascia node's
+// tether. Positive semi-definite, so a conjugate-gradient solve with it is sound.
+void TissueStiffnessTimes(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
+                          const Positions& bone_normals, const Positions& u, Positions* ku);
+
+// How well the elements hold at x: the largest |V / V0 - 1| over the prisms, the prisms turned
+// inside out (no volume, or a triangle facing against the bone's normal), and the simulated
+// skin, fat and fascia nodes below their column's skull plane (and how far).
+struct TissueQuality {
+  double max_volume_change = 0;
+  int inverted_elements = 0;
+  int nodes_inside_bone = 0;
+  double deepest_inside = 0;  // mesh units
+};
+TissueQuality MeasureTissue(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
+                            const Positions& bone_normals);
+
+}  // namespace facies

@@ -1,0 +1,255 @@
+#include "facies/physics/tissue_forces.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace facies {
+namespace {
+
+using V3 = Eigen::Vector3f;
+
+V3 At(const float* p, int node) { return {p[3 * node], p[3 * node + 1], p[3 * node + 2]}; }
+void Add(float* f, int node, const V3& g) {
+  f[3 * node] += g.x();
+  f[3 * node + 1] += g.y();
+  f[3 * node + 2] += g.z();
+}
+
+// A prism's volume and its gradient: minus a sixth of the three tetrahedra's determinants
+// (the skin's outward triangles make them negative, tissue_mesh.cc).
+float PrismVolume(const float* x, const TissuePrism& prism, V3 grad[6]) {
+  V3 p[6];
+  for (int k = 0; k < 6; ++k) p[k] = At(x, prism.nodes[k]);
+  for (int k = 0; k < 6; ++k) grad[k].setZero();
+  float det = 0;
+  for (int t = 0; t < 3; ++t) {  // tetrahedra (t, t+1, t+2, t+3)
+    const V3 e1 = p[t + 1] - p[t], e2 = p[t + 2] - p[t], e3 = p[t + 3] - p[t];
+    const V3 g1 = e2.cross(e3), g2 = e3.cross(e1), g3 = e1.cross(e2);
+    det += e1.dot(g1);
+    grad[t + 1] += g1;
+    grad[t + 2] += g2;
+    grad[t + 3] += g3;
+    grad[t] -= g1 + g2 + g3;
+  }
+  for (int k = 0; k < 6; ++k) grad[k] *= -1.0f / 6.0f;
+  return -det / 6.0f;
+}
+
+float SpringForce(const TissueSpring& s, float stretch) {
+  return stretch <= s.knee ? s.k * stretch : s.k * s.knee + s.k_high * (stretch - s.knee);
+}
+
+// A bone node's offset from its anchor on the posed skull, split along the skull's normal.
+struct Tether {
+  V3 normal;
+  float height;  // along the normal (negative: inside the skull)
+  V3 tangential;
+  float k_normal;  // the penetration penalty below the skull, the tether above it
+};
+Tether BoneTether(const TissueMesh& mesh, const float* x, const float* anchors,
+                  const Positions& normals, int c) {
+  const int bone = TissueMesh::Node(c, TissueMesh::kBone);
+  Tether t;
+  t.normal = normals.row(c);
+  const V3 offset = At(x, bone) - At(anchors, bone);
+  t.height = offset.dot(t.normal);
+  t.tangential = offset - t.height * t.normal;
+  t.k_normal = t.height < 0 ? mesh.skull_ratio * mesh.attachment[c] : mesh.attachment[c];
+  return t;
+}
+
+void AddRange(const TissueMesh& mesh, const float* x, const float* v, const float* anchors,
+              const Positions& normals, int part, int parts, float* f) {
+  const auto chunk = [parts, part](size_t n) {
+    return std::pair(n * part / parts, n * (part + 1) / parts);
+  };
+  const auto [s0, s1] = chunk(mesh.springs.size());
+  for (size_t i = s0; i < s1; ++i) {
+    const TissueSpring& s = mesh.springs[i];
+    const V3 d = At(x, s.b) - At(x, s.a);
+    const float length = d.norm();
+    if (length > 0) {
+      const V3 force = (SpringForce(s, length - s.rest) / length) * d;
+      Add(f, s.a, force);
+      Add(f, s.b, -force);
+    }
+    if (v != nullptr && s.damping > 0) {
+      const V3 damp = s.damping * (At(v, s.b) - At(v, s.a));
+      Add(f, s.a, damp);
+      Add(f, s.b, -damp);
+    }
+  }
+  const auto [p0, p1] = chunk(mesh.prisms.size());
+  V3 grad[6];
+  for (size_t i = p0; i < p1; ++i) {
+    const TissuePrism& prism = mesh.prisms[i];
+    const float volume = PrismVolume(x, prism, grad);
+    const float scale = -prism.bulk * (volume - prism.rest_volume) / prism.rest_volume;
+    if (scale == 0.0f) continue;
+    for (int k = 0; k < 6; ++k) Add(f, prism.nodes[k], scale * grad[k]);
+  }
+  const auto [c0, c1] = chunk(static_cast<size_t>(mesh.NumColumns()));
+  for (size_t c = c0; c < c1; ++c) {
+    const int bone = TissueMesh::Node(static_cast<int>(c), TissueMesh::kBone);
+    if (mesh.kinematic[bone]) continue;
+    const Tether t = BoneTether(mesh, x, anchors, normals, static_cast<int>(c));
+    Add(f, bone, -mesh.attachment[c] * t.tangential - (t.k_normal * t.height) * t.normal);
+  }
+}
+
+}  // namespace
+
+void TissueForces(const TissueMesh& mesh, const Positions& x, const Positions* v,
+                  const Positions& anchors, const Positions& bone_normals, Positions* f,
+                  ThreadPool* pool, TissueForceScratch* scratch) {
+  f->setZero(mesh.NumNodes(), 3);
+  const float* vp = v != nullptr ? v->data() : nullptr;
+  if (pool == nullptr || pool->size() == 1 || scratch == nullptr) {
+    AddRange(mesh, x.data(), vp, anchors.data(), bone_normals, 0, 1, f->data());
+    return;
+  }
+  // Each thread sums into a buffer of its own (springs of one thread share nodes with the
+  // next's); the buffers are added after.
+  const int parts = pool->size();
+  scratch->buffers.resize(parts);
+  pool->ParallelFor(parts, [&](int begin, int end) {
+    for (int part = begin; part < end; ++part) {
+      Positions& buffer = part == 0 ? *f : scratch->buffers[part];
+      buffer.setZero(mesh.NumNodes(), 3);
+      AddRange(mesh, x.data(), vp, anchors.data(), bone_normals, part, parts, buffer.data());
+    }
+  });
+  for (int part = 1; part < parts; ++part) *f += scratch->buffers[part];
+}
+
+double TissueEnergy(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
+                    const Positions& bone_normals) {
+  double energy = 0;
+  const float* p = x.data();
+  for (const TissueSpring& s : mesh.springs) {
+    const double stretch = (At(p, s.b) - At(p, s.a)).norm() - s.rest;
+    if (stretch <= s.knee) {
+      energy += 0.5 * s.k * stretch * stretch;
+    } else {
+      const double over = stretch - s.knee;
+      energy += 0.5 * s.k * s.knee * s.knee + s.k * s.knee * over + 0.5 * s.k_high * over * over;
+    }
+  }
+  V3 grad[6];
+  for (const TissuePrism& prism : mesh.prisms) {
+    const double change = PrismVolume(p, prism, grad) - prism.rest_volume;
+    energy += 0.5 * prism.bulk * change * change / prism.rest_volume;
+  }
+  for (int c = 0; c < mesh.NumColumns(); ++c) {
+    if (mesh.kinematic[TissueMesh::Node(c, TissueMesh::kBone)]) continue;
+    const Tether t = BoneTether(mesh, p, anchors.data(), bone_normals, c);
+    energy += 0.5 * (mesh.attachment[c] * t.tangential.squaredNorm() +
+                     t.k_normal * double(t.height) * t.height);
+  }
+  return energy;
+}
+
+void RestStiffnessTimes(const TissueMesh& mesh, const Eigen::MatrixX3d& u, Eigen::MatrixX3d* ku) {
+  ku->setZero(mesh.NumNodes(), 3);
+  for (const TissueSpring& s : mesh.springs) {
+    const Eigen::Vector3d d =
+        (mesh.rest.row(s.b) - mesh.rest.row(s.a)).cast<double>().normalized().transpose();
+    const Eigen::Vector3d g = s.k * d.dot((u.row(s.a) - u.row(s.b)).transpose()) * d;
+    ku->row(s.a) += g.transpose();
+    ku->row(s.b) -= g.transpose();
+  }
+  V3 grad[6];
+  for (const TissuePrism& prism : mesh.prisms) {
+    PrismVolume(mesh.rest.data(), prism, grad);
+    double dot = 0;
+    for (int k = 0; k < 6; ++k) dot += grad[k].cast<double>().dot(u.row(prism.nodes[k]));
+    const double scale = prism.bulk * dot / prism.rest_volume;
+    for (int k = 0; k < 6; ++k) ku->row(prism.nodes[k]) += scale * grad[k].cast<double>();
+  }
+  // The tethers at their stiffer (penetrating) normal, which bounds the frequencies either way.
+  for (int c = 0; c < mesh.NumColumns(); ++c) {
+    const int bone = TissueMesh::Node(c, TissueMesh::kBone);
+    if (mesh.kinematic[bone]) continue;
+    const Eigen::Vector3d n = mesh.normals.row(c).cast<double>().transpose();
+    const Eigen::Vector3d w = u.row(bone).transpose();
+    const double kt = mesh.attachment[c], kn = mesh.skull_ratio * kt;
+    ku->row(bone) += (kt * (w - n.dot(w) * n) + kn * n.dot(w) * n).transpose();
+  }
+}
+
+void TissueStiffnessTimes(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
+                          const Positions& bone_normals, const Positions& u, Positions* ku) {
+  ku->setZero(mesh.NumNodes(), 3);
+  const float* p = x.data();
+  const float* q = u.data();
+  float* out = ku->data();
+  for (const TissueSpring& s : mesh.springs) {
+    const V3 d = At(p, s.b) - At(p, s.a);
+    const float length = d.norm();
+    if (!(length > 0)) continue;
+    const V3 n = d / length;
+    const float stretch = length - s.rest;
+    const float slope = stretch <= s.knee ? s.k : s.k_high;
+    const float tension = std::max(0.0f, SpringForce(s, stretch) / length);
+    const V3 du = At(q, s.b) - At(q, s.a);
+    const float along = n.dot(du);
+    const V3 j = slope * along * n + tension * (du - along * n);
+    Add(out, s.a, -j);
+    Add(out, s.b, j);
+  }
+  V3 grad[6];
+  for (const TissuePrism& prism : mesh.prisms) {
+    PrismVolume(p, prism, grad);
+    float dot = 0;
+    for (int k = 0; k < 6; ++k) dot += grad[k].dot(At(q, prism.nodes[k]));
+    const float scale = prism.bulk * dot / prism.rest_volume;
+    for (int k = 0; k < 6; ++k) Add(out, prism.nodes[k], scale * grad[k]);
+  }
+  for (int c = 0; c < mesh.NumColumns(); ++c) {
+    const int bone = TissueMesh::Node(c, TissueMesh::kBone);
+    if (mesh.kinematic[bone]) continue;
+    const Tether t = BoneTether(mesh, p, anchors.data(), bone_normals, c);
+    const V3 w = At(q, bone);
+    const float along = t.normal.dot(w);
+    Add(out, bone, mesh.attachment[c] * (w - along * t.normal) + (t.k_normal * along) * t.normal);
+  }
+}
+
+TissueQuality MeasureTissue(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
+                            const Positions& bone_normals) {
+  TissueQuality quality;
+  const float* p = x.data();
+  V3 grad[6];
+  for (const TissuePrism& prism : mesh.prisms) {
+    const double volume = PrismVolume(p, prism, grad);
+    quality.max_volume_change =
+        std::max(quality.max_volume_change, std::abs(volume / prism.rest_volume - 1.0));
+    // Inside out: no volume left, or a face turned over against the bone's normal.
+    const V3 n = V3(bone_normals.row(prism.nodes[0] / TissueMesh::kSurfaces)) +
+                 V3(bone_normals.row(prism.nodes[1] / TissueMesh::kSurfaces)) +
+                 V3(bone_normals.row(prism.nodes[2] / TissueMesh::kSurfaces));
+    bool inverted = !(volume > 0);
+    for (int face = 0; face < 6; face += 3) {
+      const V3 a = At(p, prism.nodes[face]), b = At(p, prism.nodes[face + 1]),
+               c = At(p, prism.nodes[face + 2]);
+      if (!((b - a).cross(c - a).dot(n) > 0)) inverted = true;
+    }
+    if (inverted) ++quality.inverted_elements;
+  }
+  for (int c = 0; c < mesh.NumColumns(); ++c) {
+    const V3 bone = At(anchors.data(), TissueMesh::Node(c, TissueMesh::kBone));
+    const V3 n = bone_normals.row(c);
+    for (int s = 0; s < TissueMesh::kBone; ++s) {
+      const int node = TissueMesh::Node(c, s);
+      if (mesh.kinematic[node]) continue;
+      const double height = (At(p, node) - bone).dot(n);
+      if (height < 0) {
+        ++quality.nodes_inside_bone;
+        quality.deepest_inside = std::max(quality.deepest_inside, -height);
+      }
+    }
+  }
+  return quality;
+}
+
+}  // namespace facies

@@ -1,0 +1,309 @@
+#include "facies/physics/tissue_simulation.h"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <cmath>
+#include <random>
+
+#include "facies/core/check.h"
+#include "facies/core/error.h"
+
+namespace facies {
+namespace {
+
+using Sparse = Eigen::SparseMatrix<double>;
+
+}  // namespace
+
+struct TissueSimulation::Solver {
+  std::vector<int32_t> free_of;  // per node: its row among the simulated nodes, or -1
+  std::vector<int32_t> nodes;    // per row: the node
+  Eigen::VectorXd mass;
+  Sparse stiffness, damping;  // K0 and C over the simulated nodes
+  double h = -1;
+  Eigen::SimplicialLLT<Sparse> step;     // M + h C + h^2 K0, for the last h
+  Eigen::SimplicialLLT<Sparse> statics;  // K0
+  bool statics_ready = false;
+  Eigen::MatrixX3d rhs, solution;
+
+  explicit Solver(const TissueMesh& mesh) {
+    free_of.assign(mesh.NumNodes(), -1);
+    for (int node = 0; node < mesh.NumNodes(); ++node) {
+      if (!mesh.kinematic[node]) {
+        free_of[node] = static_cast<int32_t>(nodes.size());
+        nodes.push_back(node);
+      }
+    }
+    const int n = static_cast<int>(nodes.size());
+    mass.resize(n);
+    for (int i = 0; i < n; ++i) mass[i] = mesh.mass[nodes[i]];
+    std::vector<Eigen::Triplet<double>> k, c;
+    // A weight w between nodes a and b: the Laplacian's w on both diagonals and -w off them;
+    // a kinematic end only adds to the simulated one's diagonal.
+    auto pair = [this](std::vector<Eigen::Triplet<double>>* out, int a, int b, double w) {
+      const int i = free_of[a], j = free_of[b];
+      if (i >= 0) out->emplace_back(i, i, w);
+      if (j >= 0) out->emplace_back(j, j, w);
+      if (i >= 0 && j >= 0) {
+        out->emplace_back(i, j, -w);
+        out->emplace_back(j, i, -w);
+      }
+    };
+    // The springs at their mean phase stiffness: 2 k_high / (k + k_high) < 2 bounds K0^-1 K.
+    for (const TissueSpring& s : mesh.springs) {
+      pair(&k, s.a, s.b, 0.5 * (s.k + s.k_high));
+      pair(&c, s.a, s.b, s.damping);
+    }
+    // Volume: bulk g g^T / V0 over the prism's six nodes is at most bulk |g|^2 / (6 V0) times
+    // the six nodes' clique Laplacian (g sums to zero); half as much again for the gradient's
+    // growth under strain.
+    for (const TissuePrism& prism : mesh.prisms) {
+      Eigen::Vector3f p[6];
+      for (int q = 0; q < 6; ++q) p[q] = mesh.rest.row(prism.nodes[q]);
+      double g2 = 0;
+      Eigen::Vector3f grad[6];
+      for (auto& g : grad) g.setZero();
+      for (int t = 0; t < 3; ++t) {
+        const Eigen::Vector3f e1 = p[t + 1] - p[t], e2 = p[t + 2] - p[t], e3 = p[t + 3] - p[t];
+        const Eigen::Vector3f g1 = e2.cross(e3), g2v = e3.cross(e1), g3 = e1.cross(e2);
+        grad[t + 1] += g1;
+        grad[t + 2] += g2v;
+        grad[t + 3] += g3;
+        grad[t] -= g1 + g2v + g3;
+      }
+      for (auto& g : grad) g2 += (g / 6.0f).squaredNorm();
+      const double w = 1.5 * prism.bulk * g2 / (6.0 * prism.rest_volume);
+      for (int a = 0; a < 6; ++a) {
+        for (int b = a + 1; b < 6; ++b) pair(&k, prism.nodes[a], prism.nodes[b], w);
+      }
+    }
+    // The bone nodes' tethers, at their stiffer normal.
+    for (int col = 0; col < mesh.NumColumns(); ++col) {
+      const int i = free_of[TissueMesh::Node(col, TissueMesh::kBone)];
+      if (i >= 0) k.emplace_back(i, i, mesh.skull_ratio * mesh.attachment[col]);
+    }
+    stiffness.resize(n, n);
+    stiffness.setFromTriplets(k.begin(), k.end());
+    damping.resize(n, n);
+    damping.setFromTriplets(c.begin(), c.end());
+  }
+
+  void Gather(const Positions& f, double scale) {
+    rhs.resize(static_cast<Eigen::Index>(nodes.size()), 3);
+    for (size_t i = 0; i < nodes.size(); ++i) rhs.row(i) = scale * f.row(nodes[i]).cast<double>();
+  }
+};
+
+TissueSimulation::TissueSimulation(TissueMesh mesh) : mesh_(std::move(mesh)) {
+  solver_ = std::make_unique<Solver>(mesh_);
+  Reset();
+}
+TissueSimulation::~TissueSimulation() = default;
+TissueSimulation::TissueSimulation(TissueSimulation&&) noexcept = default;
+TissueSimulation& TissueSimulation::operator=(TissueSimulation&&) noexcept = default;
+
+void TissueSimulation::Reset() {
+  x_ = mesh_.rest;
+  target_ = mesh_.rest;
+  v_.setZero(mesh_.NumNodes(), 3);
+  external_.setZero(mesh_.NumNodes(), 3);
+  normals_ = mesh_.normals;
+}
+
+void TissueSimulation::Drive(const Positions& kinematic, const Positions& external,
+                             const Positions& normals) {
+  FACIES_CHECK(kinematic.rows() == mesh_.NumNodes() && external.rows() == mesh_.NumNodes());
+  target_ = kinematic;
+  external_ = external;
+  normals_ = normals;
+}
+
+void TissueSimulation::Place(const Positions& positions) {
+  x_ = positions;
+  v_.setZero(mesh_.NumNodes(), 3);
+}
+
+void TissueSimulation::MoveKinematic(double h) {
+  for (int node = 0; node < mesh_.NumNodes(); ++node) {
+    if (!mesh_.kinematic[node]) continue;
+    v_.row(node) = (target_.row(node) - x_.row(node)) / static_cast<float>(h);
+    x_.row(node) = target_.row(node);
+  }
+}
+
+void TissueSimulation::StepSymplectic(double h, ThreadPool* pool) {
+  MoveKinematic(h);
+  TissueForces(mesh_, x_, &v_, target_, normals_, &f_, pool, &scratch_);
+  const float hf = static_cast<float>(h);
+  for (int node = 0; node < mesh_.NumNodes(); ++node) {
+    if (mesh_.kinematic[node]) continue;
+    v_.row(node) += (hf / mesh_.mass[node]) * (f_.row(node) + external_.row(node));
+    x_.row(node) += hf * v_.row(node);
+  }
+}
+
+const TissueSimulation::Solver& TissueSimulation::Factor(double h) {
+  Solver& s = *solver_;
+  if (s.h != h) {
+    Sparse a = (h * h) * s.stiffness + h * s.damping;
+    for (Eigen::Index i = 0; i < a.rows(); ++i) a.coeffRef(i, i) += s.mass[i];
+    s.step.compute(a);
+    if (s.step.info() != Eigen::Success) throw Error("tissue physics: the step matrix is singular");
+    s.h = h;
+  }
+  return s;
+}
+
+// Solves (a M + b C + c K(x)) z = r over the simulated nodes by conjugate gradients,
+// preconditioned by the Cholesky factor of a M + b C + c K0 (`factor`); K(x) is the
+// Gauss-Newton stiffness at x (tissue_forces.h). Stops at a relative residual `tolerance` or
+// after `max_iterations`; returns the iterations.
+int TissueSimulation::SolveLinear(const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>& factor,
+                                  double a, double b, double c, const Positions& x,
+                                  int max_iterations, double tolerance) {
+  Solver& s = *solver_;
+  const Eigen::Index n = static_cast<Eigen::Index>(s.nodes.size());
+  auto apply = [&](const Eigen::MatrixX3d& z, Eigen::MatrixX3d* out) {
+    scratch_.direction.setZero(mesh_.NumNodes(), 3);
+    for (Eigen::Index i = 0; i < n; ++i) scratch_.direction.row(s.nodes[i]) = z.row(i).cast<float>();
+    TissueStiffnessTimes(mesh_, x, target_, normals_, scratch_.direction, &scratch_.product);
+    out->resize(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i)
+      out->row(i) = c * scratch_.product.row(s.nodes[i]).cast<double>() + a * s.mass[i] * z.row(i);
+    if (b != 0) *out += b * (s.damping * z);
+  };
+  Eigen::MatrixX3d& z = s.solution;
+  z = factor.solve(s.rhs);  // the preconditioned first guess
+  Eigen::MatrixX3d az, r, y, p, ap;
+  apply(z, &az);
+  r = s.rhs - az;
+  const double goal = tolerance * s.rhs.norm();
+  y = factor.solve(r);
+  p = y;
+  double ry = (r.array() * y.array()).sum();
+  int iteration = 0;
+  while (iteration < max_iterations && r.norm() > goal) {
+    ++iteration;
+    apply(p, &ap);
+    const double pap = (p.array() * ap.array()).sum();
+    if (!(pap > 0)) break;
+    const double alpha = ry / pap;
+    z += alpha * p;
+    r -= alpha * ap;
+    y = factor.solve(r);
+    const double ry_next = (r.array() * y.array()).sum();
+    p = y + (ry_next / ry) * p;
+    ry = ry_next;
+  }
+  return iteration;
+}
+
+void TissueSimulation::StepImplicit(double h, int linear_iterations, ThreadPool* pool) {
+  MoveKinematic(h);
+  Solver& s = *solver_;
+  Factor(h);
+  // One Newton step of backward Euler (Baraff and Witkin 1998) about the predicted positions
+  // x + h v: (M + h C + h^2 K) dv = h f, K the stiffness there.
+  Positions& predicted = scratch_.predicted;
+  predicted = x_;
+  for (const int32_t node : s.nodes) predicted.row(node) += static_cast<float>(h) * v_.row(node);
+  TissueForces(mesh_, predicted, &v_, target_, normals_, &f_, pool, &scratch_);
+  f_ += external_;
+  s.Gather(f_, h);
+  last_linear_iterations_ = SolveLinear(s.step, 1.0, h, h * h, predicted, linear_iterations, 1e-3);
+  for (size_t i = 0; i < s.nodes.size(); ++i) {
+    const int node = s.nodes[i];
+    v_.row(node) += s.solution.row(i).cast<float>();
+    x_.row(node) += static_cast<float>(h) * v_.row(node);
+  }
+}
+
+int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int linear_iterations,
+                                  ThreadPool* pool) {
+  MoveKinematic(1.0);
+  v_.setZero();
+  Solver& s = *solver_;
+  if (!s.statics_ready) {
+    s.statics.compute(s.stiffness);
+    if (s.statics.info() != Eigen::Success)
+      throw Error("tissue physics: the tissue is not held by its bone");
+    s.statics_ready = true;
+  }
+  // Newton's method on the energy: each step solves K(x) z = f by preconditioned conjugate
+  // gradients (a descent direction: K is positive semi-definite), halved until the energy goes
+  // down, so that a far first guess (a strained geometric pose) cannot throw it off.
+  double energy = PotentialEnergy();
+  Positions& start = scratch_.predicted;
+  for (int iteration = 1; iteration <= max_iterations; ++iteration) {
+    TissueForces(mesh_, x_, nullptr, target_, normals_, &f_, pool, &scratch_);
+    f_ += external_;
+    s.Gather(f_, 1.0);
+    SolveLinear(s.statics, 0.0, 0.0, 1.0, x_, linear_iterations, 1e-2);
+    double largest = 0;
+    for (size_t i = 0; i < s.nodes.size(); ++i) largest = std::max(largest, s.solution.row(i).norm());
+    start = x_;
+    double step = 1.0;
+    for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
+      for (size_t i = 0; i < s.nodes.size(); ++i) {
+        const int node = s.nodes[i];
+        x_.row(node) = start.row(node) + static_cast<float>(step) * s.solution.row(i).cast<float>();
+      }
+      const double trial = PotentialEnergy();
+      if (trial <= energy) {
+        energy = trial;
+        break;
+      }
+    }
+    if (step * largest < tolerance) return iteration;
+  }
+  return max_iterations;
+}
+
+double TissueSimulation::StabilityLimit() {
+  if (stability_limit_ > 0) return stability_limit_;
+  // Power iteration on M^-1 K (K the rest Hessian) over the simulated nodes.
+  const Solver& s = *solver_;
+  std::mt19937 random(7);
+  std::normal_distribution<double> normal;
+  Eigen::MatrixX3d u = Eigen::MatrixX3d::Zero(mesh_.NumNodes(), 3), ku;
+  for (const int32_t node : s.nodes) u.row(node) << normal(random), normal(random), normal(random);
+  double lambda = 0;
+  for (int iteration = 0; iteration < 300; ++iteration) {
+    RestStiffnessTimes(mesh_, u, &ku);
+    double uku = 0, umu = 0;
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      const int node = s.nodes[i];
+      uku += u.row(node).dot(ku.row(node));
+      umu += s.mass[i] * u.row(node).squaredNorm();
+    }
+    lambda = uku / umu;
+    u.setZero();
+    double norm = 0;
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      const int node = s.nodes[i];
+      u.row(node) = ku.row(node) / s.mass[i];
+      norm = std::max(norm, u.row(node).cwiseAbs().maxCoeff());
+    }
+    u /= norm;
+  }
+  stability_limit_ = 2.0 / std::sqrt(lambda);
+  return stability_limit_;
+}
+
+double TissueSimulation::KineticEnergy() const {
+  double energy = 0;
+  for (int node = 0; node < mesh_.NumNodes(); ++node)
+    energy += 0.5 * mesh_.mass[node] * v_.row(node).cast<double>().squaredNorm();
+  return energy;
+}
+
+double TissueSimulation::PotentialEnergy() const {
+  double work = 0;
+  for (int node = 0; node < mesh_.NumNodes(); ++node) {
+    if (!mesh_.kinematic[node])
+      work += external_.row(node).cast<double>().dot((x_.row(node) - mesh_.rest.row(node)).cast<double>());
+  }
+  return TissueEnergy(mesh_, x_, target_, normals_) - work;
+}
+
+}  // namespace facies
