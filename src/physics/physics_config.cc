@@ -37,8 +37,10 @@ PhysicsConfig PhysicsConfigFromJson(std::string_view text, std::string_view sour
   }
   config.substeps = static_cast<int>(root.Integer("substeps", 0, 10000, config.substeps));
   config.safety = root.Number("safety", Range::OpenClosed(0, 1), config.safety);
+  config.implicit_iterations = static_cast<int>(
+      root.Integer("implicit_iterations", 1, 1000, config.implicit_iterations));
   config.implicit_linear_iterations = static_cast<int>(
-      root.Integer("linear_iterations", 0, 1000, config.implicit_linear_iterations));
+      root.Integer("implicit_linear_iterations", 0, 1000, config.implicit_linear_iterations));
   if (const auto statics = root.Find("static")) {
     statics->Object("{iterations, tolerance_mm, linear_iterations}");
     config.static_linear_iterations = static_cast<int>(
@@ -60,10 +62,11 @@ PhysicsConfig PhysicsConfigFromJson(std::string_view text, std::string_view sour
   tissue.muscle_fraction =
       root.Float("muscle_fraction", Range::Open(0, 0.8), tissue.muscle_fraction);
   tissue.default_mm = root.Float("default_mm", Range::Open(0, 100), tissue.default_mm, "mm");
+  tissue.spacing_mm = root.Float("spacing_mm", Range::Closed(1, 50), tissue.spacing_mm, "mm");
   tissue.normal_smoothing =
       static_cast<int>(root.Integer("normal_smoothing", 0, 100, tissue.normal_smoothing));
   tissue.muscle_gain = root.Float("muscle_gain", Range::Closed(0, 100), tissue.muscle_gain);
-  tissue.skull_ratio = root.Float("skull_ratio", Range::Closed(0, 1e4), tissue.skull_ratio);
+  tissue.tether_ratio = root.Float("tether_ratio", Range::Open(0, 1e4), tissue.tether_ratio);
   if (const auto table = root.Find("thickness")) {
     tissue.thickness.clear();
     for (const Field& entry : table->Elements("an array of {landmark, mm, radius, offset}")) {

@@ -39,27 +39,8 @@ float SpringForce(const TissueSpring& s, float stretch) {
   return stretch <= s.knee ? s.k * stretch : s.k * s.knee + s.k_high * (stretch - s.knee);
 }
 
-// A bone node's offset from its anchor on the posed skull, split along the skull's normal.
-struct Tether {
-  V3 normal;
-  float height;  // along the normal (negative: inside the skull)
-  V3 tangential;
-  float k_normal;  // the penetration penalty below the skull, the tether above it
-};
-Tether BoneTether(const TissueMesh& mesh, const float* x, const float* anchors,
-                  const Positions& normals, int c) {
-  const int bone = TissueMesh::Node(c, TissueMesh::kBone);
-  Tether t;
-  t.normal = normals.row(c);
-  const V3 offset = At(x, bone) - At(anchors, bone);
-  t.height = offset.dot(t.normal);
-  t.tangential = offset - t.height * t.normal;
-  t.k_normal = t.height < 0 ? mesh.skull_ratio * mesh.attachment[c] : mesh.attachment[c];
-  return t;
-}
-
 void AddRange(const TissueMesh& mesh, const float* x, const float* v, const float* anchors,
-              const Positions& normals, int part, int parts, float* f) {
+              int part, int parts, float* f) {
   const auto chunk = [parts, part](size_t n) {
     return std::pair(n * part / parts, n * (part + 1) / parts);
   };
@@ -92,20 +73,19 @@ void AddRange(const TissueMesh& mesh, const float* x, const float* v, const floa
   for (size_t c = c0; c < c1; ++c) {
     const int bone = TissueMesh::Node(static_cast<int>(c), TissueMesh::kBone);
     if (mesh.kinematic[bone]) continue;
-    const Tether t = BoneTether(mesh, x, anchors, normals, static_cast<int>(c));
-    Add(f, bone, -mesh.attachment[c] * t.tangential - (t.k_normal * t.height) * t.normal);
+    Add(f, bone, -mesh.tether[c] * (At(x, bone) - At(anchors, bone)));
   }
 }
 
 }  // namespace
 
 void TissueForces(const TissueMesh& mesh, const Positions& x, const Positions* v,
-                  const Positions& anchors, const Positions& bone_normals, Positions* f,
-                  ThreadPool* pool, TissueForceScratch* scratch) {
+                  const Positions& anchors, Positions* f, ThreadPool* pool,
+                  TissueForceScratch* scratch) {
   f->setZero(mesh.NumNodes(), 3);
   const float* vp = v != nullptr ? v->data() : nullptr;
   if (pool == nullptr || pool->size() == 1 || scratch == nullptr) {
-    AddRange(mesh, x.data(), vp, anchors.data(), bone_normals, 0, 1, f->data());
+    AddRange(mesh, x.data(), vp, anchors.data(), 0, 1, f->data());
     return;
   }
   // Each thread sums into a buffer of its own (springs of one thread share nodes with the
@@ -116,14 +96,13 @@ void TissueForces(const TissueMesh& mesh, const Positions& x, const Positions* v
     for (int part = begin; part < end; ++part) {
       Positions& buffer = part == 0 ? *f : scratch->buffers[part];
       buffer.setZero(mesh.NumNodes(), 3);
-      AddRange(mesh, x.data(), vp, anchors.data(), bone_normals, part, parts, buffer.data());
+      AddRange(mesh, x.data(), vp, anchors.data(), part, parts, buffer.data());
     }
   });
   for (int part = 1; part < parts; ++part) *f += scratch->buffers[part];
 }
 
-double TissueEnergy(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
-                    const Positions& bone_normals) {
+double TissueEnergy(const TissueMesh& mesh, const Positions& x, const Positions& anchors) {
   double energy = 0;
   const float* p = x.data();
   for (const TissueSpring& s : mesh.springs) {
@@ -141,10 +120,9 @@ double TissueEnergy(const TissueMesh& mesh, const Positions& x, const Positions&
     energy += 0.5 * prism.bulk * change * change / prism.rest_volume;
   }
   for (int c = 0; c < mesh.NumColumns(); ++c) {
-    if (mesh.kinematic[TissueMesh::Node(c, TissueMesh::kBone)]) continue;
-    const Tether t = BoneTether(mesh, p, anchors.data(), bone_normals, c);
-    energy += 0.5 * (mesh.attachment[c] * t.tangential.squaredNorm() +
-                     t.k_normal * double(t.height) * t.height);
+    const int bone = TissueMesh::Node(c, TissueMesh::kBone);
+    if (mesh.kinematic[bone]) continue;
+    energy += 0.5 * mesh.tether[c] * (At(p, bone) - At(anchors.data(), bone)).squaredNorm();
   }
   return energy;
 }
@@ -166,19 +144,14 @@ void RestStiffnessTimes(const TissueMesh& mesh, const Eigen::MatrixX3d& u, Eigen
     const double scale = prism.bulk * dot / prism.rest_volume;
     for (int k = 0; k < 6; ++k) ku->row(prism.nodes[k]) += scale * grad[k].cast<double>();
   }
-  // The tethers at their stiffer (penetrating) normal, which bounds the frequencies either way.
   for (int c = 0; c < mesh.NumColumns(); ++c) {
     const int bone = TissueMesh::Node(c, TissueMesh::kBone);
-    if (mesh.kinematic[bone]) continue;
-    const Eigen::Vector3d n = mesh.normals.row(c).cast<double>().transpose();
-    const Eigen::Vector3d w = u.row(bone).transpose();
-    const double kt = mesh.attachment[c], kn = mesh.skull_ratio * kt;
-    ku->row(bone) += (kt * (w - n.dot(w) * n) + kn * n.dot(w) * n).transpose();
+    if (!mesh.kinematic[bone]) ku->row(bone) += mesh.tether[c] * u.row(bone);
   }
 }
 
-void TissueStiffnessTimes(const TissueMesh& mesh, const Positions& x, const Positions& anchors,
-                          const Positions& bone_normals, const Positions& u, Positions* ku) {
+void TissueStiffnessTimes(const TissueMesh& mesh, const Positions& x, const Positions& u,
+                          Positions* ku) {
   ku->setZero(mesh.NumNodes(), 3);
   const float* p = x.data();
   const float* q = u.data();
@@ -208,10 +181,23 @@ void TissueStiffnessTimes(const TissueMesh& mesh, const Positions& x, const Posi
   for (int c = 0; c < mesh.NumColumns(); ++c) {
     const int bone = TissueMesh::Node(c, TissueMesh::kBone);
     if (mesh.kinematic[bone]) continue;
-    const Tether t = BoneTether(mesh, p, anchors.data(), bone_normals, c);
-    const V3 w = At(q, bone);
-    const float along = t.normal.dot(w);
-    Add(out, bone, mesh.attachment[c] * (w - along * t.normal) + (t.k_normal * along) * t.normal);
+    Add(out, bone, mesh.tether[c] * At(q, bone));
+  }
+}
+
+void KeepOutOfTheSkull(const TissueMesh& mesh, const Positions& anchors,
+                       const Positions& bone_normals, Positions* x, Positions* v) {
+  for (int c = 0; c < mesh.NumColumns(); ++c) {
+    const int bone = TissueMesh::Node(c, TissueMesh::kBone);
+    if (mesh.kinematic[bone]) continue;
+    const V3 n = bone_normals.row(c);
+    const float height = (V3(x->row(bone)) - V3(anchors.row(bone))).dot(n);
+    if (height >= 0) continue;
+    x->row(bone) -= height * n.transpose();
+    if (v != nullptr) {
+      const float inward = V3(v->row(bone)).dot(n);
+      if (inward < 0) v->row(bone) -= inward * n.transpose();
+    }
   }
 }
 
@@ -222,8 +208,9 @@ TissueQuality MeasureTissue(const TissueMesh& mesh, const Positions& x, const Po
   V3 grad[6];
   for (const TissuePrism& prism : mesh.prisms) {
     const double volume = PrismVolume(p, prism, grad);
-    quality.max_volume_change =
-        std::max(quality.max_volume_change, std::abs(volume / prism.rest_volume - 1.0));
+    const double change = std::abs(volume / prism.rest_volume - 1.0);
+    quality.max_volume_change = std::max(quality.max_volume_change, change);
+    if (change > 0.03) ++quality.beyond_3_percent;
     // Inside out: no volume left, or a face turned over against the bone's normal.
     const V3 n = V3(bone_normals.row(prism.nodes[0] / TissueMesh::kSurfaces)) +
                  V3(bone_normals.row(prism.nodes[1] / TissueMesh::kSurfaces)) +

@@ -115,7 +115,6 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   const int n = head.NumVertices();
   TissueMesh mesh;
   mesh.meters_per_unit = head.meters_per_unit > 0 ? head.meters_per_unit : 0.01;
-  mesh.skull_ratio = options.skull_ratio;
   const double unit = mesh.meters_per_unit;
 
   // The skin that may take part, and the triangles wholly in it.
@@ -369,25 +368,28 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   // A prism folds where a node surface's triangle turns against its columns' normals (tall
   // prisms shear, so single tetrahedra may turn while the element holds: the volume is the
   // element's, physics/tissue_forces.h).
+  auto folds = [&](const std::array<int32_t, 3>& t) {
+    const Vec3f n = mesh.normals.row(t[0]) + mesh.normals.row(t[1]) + mesh.normals.row(t[2]);
+    Vec3f p[TissueMesh::kSurfaces][3];
+    for (int s = 0; s < TissueMesh::kSurfaces; ++s) {
+      for (int k = 0; k < 3; ++k) p[s][k] = mesh.rest.row(TissueMesh::Node(t[k], s));
+      if (!((p[s][1] - p[s][0]).cross(p[s][2] - p[s][0]).dot(n) > 0)) return true;
+      if (s == 0) continue;
+      const Vec3f* q = p[s - 1];
+      const Vec3f* r = p[s];
+      if (!(Det(q[0], q[1], q[2], r[0]) + Det(q[1], q[2], r[0], r[1]) + Det(q[2], r[0], r[1], r[2]) < 0))
+        return true;
+    }
+    return false;
+  };
   std::vector<uint8_t> folded(columns, 0);
   auto find_folds = [&]() {
     std::fill(folded.begin(), folded.end(), uint8_t{0});
     bool any = false;
     for (const auto& t : mesh.triangles) {
-      const Vec3f n = mesh.normals.row(t[0]) + mesh.normals.row(t[1]) + mesh.normals.row(t[2]);
-      for (int s = 1; s < TissueMesh::kSurfaces; ++s) {
-        const Vec3f a = mesh.rest.row(TissueMesh::Node(t[0], s)),
-                    b = mesh.rest.row(TissueMesh::Node(t[1], s)),
-                    c = mesh.rest.row(TissueMesh::Node(t[2], s));
-        const Vec3f a0 = mesh.rest.row(TissueMesh::Node(t[0], s - 1)),
-                    b0 = mesh.rest.row(TissueMesh::Node(t[1], s - 1)),
-                    c0 = mesh.rest.row(TissueMesh::Node(t[2], s - 1));
-        const float volume = Det(a0, b0, c0, a) + Det(b0, c0, a, b) + Det(c0, a, b, c);
-        if (!((b - a).cross(c - a).dot(n) > 0) || !(volume < 0)) {
-          for (const int32_t column : t) folded[column] = 1;
-          any = true;
-        }
-      }
+      if (!folds(t)) continue;
+      for (const int32_t column : t) folded[column] = 1;
+      any = true;
     }
     return any;
   };
@@ -403,20 +405,7 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   // Where even a shallow tissue folds (a crease the texture grid cuts across), the skin is left
   // to the rig: those triangles go, and their columns follow the geometric pose.
   if (find_folds()) {
-    std::erase_if(mesh.triangles, [&](const std::array<int32_t, 3>& t) {
-      const Vec3f n = mesh.normals.row(t[0]) + mesh.normals.row(t[1]) + mesh.normals.row(t[2]);
-      for (int s = 1; s < TissueMesh::kSurfaces; ++s) {
-        const Vec3f a = mesh.rest.row(TissueMesh::Node(t[0], s)),
-                    b = mesh.rest.row(TissueMesh::Node(t[1], s)),
-                    c = mesh.rest.row(TissueMesh::Node(t[2], s));
-        const Vec3f a0 = mesh.rest.row(TissueMesh::Node(t[0], s - 1)),
-                    b0 = mesh.rest.row(TissueMesh::Node(t[1], s - 1)),
-                    c0 = mesh.rest.row(TissueMesh::Node(t[2], s - 1));
-        const float volume = Det(a0, b0, c0, a) + Det(b0, c0, a, b) + Det(c0, a, b, c);
-        if (!((b - a).cross(c - a).dot(n) > 0) || !(volume < 0)) return true;
-      }
-      return false;
-    });
+    std::erase_if(mesh.triangles, folds);
     for (int c = 0; c < columns; ++c) {
       if (folded[c]) mesh.pinned[c] = 1;
     }
@@ -521,6 +510,8 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
         mesh.attachment[fascia / TissueMesh::kSurfaces] += spring.k;
     }
   }
+  mesh.tether.resize(columns);
+  for (int c = 0; c < columns; ++c) mesh.tether[c] = options.tether_ratio * mesh.attachment[c];
   return mesh;
 }
 

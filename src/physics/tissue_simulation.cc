@@ -77,10 +77,10 @@ struct TissueSimulation::Solver {
         for (int b = a + 1; b < 6; ++b) pair(&k, prism.nodes[a], prism.nodes[b], w);
       }
     }
-    // The bone nodes' tethers, at their stiffer normal.
+    // The bone nodes' tethers.
     for (int col = 0; col < mesh.NumColumns(); ++col) {
       const int i = free_of[TissueMesh::Node(col, TissueMesh::kBone)];
-      if (i >= 0) k.emplace_back(i, i, mesh.skull_ratio * mesh.attachment[col]);
+      if (i >= 0) k.emplace_back(i, i, mesh.tether[col]);
     }
     stiffness.resize(n, n);
     stiffness.setFromTriplets(k.begin(), k.end());
@@ -133,19 +133,20 @@ void TissueSimulation::MoveKinematic(double h) {
 
 void TissueSimulation::StepSymplectic(double h, ThreadPool* pool) {
   MoveKinematic(h);
-  TissueForces(mesh_, x_, &v_, target_, normals_, &f_, pool, &scratch_);
+  TissueForces(mesh_, x_, &v_, target_, &f_, pool, &scratch_);
   const float hf = static_cast<float>(h);
   for (int node = 0; node < mesh_.NumNodes(); ++node) {
     if (mesh_.kinematic[node]) continue;
     v_.row(node) += (hf / mesh_.mass[node]) * (f_.row(node) + external_.row(node));
     x_.row(node) += hf * v_.row(node);
   }
+  KeepOutOfTheSkull(mesh_, target_, normals_, &x_, &v_);
 }
 
 const TissueSimulation::Solver& TissueSimulation::Factor(double h) {
   Solver& s = *solver_;
   if (s.h != h) {
-    Sparse a = (h * h) * s.stiffness + h * s.damping;
+    Sparse a = (h * h) * s.stiffness;
     for (Eigen::Index i = 0; i < a.rows(); ++i) a.coeffRef(i, i) += s.mass[i];
     s.step.compute(a);
     if (s.step.info() != Eigen::Success) throw Error("tissue physics: the step matrix is singular");
@@ -166,7 +167,7 @@ int TissueSimulation::SolveLinear(const Eigen::SimplicialLLT<Eigen::SparseMatrix
   auto apply = [&](const Eigen::MatrixX3d& z, Eigen::MatrixX3d* out) {
     scratch_.direction.setZero(mesh_.NumNodes(), 3);
     for (Eigen::Index i = 0; i < n; ++i) scratch_.direction.row(s.nodes[i]) = z.row(i).cast<float>();
-    TissueStiffnessTimes(mesh_, x, target_, normals_, scratch_.direction, &scratch_.product);
+    TissueStiffnessTimes(mesh_, x, scratch_.direction, &scratch_.product);
     out->resize(n, 3);
     for (Eigen::Index i = 0; i < n; ++i)
       out->row(i) = c * scratch_.product.row(s.nodes[i]).cast<double>() + a * s.mass[i] * z.row(i);
@@ -198,24 +199,71 @@ int TissueSimulation::SolveLinear(const Eigen::SimplicialLLT<Eigen::SparseMatrix
   return iteration;
 }
 
-void TissueSimulation::StepImplicit(double h, int linear_iterations, ThreadPool* pool) {
+void TissueSimulation::StepImplicit(double h, int iterations, int linear_iterations,
+                                    ThreadPool* pool) {
   MoveKinematic(h);
   Solver& s = *solver_;
   Factor(h);
-  // One Newton step of backward Euler (Baraff and Witkin 1998) about the predicted positions
-  // x + h v: (M + h C + h^2 K) dv = h f, K the stiffness there.
-  Positions& predicted = scratch_.predicted;
-  predicted = x_;
-  for (const int32_t node : s.nodes) predicted.row(node) += static_cast<float>(h) * v_.row(node);
-  TissueForces(mesh_, predicted, &v_, target_, normals_, &f_, pool, &scratch_);
-  f_ += external_;
-  s.Gather(f_, h);
-  last_linear_iterations_ = SolveLinear(s.step, 1.0, h, h * h, predicted, linear_iterations, 1e-3);
-  for (size_t i = 0; i < s.nodes.size(); ++i) {
-    const int node = s.nodes[i];
-    v_.row(node) += s.solution.row(i).cast<float>();
-    x_.row(node) += static_cast<float>(h) * v_.row(node);
+  // Backward Euler as a minimisation (Gast, Schroeder, Stomakhin, Jiang and Teran,
+  // "Optimization Integrator for Large Time Steps", IEEE TVCG 2015): the new positions minimise
+  //   Phi(x) = |x - (x_n + h v_n)|^2_M / (2 h^2) + U(x) - f_ext . x,
+  // by Newton steps (M / h^2 + K(x)) dx = -grad Phi, solved by conjugate gradients
+  // preconditioned with M / h^2 + K0 (factored once per h), each halved until Phi goes down:
+  // stable at any step, however far the bone moves in one.
+  Positions& previous = scratch_.previous;
+  Positions& inertial = scratch_.predicted;
+  previous = x_;
+  inertial = x_;
+  for (const int32_t node : s.nodes) inertial.row(node) += static_cast<float>(h) * v_.row(node);
+  x_ = inertial;  // the first guess: where inertia alone goes, out of the skull
+  KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
+  const double inv_h2 = 1.0 / (h * h);
+  auto objective = [&]() {
+    double kinetic = 0;
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      const int node = s.nodes[i];
+      kinetic += s.mass[i] * (x_.row(node) - inertial.row(node)).cast<double>().squaredNorm();
+    }
+    return 0.5 * inv_h2 * kinetic + PotentialEnergy();
+  };
+  double phi = objective();
+  Positions& start = scratch_.direction;
+  for (int iteration = 0; iteration < std::max(1, iterations); ++iteration) {
+    TissueForces(mesh_, x_, nullptr, target_, &f_, pool, &scratch_);
+    f_ += external_;
+    // -grad Phi = f - M (x - inertial) / h^2, scaled by h^2 for the factor of h^2 P.
+    s.rhs.resize(static_cast<Eigen::Index>(s.nodes.size()), 3);
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      const int node = s.nodes[i];
+      s.rhs.row(i) = h * h * f_.row(node).cast<double>() -
+                     s.mass[i] * (x_.row(node) - inertial.row(node)).cast<double>();
+    }
+    SolveLinear(s.step, 1.0, 0.0, h * h, x_, linear_iterations, 1e-2);
+    start = x_;
+    double step = 1.0, largest = 0;
+    for (size_t i = 0; i < s.nodes.size(); ++i) largest = std::max(largest, s.solution.row(i).norm());
+    bool moved = false;
+    for (int halving = 0; halving < 20 && !moved; ++halving, step *= 0.5) {
+      for (size_t i = 0; i < s.nodes.size(); ++i) {
+        const int node = s.nodes[i];
+        x_.row(node) = start.row(node) + static_cast<float>(step) * s.solution.row(i).cast<float>();
+      }
+      KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
+      const double trial = objective();
+      if (trial <= phi) {
+        phi = trial;
+        moved = true;
+      }
+    }
+    if (!moved) {  // no step lowers it (or the direction was not finite): keep what was
+      x_ = start;
+      break;
+    }
+    step *= 2;  // the step taken
+    if (step * largest < 1e-7 * std::max(1.0f, mesh_.rest.cwiseAbs().maxCoeff())) break;
   }
+  for (const int32_t node : s.nodes)
+    v_.row(node) = (x_.row(node) - previous.row(node)) / static_cast<float>(h);
 }
 
 int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int linear_iterations,
@@ -235,7 +283,7 @@ int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int line
   double energy = PotentialEnergy();
   Positions& start = scratch_.predicted;
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
-    TissueForces(mesh_, x_, nullptr, target_, normals_, &f_, pool, &scratch_);
+    TissueForces(mesh_, x_, nullptr, target_, &f_, pool, &scratch_);
     f_ += external_;
     s.Gather(f_, 1.0);
     SolveLinear(s.statics, 0.0, 0.0, 1.0, x_, linear_iterations, 1e-2);
@@ -243,17 +291,24 @@ int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int line
     for (size_t i = 0; i < s.nodes.size(); ++i) largest = std::max(largest, s.solution.row(i).norm());
     start = x_;
     double step = 1.0;
-    for (int halving = 0; halving < 30; ++halving, step *= 0.5) {
+    bool moved = false;
+    for (int halving = 0; halving < 30 && !moved; ++halving, step *= 0.5) {
       for (size_t i = 0; i < s.nodes.size(); ++i) {
         const int node = s.nodes[i];
         x_.row(node) = start.row(node) + static_cast<float>(step) * s.solution.row(i).cast<float>();
       }
+      KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
       const double trial = PotentialEnergy();
       if (trial <= energy) {
         energy = trial;
-        break;
+        moved = true;
       }
     }
+    if (!moved) {  // converged as far as the energy can tell
+      x_ = start;
+      return iteration;
+    }
+    step *= 2;
     if (step * largest < tolerance) return iteration;
   }
   return max_iterations;
@@ -303,7 +358,7 @@ double TissueSimulation::PotentialEnergy() const {
     if (!mesh_.kinematic[node])
       work += external_.row(node).cast<double>().dot((x_.row(node) - mesh_.rest.row(node)).cast<double>());
   }
-  return TissueEnergy(mesh_, x_, target_, normals_) - work;
+  return TissueEnergy(mesh_, x_, target_) - work;
 }
 
 }  // namespace facies

@@ -61,10 +61,9 @@ void TissueStage::ComputeDrive(const Rig& rig, const RigParams& params, const Po
     }
     const int fascia = TissueMesh::Node(c, TissueMesh::kFascia);
     if (!mesh.kinematic[fascia]) {
-      // The fascia's hold on the bone is the muscle layer (attachment) in series with the bone
-      // node's tether (as stiff): half the attachment.
-      external_.row(fascia) =
-          (0.5f * config_.tissue.muscle_gain * mesh.attachment[c] * (skin - bone)).transpose();
+      // The fascia's hold on the bone: the muscle layer in series with the bone node's tether.
+      const float hold = mesh.attachment[c] * mesh.tether[c] / (mesh.attachment[c] + mesh.tether[c]);
+      external_.row(fascia) = (config_.tissue.muscle_gain * hold * (skin - bone)).transpose();
     }
   }
 }
@@ -90,7 +89,8 @@ void TissueStage::Apply(const Rig& rig, const RigParams& params, Positions* posi
       simulation_.Drive(step_targets_, step_external_, step_normals_);
       const double h = frame_time_ / substeps_;
       if (config_.integrator == TissueIntegrator::kImplicit) {
-        simulation_.StepImplicit(h, config_.implicit_linear_iterations, pool);
+        simulation_.StepImplicit(h, config_.implicit_iterations, config_.implicit_linear_iterations,
+                                 pool);
       } else {
         simulation_.StepSymplectic(h, pool);
       }

@@ -29,10 +29,11 @@ struct PhysicsConfig {
   // below which it has converged.
   int static_iterations = 60;
   double static_tolerance_mm = 1e-2;
-  // Conjugate-gradient iterations refining each linear solve (tissue_simulation.h), for the
-  // static solve and for each implicit step.
-  int static_linear_iterations = 0;
-  int implicit_linear_iterations = 4;
+  // Conjugate-gradient iterations refining each step of the static solve; Newton steps of each
+  // implicit step and their conjugate-gradient iterations (tissue_simulation.h).
+  int static_linear_iterations = 5;
+  int implicit_iterations = 3;
+  int implicit_linear_iterations = 10;
 };
 
 inline constexpr int kPhysicsConfigVersion = 1;

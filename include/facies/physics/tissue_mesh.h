@@ -51,9 +51,10 @@ struct TissueMesh {
   std::vector<Vec3f> skin_weights;
   std::vector<uint8_t> pinned;    // on the tissue's border: its skin follows the geometric rig
   Positions normals;              // smoothed rest normals the layers follow inward
-  // The bone node's tether to the skull along it (N/m): the muscle layer's stiffness between
-  // the fascia node and the bone, so that the muscles' forces are sized by it.
+  // The muscle layer's stiffness between the fascia node and the bone nodes (N/m), and the
+  // bone node's tether to its point on the skull (TissueOptions::tether_ratio times it).
   std::vector<float> attachment;
+  std::vector<float> tether;
   // Per node (column * kSurfaces + surface):
   Positions rest;                 // mesh units
   std::vector<float> depth;       // below the skin along the column's normal
@@ -65,8 +66,6 @@ struct TissueMesh {
   std::vector<TissueSpring> springs;
   std::vector<TissuePrism> prisms;
   double meters_per_unit = 0.01;
-  // The skull's penalty below it, as a multiple of the tether (physics/tissue_forces.h).
-  float skull_ratio = 20.0f;
 
   // The rig's skin vertices that the tissue carries, each on an epidermis triangle (columns
   // and weights): a vertex moves by what the simulation adds to its triangle's geometric pose.

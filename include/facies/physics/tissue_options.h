@@ -52,11 +52,13 @@ struct TissueOptions {
   std::vector<ThicknessAnchor> thickness = DefaultThicknessTable();
   float spacing_mm = 4.0f;      // between the tissue's columns, over the skin
   int normal_smoothing = 4;    // Laplacian passes over the normals the layers follow inward
-  // Muscle forces: each muscle pulls the fascia with the force its layer's attachment to the
-  // bone needs to hold the muscle's geometric displacement, times this gain.
+  // Muscle forces: each muscle pulls the fascia with the force its hold on the bone (the muscle
+  // layer in series with the bone node's tether) needs to keep the muscle's geometric
+  // displacement, times this gain.
   float muscle_gain = 1.0f;
-  // The skull's non-penetration penalty per bone node, as a multiple of its tether.
-  float skull_ratio = 20.0f;
+  // The bone node's tether to the skull, as a multiple of the muscle layer above it: the
+  // periosteum and retaining ligaments hold the deep tissue closer than the muscles do.
+  float tether_ratio = 10.0f;
 };
 
 }  // namespace facies

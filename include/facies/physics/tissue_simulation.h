@@ -4,14 +4,14 @@
 //    v += h M^-1 f(x, v); x += h v. Stable for h below StabilityLimit() = 2 / omega_max (the
 //    highest undamped frequency, by power iteration on M^-1 K at rest); damping ratio zeta
 //    lowers it to (sqrt(1 + zeta^2) - zeta) times that.
-//  - StepImplicit: backward Euler, one Newton step about x + h v (Baraff and Witkin, "Large
-//    Steps in Cloth Simulation", SIGGRAPH 1998): (M + h C + h^2 K) dv = h f(x + h v, v). The
-//    system is solved with a constant stiffness K0 that bounds the true one (Desbrun,
-//    Schroeder and Barr, "Interactive Animation of Structured Deformable Objects", Graphics
-//    Interface 1999), factored (sparse Cholesky) once per step size, optionally refined by
-//    conjugate gradients with the Gauss-Newton stiffness at x. K0 is isotropic per spring and
-//    volume element (their stiffest phase spread on the identity), so it holds under any
-//    rotation; with K <= 2 K0 the step is stable at any h.
+//  - StepImplicit: backward Euler as a minimisation (Gast et al., "Optimization Integrator for
+//    Large Time Steps", IEEE TVCG 2015): x minimises |x - x_n - h v_n|^2_M / (2 h^2) + U(x)
+//    - f_ext . x, by a few Newton steps solved by conjugate gradients preconditioned with
+//    M / h^2 + K0, each halved until the objective goes down, so it is stable at any h. K0 is a constant stiffness that bounds
+//    the true one (Desbrun, Schroeder and Barr, Graphics Interface 1999): isotropic per spring
+//    and volume element, so it holds under any rotation, factored (sparse Cholesky) once per
+//    step size. Its damping is the method's own (the springs' damping ratios are the
+//    symplectic integrator's).
 //  - SolveStatic: the rest under the drive: x += K0^-1 f(x) (or the refined solve), halved
 //    until the energy goes down, until the largest move is below a tolerance.
 // Units as tissue_mesh.h.
@@ -53,9 +53,10 @@ class TissueSimulation {
   void Place(const Positions& positions);
 
   void StepSymplectic(double h, ThreadPool* pool = nullptr);
-  // `linear_iterations` conjugate-gradient iterations refine the step's linear solve with the
-  // stiffness at x (0: the constant bound alone, Desbrun et al.'s step).
-  void StepImplicit(double h, int linear_iterations = 0, ThreadPool* pool = nullptr);
+  // `iterations` Newton steps (at least one; fewer when the objective stops moving), each
+  // solved with up to `linear_iterations` conjugate-gradient iterations.
+  void StepImplicit(double h, int iterations = 3, int linear_iterations = 10,
+                    ThreadPool* pool = nullptr);
   // Returns the iterations it took (max_iterations when no step got below tolerance, mesh
   // units); `linear_iterations` as StepImplicit (0: each iteration is x += K0^-1 f, halved
   // until the energy goes down).
@@ -67,8 +68,6 @@ class TissueSimulation {
   double KineticEnergy() const;
   // Elastic, volume and contact energy, less the external forces' work from rest.
   double PotentialEnergy() const;
-  // Conjugate-gradient iterations of the last implicit step.
-  int last_linear_iterations() const { return last_linear_iterations_; }
 
  private:
   struct Solver;
@@ -82,7 +81,6 @@ class TissueSimulation {
   TissueForceScratch scratch_;
   std::unique_ptr<Solver> solver_;
   double stability_limit_ = 0;
-  int last_linear_iterations_ = 0;
 };
 
 }  // namespace facies

@@ -38,6 +38,7 @@ class TissueStage final : public SkinStage {
   void EndSequence() override;
 
   const TissueSimulation& simulation() const { return simulation_; }
+  TissueSimulation& simulation() { return simulation_; }  // to step it by hand (benchmarks)
   const PhysicsConfig& config() const { return config_; }
   // The last Apply's work: static iterations (a pose) or steps (a frame of a sequence).
   int last_iterations() const { return last_iterations_; }
