@@ -8,7 +8,7 @@ set(FACIES_FUZZERS
   obj=facies::core ply=facies::core gltf=facies::core
   rig=facies::rig landmarks=facies::rig example_shapes=facies::rig
   scene=facies::speech timeline=facies::anim arkit_csv=facies::anim
-  capture_project=facies::capture surface=facies::model
+  capture_project=facies::capture surface=facies::model physics_config=facies::physics
   wav=facies::speech ssml=facies::speech dialogue=facies::speech)
 foreach(entry ${FACIES_FUZZERS})
   string(REPLACE "=" ";" parts ${entry})

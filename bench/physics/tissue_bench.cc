@@ -21,7 +21,8 @@ struct Fixture {
     // A state a little off rest, so that every spring and prism has work.
     x = mesh.rest;
     for (int node = 0; node < mesh.NumNodes(); ++node)
-      x.row(node) += 0.01f * Vec3f(std::sin(node * 0.37f), std::cos(node * 0.11f), 0.5f).transpose();
+      x.row(node) +=
+          0.01f * Vec3f(std::sin(node * 0.37f), std::cos(node * 0.11f), 0.5f).transpose();
     v = Positions::Zero(mesh.NumNodes(), 3);
   }
   // Bytes one force evaluation streams: per spring its record and its two nodes' position,
@@ -93,7 +94,8 @@ void BM_TissueForcesNaive(benchmark::State& state) {
       const double force = stretch <= spring.knee
                                ? spring.k * stretch
                                : spring.k * spring.knee + spring.k_high * (stretch - spring.knee);
-      const Eigen::Vector3d pull = force / length * d + spring.damping * (v[spring.b] - v[spring.a]);
+      const Eigen::Vector3d pull =
+          force / length * d + spring.damping * (v[spring.b] - v[spring.a]);
       f[spring.a] += pull;
       f[spring.b] -= pull;
     }

@@ -16,8 +16,7 @@ void ReadLayer(const Field& root, std::string_view name, LayerMaterial* layer) {
   field->Object("a layer's material");
   layer->young_pa = field->Number("young_pa", Range::Open(0, 1e9), layer->young_pa, "pascals");
   layer->bulk_ratio = field->Number("bulk_ratio", Range::Closed(0, 1e4), layer->bulk_ratio);
-  layer->damping_ratio =
-      field->Number("damping_ratio", Range::Closed(0, 10), layer->damping_ratio);
+  layer->damping_ratio = field->Number("damping_ratio", Range::Closed(0, 10), layer->damping_ratio);
   layer->knee_strain = field->Number("knee_strain", Range::Open(0, 10), layer->knee_strain);
   layer->high_ratio = field->Number("high_ratio", Range::Closed(1, 100), layer->high_ratio);
 }
@@ -32,13 +31,17 @@ PhysicsConfig PhysicsConfigFromJson(std::string_view text, std::string_view sour
   root.Get("facies_physics", "a version number").AsVersion(kPhysicsConfigVersion);
   PhysicsConfig config;
   if (const auto integrator = root.Find("integrator")) {
-    config.integrator = integrator->AsEnum<TissueIntegrator>(
-        {{"implicit", TissueIntegrator::kImplicit}, {"symplectic", TissueIntegrator::kSymplectic}});
+    config.integrator =
+        integrator->AsEnum<TissueIntegrator>({{"static", TissueIntegrator::kStatic},
+                                              {"implicit", TissueIntegrator::kImplicit},
+                                              {"symplectic", TissueIntegrator::kSymplectic}});
   }
   config.substeps = static_cast<int>(root.Integer("substeps", 0, 10000, config.substeps));
   config.safety = root.Number("safety", Range::OpenClosed(0, 1), config.safety);
-  config.implicit_iterations = static_cast<int>(
-      root.Integer("implicit_iterations", 1, 1000, config.implicit_iterations));
+  config.sequence_iterations =
+      static_cast<int>(root.Integer("sequence_iterations", 1, 100000, config.sequence_iterations));
+  config.implicit_iterations =
+      static_cast<int>(root.Integer("implicit_iterations", 1, 1000, config.implicit_iterations));
   config.implicit_linear_iterations = static_cast<int>(
       root.Integer("implicit_linear_iterations", 0, 1000, config.implicit_linear_iterations));
   if (const auto statics = root.Find("static")) {

@@ -185,6 +185,14 @@ void TissueStiffnessTimes(const TissueMesh& mesh, const Positions& x, const Posi
   }
 }
 
+double TissueDampingEnergy(const TissueMesh& mesh, const Positions& v) {
+  double energy = 0;
+  const float* p = v.data();
+  for (const TissueSpring& s : mesh.springs)
+    energy += 0.5 * s.damping * (At(p, s.b) - At(p, s.a)).squaredNorm();
+  return energy;
+}
+
 void KeepOutOfTheSkull(const TissueMesh& mesh, const Positions& anchors,
                        const Positions& bone_normals, Positions* x, Positions* v) {
   for (int c = 0; c < mesh.NumColumns(); ++c) {

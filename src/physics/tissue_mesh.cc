@@ -38,8 +38,8 @@ std::vector<uint8_t> EyeOwned(const Rig& rig) {
 
 // Total tissue depth at each column, in mesh units: the anchors' Gaussian blend with the
 // default (tissue_options.h).
-std::vector<float> Thickness(const Rig& rig, const Positions& points,
-                             const TissueOptions& options, double meters_per_unit) {
+std::vector<float> Thickness(const Rig& rig, const Positions& points, const TissueOptions& options,
+                             double meters_per_unit) {
   struct Anchor {
     Vec3f at;
     float radius, depth;
@@ -196,7 +196,8 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
     for (const Vec2f& uv : skin_triangles[t].uv) box.extend(uv);
     const Eigen::Vector2i lo = cell_of(box.min()), hi = cell_of(box.max());
     for (int j = lo.y(); j <= hi.y(); ++j) {
-      for (int i = lo.x(); i <= hi.x(); ++i) buckets[static_cast<size_t>(j) * nx + i].push_back(static_cast<int32_t>(t));
+      for (int i = lo.x(); i <= hi.x(); ++i)
+        buckets[static_cast<size_t>(j) * nx + i].push_back(static_cast<int32_t>(t));
     }
   }
   auto barycentric = [](const std::array<Vec2f, 3>& q, const Vec2f& p) {
@@ -241,7 +242,8 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   };
   auto lip_side = [&](size_t g) {
     float side = 0;
-    for (int k = 0; k < 3; ++k) side += point_weights[g][k] * rig.regions().lip_side[point_vertices[g][k]];
+    for (int k = 0; k < 3; ++k)
+      side += point_weights[g][k] * rig.regions().lip_side[point_vertices[g][k]];
     return side;
   };
   auto add_column = [&](size_t g) {
@@ -255,7 +257,8 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   for (int j = 0; j + 1 < ny; ++j) {
     for (int i = 0; i + 1 < nx; ++i) {
       const size_t g[4] = {static_cast<size_t>(j) * nx + i, static_cast<size_t>(j) * nx + i + 1,
-                           static_cast<size_t>(j + 1) * nx + i + 1, static_cast<size_t>(j + 1) * nx + i};
+                           static_cast<size_t>(j + 1) * nx + i + 1,
+                           static_cast<size_t>(j + 1) * nx + i};
       if (!on_skin[g[0]] || !on_skin[g[1]] || !on_skin[g[2]] || !on_skin[g[3]]) continue;
       // A cell must not bridge a gap the texture closes over (the lips, across the mouth), nor
       // stretch over far-apart skin.
@@ -278,8 +281,10 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
       // Diagonals mirror each other across the midline: a symmetric face, a symmetric tissue.
       const bool diagonal02 = origin.x() + step * (static_cast<float>(i) + 0.5f) < midline;
       cell_split[g[0]] = diagonal02 ? 1 : 2;
-      std::array<int32_t, 3> t1 = diagonal02 ? std::array{c[0], c[1], c[2]} : std::array{c[0], c[1], c[3]};
-      std::array<int32_t, 3> t2 = diagonal02 ? std::array{c[0], c[2], c[3]} : std::array{c[1], c[2], c[3]};
+      std::array<int32_t, 3> t1 =
+          diagonal02 ? std::array{c[0], c[1], c[2]} : std::array{c[0], c[1], c[3]};
+      std::array<int32_t, 3> t2 =
+          diagonal02 ? std::array{c[0], c[2], c[3]} : std::array{c[1], c[2], c[3]};
       if (flip) {
         std::swap(t1[1], t1[2]);
         std::swap(t2[1], t2[2]);
@@ -321,8 +326,9 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
         const Vec2f g = (t.uv[k] - origin) / step;
         const int i = static_cast<int>(std::floor(g.x())), j = static_cast<int>(std::floor(g.y()));
         if (i < 0 || j < 0 || i + 1 >= nx || j + 1 >= ny) continue;
-        const size_t corners[4] = {static_cast<size_t>(j) * nx + i, static_cast<size_t>(j) * nx + i + 1,
-                                   static_cast<size_t>(j + 1) * nx + i + 1, static_cast<size_t>(j + 1) * nx + i};
+        const size_t corners[4] = {
+            static_cast<size_t>(j) * nx + i, static_cast<size_t>(j) * nx + i + 1,
+            static_cast<size_t>(j + 1) * nx + i + 1, static_cast<size_t>(j + 1) * nx + i};
         const uint8_t split = cell_split[corners[0]];
         if (split == 0) continue;
         int32_t c[4];
@@ -377,7 +383,9 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
       if (s == 0) continue;
       const Vec3f* q = p[s - 1];
       const Vec3f* r = p[s];
-      if (!(Det(q[0], q[1], q[2], r[0]) + Det(q[1], q[2], r[0], r[1]) + Det(q[2], r[0], r[1], r[2]) < 0))
+      if (!(Det(q[0], q[1], q[2], r[0]) + Det(q[1], q[2], r[0], r[1]) +
+                Det(q[2], r[0], r[1], r[2]) <
+            0))
         return true;
     }
     return false;
@@ -459,9 +467,9 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
       }
       Vec3f p[6];
       for (int k = 0; k < 6; ++k) p[k] = mesh.rest.row(prism.nodes[k]);
-      prism.rest_volume =
-          -(Det(p[0], p[1], p[2], p[3]) + Det(p[1], p[2], p[3], p[4]) + Det(p[2], p[3], p[4], p[5])) /
-          6.0f;
+      prism.rest_volume = -(Det(p[0], p[1], p[2], p[3]) + Det(p[1], p[2], p[3], p[4]) +
+                            Det(p[2], p[3], p[4], p[5])) /
+                          6.0f;
       const LayerMaterial& material = *layers[s];
       prism.bulk = static_cast<float>(material.bulk_ratio * material.young_pa * unit);
       mesh.prisms.push_back(prism);
@@ -498,9 +506,8 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
     spring.damping *= 2.0f * std::sqrt(spring.k * m);
   }
   // Sorted by first node, for locality in the force loop.
-  std::sort(mesh.springs.begin(), mesh.springs.end(), [](const auto& x, const auto& y) {
-    return x.a != y.a ? x.a < y.a : x.b < y.b;
-  });
+  std::sort(mesh.springs.begin(), mesh.springs.end(),
+            [](const auto& x, const auto& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
   mesh.attachment.assign(columns, 0.0f);
   for (const TissueSpring& spring : mesh.springs) {
     const int32_t ends[2][2] = {{spring.a, spring.b}, {spring.b, spring.a}};

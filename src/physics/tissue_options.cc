@@ -16,11 +16,11 @@ std::vector<ThicknessAnchor> DefaultThicknessTable() {
       {"left_brow_center", {0.0f, 0.0f, 0.0f}, 0.15f, 6.5f},
       {"right_eye_lower_outer", {0.0f, -0.18f, 0.0f}, 0.12f, 7.0f},  // zygoma
       {"left_eye_lower_outer", {0.0f, -0.18f, 0.0f}, 0.12f, 7.0f},
-      {"nose_base", {0.0f, -0.08f, 0.0f}, 0.1f, 11.0f},        // philtrum
+      {"nose_base", {0.0f, -0.08f, 0.0f}, 0.1f, 11.0f},  // philtrum
       {"upper_lip_outer_center", {0.0f, 0.0f, 0.0f}, 0.15f, 12.0f},
       {"lower_lip_outer_center", {0.0f, 0.0f, 0.0f}, 0.15f, 13.0f},
-      {"chin", {0.0f, 0.3f, 0.0f}, 0.1f, 11.0f},               // mentolabial sulcus
-      {"chin", {0.0f, 0.12f, 0.0f}, 0.12f, 11.0f},             // pogonion
+      {"chin", {0.0f, 0.3f, 0.0f}, 0.1f, 11.0f},    // mentolabial sulcus
+      {"chin", {0.0f, 0.12f, 0.0f}, 0.12f, 11.0f},  // pogonion
       {"jaw_right_4", {0.0f, 0.0f, 0.0f}, 0.2f, 9.0f},
       {"jaw_left_4", {0.0f, 0.0f, 0.0f}, 0.2f, 9.0f},
   };

@@ -146,7 +146,7 @@ void TissueSimulation::StepSymplectic(double h, ThreadPool* pool) {
 const TissueSimulation::Solver& TissueSimulation::Factor(double h) {
   Solver& s = *solver_;
   if (s.h != h) {
-    Sparse a = (h * h) * s.stiffness;
+    Sparse a = (h * h) * s.stiffness + h * s.damping;
     for (Eigen::Index i = 0; i < a.rows(); ++i) a.coeffRef(i, i) += s.mass[i];
     s.step.compute(a);
     if (s.step.info() != Eigen::Success) throw Error("tissue physics: the step matrix is singular");
@@ -166,7 +166,8 @@ int TissueSimulation::SolveLinear(const Eigen::SimplicialLLT<Eigen::SparseMatrix
   const Eigen::Index n = static_cast<Eigen::Index>(s.nodes.size());
   auto apply = [&](const Eigen::MatrixX3d& z, Eigen::MatrixX3d* out) {
     scratch_.direction.setZero(mesh_.NumNodes(), 3);
-    for (Eigen::Index i = 0; i < n; ++i) scratch_.direction.row(s.nodes[i]) = z.row(i).cast<float>();
+    for (Eigen::Index i = 0; i < n; ++i)
+      scratch_.direction.row(s.nodes[i]) = z.row(i).cast<float>();
     TissueStiffnessTimes(mesh_, x, scratch_.direction, &scratch_.product);
     out->resize(n, 3);
     for (Eigen::Index i = 0; i < n; ++i)
@@ -201,22 +202,25 @@ int TissueSimulation::SolveLinear(const Eigen::SimplicialLLT<Eigen::SparseMatrix
 
 void TissueSimulation::StepImplicit(double h, int iterations, int linear_iterations,
                                     ThreadPool* pool) {
+  Positions& previous = scratch_.previous;
+  previous = x_;  // before the bone and the border move
   MoveKinematic(h);
   Solver& s = *solver_;
   Factor(h);
   // Backward Euler as a minimisation (Gast, Schroeder, Stomakhin, Jiang and Teran,
   // "Optimization Integrator for Large Time Steps", IEEE TVCG 2015): the new positions minimise
-  //   Phi(x) = |x - (x_n + h v_n)|^2_M / (2 h^2) + U(x) - f_ext . x,
-  // by Newton steps (M / h^2 + K(x)) dx = -grad Phi, solved by conjugate gradients
-  // preconditioned with M / h^2 + K0 (factored once per h), each halved until Phi goes down:
-  // stable at any step, however far the bone moves in one.
-  Positions& previous = scratch_.previous;
+  //   Phi(x) = |x - (x_n + h v_n)|^2_M / (2 h^2) + h D((x - x_n) / h) + U(x) - f_ext . x,
+  // D the springs' damping (Rayleigh's dissipation function), by Newton steps
+  // (M / h^2 + C / h + K(x)) dx = -grad Phi, solved by conjugate gradients preconditioned with
+  // M / h^2 + C / h + K0 (factored once per h), each halved until Phi goes down: stable at any
+  // step, however far the bone moves in one.
   Positions& inertial = scratch_.predicted;
-  previous = x_;
+  Positions& velocity = scratch_.velocity;
   inertial = x_;
   for (const int32_t node : s.nodes) inertial.row(node) += static_cast<float>(h) * v_.row(node);
   x_ = inertial;  // the first guess: where inertia alone goes, out of the skull
   KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
+  const float inv_h = static_cast<float>(1.0 / h);
   const double inv_h2 = 1.0 / (h * h);
   auto objective = [&]() {
     double kinetic = 0;
@@ -224,12 +228,14 @@ void TissueSimulation::StepImplicit(double h, int iterations, int linear_iterati
       const int node = s.nodes[i];
       kinetic += s.mass[i] * (x_.row(node) - inertial.row(node)).cast<double>().squaredNorm();
     }
-    return 0.5 * inv_h2 * kinetic + PotentialEnergy();
+    velocity = (x_ - previous) * inv_h;
+    return 0.5 * inv_h2 * kinetic + h * TissueDampingEnergy(mesh_, velocity) + PotentialEnergy();
   };
   double phi = objective();
   Positions& start = scratch_.direction;
   for (int iteration = 0; iteration < std::max(1, iterations); ++iteration) {
-    TissueForces(mesh_, x_, nullptr, target_, &f_, pool, &scratch_);
+    velocity = (x_ - previous) * inv_h;
+    TissueForces(mesh_, x_, &velocity, target_, &f_, pool, &scratch_);
     f_ += external_;
     // -grad Phi = f - M (x - inertial) / h^2, scaled by h^2 for the factor of h^2 P.
     s.rhs.resize(static_cast<Eigen::Index>(s.nodes.size()), 3);
@@ -238,10 +244,11 @@ void TissueSimulation::StepImplicit(double h, int iterations, int linear_iterati
       s.rhs.row(i) = h * h * f_.row(node).cast<double>() -
                      s.mass[i] * (x_.row(node) - inertial.row(node)).cast<double>();
     }
-    SolveLinear(s.step, 1.0, 0.0, h * h, x_, linear_iterations, 1e-2);
+    SolveLinear(s.step, 1.0, h, h * h, x_, linear_iterations, 1e-2);
     start = x_;
     double step = 1.0, largest = 0;
-    for (size_t i = 0; i < s.nodes.size(); ++i) largest = std::max(largest, s.solution.row(i).norm());
+    for (size_t i = 0; i < s.nodes.size(); ++i)
+      largest = std::max(largest, s.solution.row(i).norm());
     bool moved = false;
     for (int halving = 0; halving < 20 && !moved; ++halving, step *= 0.5) {
       for (size_t i = 0; i < s.nodes.size(); ++i) {
@@ -288,7 +295,8 @@ int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int line
     s.Gather(f_, 1.0);
     SolveLinear(s.statics, 0.0, 0.0, 1.0, x_, linear_iterations, 1e-2);
     double largest = 0;
-    for (size_t i = 0; i < s.nodes.size(); ++i) largest = std::max(largest, s.solution.row(i).norm());
+    for (size_t i = 0; i < s.nodes.size(); ++i)
+      largest = std::max(largest, s.solution.row(i).norm());
     start = x_;
     double step = 1.0;
     bool moved = false;
@@ -356,7 +364,8 @@ double TissueSimulation::PotentialEnergy() const {
   double work = 0;
   for (int node = 0; node < mesh_.NumNodes(); ++node) {
     if (!mesh_.kinematic[node])
-      work += external_.row(node).cast<double>().dot((x_.row(node) - mesh_.rest.row(node)).cast<double>());
+      work += external_.row(node).cast<double>().dot(
+          (x_.row(node) - mesh_.rest.row(node)).cast<double>());
   }
   return TissueEnergy(mesh_, x_, target_) - work;
 }

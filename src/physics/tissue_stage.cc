@@ -25,12 +25,12 @@ void TissueStage::BeginSequence(double fps) {
   if (config_.substeps > 0) {
     substeps_ = config_.substeps;
   } else if (config_.integrator == TissueIntegrator::kImplicit) {
-    substeps_ = 2;
+    substeps_ = 1;
   } else {
     double zeta = 0;
     for (const LayerMaterial* layer : layers) zeta = std::max(zeta, layer->damping_ratio);
-    const double limit = config_.safety * simulation_.StabilityLimit() *
-                         (std::sqrt(1 + zeta * zeta) - zeta);
+    const double limit =
+        config_.safety * simulation_.StabilityLimit() * (std::sqrt(1 + zeta * zeta) - zeta);
     substeps_ = std::max(1, static_cast<int>(std::ceil(frame_time_ / limit)));
   }
 }
@@ -62,7 +62,8 @@ void TissueStage::ComputeDrive(const Rig& rig, const RigParams& params, const Po
     const int fascia = TissueMesh::Node(c, TissueMesh::kFascia);
     if (!mesh.kinematic[fascia]) {
       // The fascia's hold on the bone: the muscle layer in series with the bone node's tether.
-      const float hold = mesh.attachment[c] * mesh.tether[c] / (mesh.attachment[c] + mesh.tether[c]);
+      const float hold =
+          mesh.attachment[c] * mesh.tether[c] / (mesh.attachment[c] + mesh.tether[c]);
       external_.row(fascia) = (config_.tissue.muscle_gain * hold * (skin - bone)).transpose();
     }
   }
@@ -72,11 +73,20 @@ void TissueStage::Apply(const Rig& rig, const RigParams& params, Positions* posi
                         ThreadPool* pool) {
   ComputeDrive(rig, params, *positions, pool);
   const double tolerance = config_.static_tolerance_mm / unit_mm_;
-  if (!in_sequence_ || first_frame_) {
-    simulation_.Place(targets_);
+  const bool statics = config_.integrator == TissueIntegrator::kStatic;
+  if (!in_sequence_ || first_frame_ || statics) {
+    if (in_sequence_ && !first_frame_) {
+      // The last frame's rest, moved as the geometric guess moved: most of the way there.
+      step_targets_ = simulation_.positions() + (targets_ - previous_targets_);
+      simulation_.Place(step_targets_);
+    } else {
+      simulation_.Place(targets_);
+    }
+    const bool later = in_sequence_ && !first_frame_;
     simulation_.Drive(targets_, external_, normals_);
-    last_iterations_ = simulation_.SolveStatic(config_.static_iterations, tolerance,
-                                               config_.static_linear_iterations, pool);
+    last_iterations_ =
+        simulation_.SolveStatic(later ? config_.sequence_iterations : config_.static_iterations,
+                                tolerance, config_.static_linear_iterations, pool);
     first_frame_ = false;
   } else {
     // Substeps move the drive linearly from the last frame's to this one's.

@@ -60,11 +60,12 @@ Agreement Compare(const Positions& rest, const Positions& geometric, const Posit
 
 TEST(TissueMeshTest, CountsAndRest) {
   const TissueMesh& mesh = Shared().stage->simulation().mesh();
-  std::printf("tissue: %d columns (%d pinned), %d nodes (%d simulated), %zu springs, %zu prisms, "
-              "%zu skin vertices carried\n",
-              mesh.NumColumns(), static_cast<int>(std::count(mesh.pinned.begin(), mesh.pinned.end(), 1)),
-              mesh.NumNodes(), mesh.NumFreeNodes(), mesh.springs.size(), mesh.prisms.size(),
-              mesh.embedded.size());
+  std::printf(
+      "tissue: %d columns (%d pinned), %d nodes (%d simulated), %zu springs, %zu prisms, "
+      "%zu skin vertices carried\n",
+      mesh.NumColumns(), static_cast<int>(std::count(mesh.pinned.begin(), mesh.pinned.end(), 1)),
+      mesh.NumNodes(), mesh.NumFreeNodes(), mesh.springs.size(), mesh.prisms.size(),
+      mesh.embedded.size());
   EXPECT_GT(mesh.NumColumns(), 1000);
   EXPECT_GT(mesh.embedded.size(), 5000u);
   for (const TissuePrism& prism : mesh.prisms) ASSERT_GT(prism.rest_volume, 0);
@@ -89,8 +90,8 @@ TEST(TissueSimulationTest, RestStaysAtRestForTenSeconds) {
   const Positions none = Positions::Zero(mesh.NumNodes(), 3);
   simulation.Drive(mesh.rest, none, mesh.normals);
   for (int step = 0; step < 300; ++step) simulation.StepImplicit(1.0 / 30);
-  const double drift_cm = (simulation.positions() - mesh.rest).cwiseAbs().maxCoeff() *
-                          mesh.meters_per_unit * 100;
+  const double drift_cm =
+      (simulation.positions() - mesh.rest).cwiseAbs().maxCoeff() * mesh.meters_per_unit * 100;
   EXPECT_LT(drift_cm, 1e-6);
 }
 
@@ -109,8 +110,7 @@ void Perturb(TissueSimulation* simulation, float size) {
 
 PhysicsConfig Undamped() {
   PhysicsConfig config = TestConfig();
-  for (LayerMaterial* layer :
-       {&config.tissue.dermis, &config.tissue.fat, &config.tissue.muscle})
+  for (LayerMaterial* layer : {&config.tissue.dermis, &config.tissue.fat, &config.tissue.muscle})
     layer->damping_ratio = 0;
   return config;
 }
@@ -169,13 +169,14 @@ TEST(TissueStageTest, MusclesAtFullKeepTheElements) {
     p.rig.Deform(params, &posed);
     const TissueSimulation& simulation = p.stage->simulation();
     const TissueMesh& mesh = simulation.mesh();
-    const TissueQuality quality = MeasureTissue(mesh, simulation.positions(),
-                                                simulation.targets(), simulation.bone_normals());
-    std::printf("%s at full: %.2f%% of the elements beyond 3%% of their volume (largest %.1f%%), "
-                "%d inverted, %d nodes inside the skull (deepest %.2f mm), %d static iterations\n",
-                muscle, 100.0 * quality.beyond_3_percent / mesh.prisms.size(),
-                100 * quality.max_volume_change, quality.inverted_elements,
-                quality.nodes_inside_bone, quality.deepest_inside * 10, p.stage->last_iterations());
+    const TissueQuality quality = MeasureTissue(mesh, simulation.positions(), simulation.targets(),
+                                                simulation.bone_normals());
+    std::printf(
+        "%s at full: %.2f%% of the elements beyond 3%% of their volume (largest %.1f%%), "
+        "%d inverted, %d nodes inside the skull (deepest %.2f mm), %d static iterations\n",
+        muscle, 100.0 * quality.beyond_3_percent / mesh.prisms.size(),
+        100 * quality.max_volume_change, quality.inverted_elements, quality.nodes_inside_bone,
+        quality.deepest_inside * 10, p.stage->last_iterations());
     EXPECT_LT(quality.beyond_3_percent, 0.05 * mesh.prisms.size()) << muscle;
   }
 }
@@ -205,7 +206,8 @@ TEST(TissueStageTest, VolumeBulgesTheCheekInASmile) {
   rig.Deform(params, &physical);
   // The cheek between the mouth's corner and the eye's outer corner, on the muscle's side.
   const Vec3f corner = rig.rest().positions.row(rig.rest().GetLandmark("left_mouth_corner").vertex);
-  const Vec3f eye = rig.rest().positions.row(rig.rest().GetLandmark("left_eye_outer_corner").vertex);
+  const Vec3f eye =
+      rig.rest().positions.row(rig.rest().GetLandmark("left_eye_outer_corner").vertex);
   const Vec3f cheek = 0.5f * (corner + eye);
   double geometric_out = 0, physical_out = 0;
   int count = 0;
@@ -219,16 +221,20 @@ TEST(TissueStageTest, VolumeBulgesTheCheekInASmile) {
   }
   ASSERT_GT(count, 20);
   const double mm = rig.rest().meters_per_unit * 1e3 / count;
-  std::printf("cheek in a smile, outward along the normal: geometric %.2f mm, physical %.2f mm "
-              "(%d vertices)\n", geometric_out * mm, physical_out * mm, count);
+  std::printf(
+      "cheek in a smile, outward along the normal: geometric %.2f mm, physical %.2f mm "
+      "(%d vertices)\n",
+      geometric_out * mm, physical_out * mm, count);
   EXPECT_GT(physical_out * mm, geometric_out * mm + 0.2);
 }
 
 // The jaw drops in 50 ms and holds: the cheek follows it late, and the simulation stays
 // bounded. (That it settles within 300 ms is the goal; docs/physics.md has the curve.)
 TEST(TissueStageTest, CheeksLagAJawDrop) {
-  Physical& p = Shared();
-  const Rig& rig = p.rig;
+  PhysicsConfig config = TestConfig();
+  config.integrator = TissueIntegrator::kImplicit;
+  Rig rig = test::DefaultRig();
+  AddTissuePhysics(&rig, config);
   const int jaw = rig.FindParam("jaw_open");
   // A lower-cheek vertex: halfway between the mouth's corner and the jaw line.
   const Vec3f corner = rig.rest().positions.row(rig.rest().GetLandmark("left_mouth_corner").vertex);
@@ -257,8 +263,9 @@ TEST(TissueStageTest, CheeksLagAJawDrop) {
                                    travel.squaredNorm());
     }
   }
-  std::printf("jaw drop in 50 ms, the cheek's progress toward the geometric (physical / "
-              "geometric):");
+  std::printf(
+      "jaw drop in 50 ms, the cheek's progress toward the geometric (physical / "
+      "geometric):");
   for (size_t f = 0; f < physical_progress.size(); ++f)
     std::printf(" %zums %.2f/%.2f", f * 10, physical_progress[f], geometric_progress[f]);
   std::printf("\n");
@@ -290,7 +297,7 @@ TEST(PhysicsConfigTest, ReadsAndRefusesWithTheField) {
     return std::string("no error");
   };
   EXPECT_EQ(message(R"({"facies_physics": 1, "integrator": "rk4"})"),
-            "p.json: integrator: expected one of implicit, symplectic, got \"rk4\"");
+            "p.json: integrator: expected one of static, implicit, symplectic, got \"rk4\"");
   EXPECT_EQ(message(R"({"facies_physics": 1, "layers": {"fat": {"young_pa": -1}}})"),
             "p.json: layers.fat.young_pa: expected pascals in (0, 1e+09), got -1");
   EXPECT_EQ(message(R"({"facies_physics": 2})"),

@@ -84,7 +84,8 @@ void RunRender(const RenderCommandOptions& o) {
         with_overlay.overlay.push_back({from, to, color});
     }
   }
-  const bool posed = !o.aus.empty() || !o.emotions.empty() || !o.arkit.empty() || !o.muscles.empty();
+  const bool posed =
+      !o.aus.empty() || !o.emotions.empty() || !o.arkit.empty() || !o.muscles.empty();
   if (!posed && !o.physics.on && o.physics.config.empty()) {
     mesh = LoadMeshOrBuiltin(mesh_path);
   } else {

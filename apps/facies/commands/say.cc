@@ -101,8 +101,12 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   const size_t skipped = lines.size() - todo.size();
   // One tissue simulation steps one sequence at a time (physics/tissue_stage.h).
   const bool simulated = !rig.skin_stages().empty();
-  const int jobs = simulated ? 1 : std::max(
-      1, std::min<int>(o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
+  const int jobs =
+      simulated
+          ? 1
+          : std::max(
+                1, std::min<int>(
+                       o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
                        static_cast<int>(todo.size())));
   std::atomic<size_t> next{0};
   std::mutex mutex;
@@ -211,8 +215,9 @@ void AddSayCommand(CLI::App& app) {
                       "mp4, glb, gltf, json (timeline), csv (ARKit), tsv or rhubarb-json "
                       "(mouth cues), wav; default: by the output's extension (batch: mp4)");
   AddPhysicsOptions(command, &o->physics);
-  command->add_option("-j,--jobs", o->jobs,
-                      "Batch: lines at once (default: all cores; one with --physics)")
+  command
+      ->add_option("-j,--jobs", o->jobs,
+                   "Batch: lines at once (default: all cores; one with --physics)")
       ->check(WholeNumber(1, limits::kMaxThreads));
   command->add_option("-o,--output", o->output, "Output file (batch: folder)")->required();
   command->callback([o] { RunSay(*o); });

@@ -14,20 +14,27 @@
 namespace facies {
 
 enum class TissueIntegrator {
-  kImplicit,    // linearized backward Euler with a constant stiffness bound (any step size)
+  kStatic,      // each frame of a sequence at rest under its drive (no inertia): the default
+  kImplicit,    // backward Euler as a minimisation (any step size; docs/physics.md)
   kSymplectic,  // semi-implicit Euler as Lee et al. 1995 (steps below the stability limit)
 };
 
 struct PhysicsConfig {
   TissueOptions tissue;
-  TissueIntegrator integrator = TissueIntegrator::kImplicit;
-  // Steps per animation frame; 0: the implicit integrator takes 2, the symplectic one as many
+  // How a sequence's frames follow each other. The dynamic integrators give the tissue its
+  // inertia; at their default budgets a fast jaw still tears the lower lip's tissue away from
+  // the rig's (docs/physics.md, "Where it stands"), so the default solves each frame at rest.
+  TissueIntegrator integrator = TissueIntegrator::kStatic;
+  // Steps per animation frame; 0: the implicit integrator takes 1, the symplectic one as many
   // as keep it under `safety` times its (damped) stability limit.
   int substeps = 0;
   double safety = 0.9;
   // A single pose (and a sequence's first frame): iterations of the static solve, and the move
   // below which it has converged.
   int static_iterations = 60;
+  // The static integrator's iterations per later frame of a sequence (it starts from the last
+  // frame's rest).
+  int sequence_iterations = 12;
   double static_tolerance_mm = 1e-2;
   // Conjugate-gradient iterations refining each step of the static solve; Newton steps of each
   // implicit step and their conjugate-gradient iterations (tissue_simulation.h).

@@ -22,8 +22,9 @@ namespace facies {
 // Per-thread force buffers, kept across calls so that a step allocates nothing.
 struct TissueForceScratch {
   std::vector<Positions> buffers;
-  Positions predicted;  // the implicit step's x + h v
-  Positions previous;   // the implicit step's x at the start
+  Positions predicted;           // the implicit step's x + h v
+  Positions previous;            // the implicit step's x at the start
+  Positions velocity;            // the implicit step's (x - previous) / h
   Positions direction, product;  // a conjugate-gradient direction and its stiffness product
 };
 
@@ -38,6 +39,9 @@ void TissueForces(const TissueMesh& mesh, const Positions& x, const Positions* v
 
 // The potential energy of those forces at x (J times mesh units per metre, as the forces).
 double TissueEnergy(const TissueMesh& mesh, const Positions& x, const Positions& anchors);
+
+// Rayleigh's dissipation function of the springs' damping at velocities v: sum c |v_b - v_a|^2 / 2.
+double TissueDampingEnergy(const TissueMesh& mesh, const Positions& v);
 
 // The skull as a constraint: every simulated bone node below its anchor's tangent plane
 // (`bone_normals`, #columns by 3, outward) goes back onto it, and loses its velocity into the

@@ -3,8 +3,8 @@
 // becomes three stacked prism elements, dermis, subcutaneous fat and muscle, whose nodes lie on
 // four surfaces along the smoothed inward normals: the epidermis (on the rig's skin),
 // the dermis-fat boundary, the fascia (where the muscles pull) and the bone (nodes that slide
-// on the skull, tethered to the points the skull and the jaw carry). Springs join the nodes along every prism edge and across
-// every side face; each prism keeps its volume.
+// on the skull, tethered to the points the skull and the jaw carry). Springs join the nodes along
+// every prism edge and across every side face; each prism keeps its volume.
 //
 // Units: lengths in mesh units; masses in kg; spring stiffness in N/m and damping in N s/m
 // (k / m is in 1/s^2 whatever the length unit); volume stiffness in Pa times the unit's size
@@ -23,12 +23,12 @@ namespace facies {
 class Rig;
 
 struct TissueSpring {
-  int32_t a = 0, b = 0;   // nodes
-  float rest = 0;         // length
-  float k = 0;            // stiffness up to the knee
-  float k_high = 0;       // beyond it (tension)
-  float knee = 0;         // stretch where the second phase starts, mesh units (rest * strain)
-  float damping = 0;      // of the relative velocity
+  int32_t a = 0, b = 0;  // nodes
+  float rest = 0;        // length
+  float k = 0;           // stiffness up to the knee
+  float k_high = 0;      // beyond it (tension)
+  float knee = 0;        // stretch where the second phase starts, mesh units (rest * strain)
+  float damping = 0;     // of the relative velocity
 };
 
 struct TissuePrism {
@@ -49,17 +49,17 @@ struct TissueMesh {
   // columns stand on an even grid laid over the skin's texture coordinates).
   std::vector<std::array<int32_t, 3>> skin_vertices;
   std::vector<Vec3f> skin_weights;
-  std::vector<uint8_t> pinned;    // on the tissue's border: its skin follows the geometric rig
-  Positions normals;              // smoothed rest normals the layers follow inward
+  std::vector<uint8_t> pinned;  // on the tissue's border: its skin follows the geometric rig
+  Positions normals;            // smoothed rest normals the layers follow inward
   // The muscle layer's stiffness between the fascia node and the bone nodes (N/m), and the
   // bone node's tether to its point on the skull (TissueOptions::tether_ratio times it).
   std::vector<float> attachment;
   std::vector<float> tether;
   // Per node (column * kSurfaces + surface):
-  Positions rest;                 // mesh units
-  std::vector<float> depth;       // below the skin along the column's normal
-  std::vector<float> mass;        // kg; 0 for the kinematic nodes
-  std::vector<uint8_t> kinematic; // the pinned columns' skin nodes: driven, not simulated
+  Positions rest;                  // mesh units
+  std::vector<float> depth;        // below the skin along the column's normal
+  std::vector<float> mass;         // kg; 0 for the kinematic nodes
+  std::vector<uint8_t> kinematic;  // the pinned columns' skin nodes: driven, not simulated
 
   std::vector<std::array<int32_t, 3>> triangles;  // columns, as the skin's triangles
   std::vector<std::array<int32_t, 2>> edges;      // columns joined by a triangle edge
@@ -93,7 +93,6 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options = {});
 void ColumnPoints(const TissueMesh& mesh, const Positions& pose, Positions* points);
 // Area-weighted normals of the tissue's triangles at the column points, smoothed `passes` times
 // over the tissue's edges, unit length. What the layers follow inward.
-void TissueNormals(const TissueMesh& mesh, const Positions& points, int passes,
-                   Positions* normals);
+void TissueNormals(const TissueMesh& mesh, const Positions& points, int passes, Positions* normals);
 
 }  // namespace facies

@@ -44,14 +44,14 @@ struct TissueOptions {
   LayerMaterial dermis{35e3, 10, 0.5, 0.15, 3};
   LayerMaterial fat{2e3, 10, 0.3, 0.3, 3};
   LayerMaterial muscle{10e3, 10, 0.3, 10, 1};
-  double density = 1060;        // kg/m^3, soft tissue
-  float dermis_mm = 2.0f;       // at most, and at most a fifth of the depth
-  float muscle_fraction = 0.3f; // of the depth, above the bone
-  float default_mm = 15.0f;     // where no anchor is near (the cheeks)
-  float default_weight = 0.3f;  // the default's weight in the blend (anchors weigh up to 1)
+  double density = 1060;         // kg/m^3, soft tissue
+  float dermis_mm = 2.0f;        // at most, and at most a fifth of the depth
+  float muscle_fraction = 0.3f;  // of the depth, above the bone
+  float default_mm = 15.0f;      // where no anchor is near (the cheeks)
+  float default_weight = 0.3f;   // the default's weight in the blend (anchors weigh up to 1)
   std::vector<ThicknessAnchor> thickness = DefaultThicknessTable();
-  float spacing_mm = 4.0f;      // between the tissue's columns, over the skin
-  int normal_smoothing = 4;    // Laplacian passes over the normals the layers follow inward
+  float spacing_mm = 4.0f;   // between the tissue's columns, over the skin
+  int normal_smoothing = 4;  // Laplacian passes over the normals the layers follow inward
   // Muscle forces: each muscle pulls the fascia with the force its hold on the bone (the muscle
   // layer in series with the bone node's tether) needs to keep the muscle's geometric
   // displacement, times this gain.

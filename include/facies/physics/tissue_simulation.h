@@ -6,12 +6,12 @@
 //    lowers it to (sqrt(1 + zeta^2) - zeta) times that.
 //  - StepImplicit: backward Euler as a minimisation (Gast et al., "Optimization Integrator for
 //    Large Time Steps", IEEE TVCG 2015): x minimises |x - x_n - h v_n|^2_M / (2 h^2) + U(x)
-//    - f_ext . x, by a few Newton steps solved by conjugate gradients preconditioned with
-//    M / h^2 + K0, each halved until the objective goes down, so it is stable at any h. K0 is a constant stiffness that bounds
+//    + h D((x - x_n) / h) - f_ext . x (D the springs' damping), by a few Newton steps solved by
+//    conjugate gradients preconditioned with M / h^2 + C / h + K0, each halved until the
+//    objective goes down, so it is stable at any h. K0 is a constant stiffness that bounds
 //    the true one (Desbrun, Schroeder and Barr, Graphics Interface 1999): isotropic per spring
 //    and volume element, so it holds under any rotation, factored (sparse Cholesky) once per
-//    step size. Its damping is the method's own (the springs' damping ratios are the
-//    symplectic integrator's).
+//    step size.
 //  - SolveStatic: the rest under the drive: x += K0^-1 f(x) (or the refined solve), halved
 //    until the energy goes down, until the largest move is below a tolerance.
 // Units as tissue_mesh.h.
