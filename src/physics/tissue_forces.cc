@@ -39,26 +39,43 @@ float SpringForce(const TissueSpring& s, float stretch) {
   return stretch <= s.knee ? s.k * stretch : s.k * s.knee + s.k_high * (stretch - s.knee);
 }
 
-void AddRange(const TissueMesh& mesh, const float* x, const float* v, const float* anchors,
-              int part, int parts, float* f) {
+void AddRange(const TissueMesh& mesh, const float* __restrict x, const float* __restrict v,
+              const float* anchors, int part, int parts, float* __restrict f) {
   const auto chunk = [parts, part](size_t n) {
     return std::pair(n * part / parts, n * (part + 1) / parts);
   };
+  // The hot loop, in scalars over restrict pointers: the compiler may then keep the positions
+  // in registers across the force stores (with Eigen's small vectors it reloaded them).
   const auto [s0, s1] = chunk(mesh.springs.size());
+  const TissueSpring* springs = mesh.springs.data();
   for (size_t i = s0; i < s1; ++i) {
-    const TissueSpring& s = mesh.springs[i];
-    const V3 d = At(x, s.b) - At(x, s.a);
-    const float length = d.norm();
+    const TissueSpring& s = springs[i];
+    const float* a = x + 3 * s.a;
+    const float* b = x + 3 * s.b;
+    const float dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+    const float length = std::sqrt(dx * dx + dy * dy + dz * dz);
+    float fx = 0, fy = 0, fz = 0;
     if (length > 0) {
-      const V3 force = (SpringForce(s, length - s.rest) / length) * d;
-      Add(f, s.a, force);
-      Add(f, s.b, -force);
+      const float scale = SpringForce(s, length - s.rest) / length;
+      fx = scale * dx;
+      fy = scale * dy;
+      fz = scale * dz;
     }
-    if (v != nullptr && s.damping > 0) {
-      const V3 damp = s.damping * (At(v, s.b) - At(v, s.a));
-      Add(f, s.a, damp);
-      Add(f, s.b, -damp);
+    if (v != nullptr) {
+      const float* va = v + 3 * s.a;
+      const float* vb = v + 3 * s.b;
+      fx += s.damping * (vb[0] - va[0]);
+      fy += s.damping * (vb[1] - va[1]);
+      fz += s.damping * (vb[2] - va[2]);
     }
+    float* fa = f + 3 * s.a;
+    float* fb = f + 3 * s.b;
+    fa[0] += fx;
+    fa[1] += fy;
+    fa[2] += fz;
+    fb[0] -= fx;
+    fb[1] -= fy;
+    fb[2] -= fz;
   }
   const auto [p0, p1] = chunk(mesh.prisms.size());
   V3 grad[6];
