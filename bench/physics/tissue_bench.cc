@@ -124,17 +124,24 @@ void BM_TissueForcesNaive(benchmark::State& state) {
 }
 BENCHMARK(BM_TissueForcesNaive)->Unit(benchmark::kMillisecond);
 
+// The built-in rig with the default tissue stage, and a full smile on it.
+struct Smiling {
+  Rig rig = Shared().rig;
+  std::shared_ptr<TissueStage> stage = AddTissuePhysics(&rig);
+  RigParams smile = [this] {
+    RigParams params = rig.Neutral();
+    params.values[rig.FindParam("zygomaticus_major_left")] = 1.0f;
+    params.values[rig.FindParam("zygomaticus_major_right")] = 1.0f;
+    return params;
+  }();
+  Positions posed;
+};
+
 // One implicit step at a frame of 60 fps, from a smile's static rest.
 void BM_TissueImplicitStep(benchmark::State& state) {
-  Fixture& s = Shared();
-  Rig rig = s.rig;
-  std::shared_ptr<TissueStage> stage = AddTissuePhysics(&rig);
-  RigParams smile = rig.Neutral();
-  smile.values[rig.FindParam("zygomaticus_major_left")] = 1.0f;
-  smile.values[rig.FindParam("zygomaticus_major_right")] = 1.0f;
-  Positions posed;
-  rig.Deform(smile, &posed);
-  TissueSimulation& simulation = stage->simulation();
+  Smiling s;
+  s.rig.Deform(s.smile, &s.posed);
+  TissueSimulation& simulation = s.stage->simulation();
   for (auto _ : state) simulation.StepImplicit(1.0 / 60);
   state.counters["nodes"] = simulation.mesh().NumNodes();
 }
@@ -142,15 +149,9 @@ BENCHMARK(BM_TissueImplicitStep)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 // A single pose: the static solve of a smile from the geometric first guess.
 void BM_TissueStaticSmile(benchmark::State& state) {
-  Fixture& s = Shared();
-  Rig rig = s.rig;
-  std::shared_ptr<TissueStage> stage = AddTissuePhysics(&rig);
-  RigParams smile = rig.Neutral();
-  smile.values[rig.FindParam("zygomaticus_major_left")] = 1.0f;
-  smile.values[rig.FindParam("zygomaticus_major_right")] = 1.0f;
-  Positions posed;
-  for (auto _ : state) rig.Deform(smile, &posed);
-  state.counters["iterations"] = stage->last_iterations();
+  Smiling s;
+  for (auto _ : state) s.rig.Deform(s.smile, &s.posed);
+  state.counters["iterations"] = s.stage->last_iterations();
 }
 BENCHMARK(BM_TissueStaticSmile)->Unit(benchmark::kMillisecond)->Iterations(2);
 

@@ -438,7 +438,10 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   std::vector<float> mass(mesh.rest.rows(), 0.0f);
   auto add_spring = [&](int32_t a, int32_t b, float volume, const LayerMaterial& material) {
     if (mesh.kinematic[a] && mesh.kinematic[b]) return;  // nothing between two driven nodes
-    const float rest = (mesh.rest.row(a) - mesh.rest.row(b)).norm();
+    // The force loop's own expression (tissue_forces.cc), so that the rest is exactly at rest.
+    const float dx = mesh.rest(b, 0) - mesh.rest(a, 0), dy = mesh.rest(b, 1) - mesh.rest(a, 1),
+                dz = mesh.rest(b, 2) - mesh.rest(a, 2);
+    const float rest = std::sqrt(dx * dx + dy * dy + dz * dz);
     // A uniaxial stretch e of an element stores about E e^2 V / 2 when each of its 15 springs
     // has k = E V / (5 l^2) (the spring directions' sum of cos^4 is about 5 of 15).
     const float k = static_cast<float>(material.young_pa * unit) * volume / (5.0f * rest * rest);

@@ -232,7 +232,6 @@ void TissueSimulation::StepImplicit(double h, int iterations, int linear_iterati
     return 0.5 * inv_h2 * kinetic + h * TissueDampingEnergy(mesh_, velocity) + PotentialEnergy();
   };
   double phi = objective();
-  Positions& start = scratch_.direction;
   for (int iteration = 0; iteration < std::max(1, iterations); ++iteration) {
     velocity = (x_ - previous) * inv_h;
     TissueForces(mesh_, x_, &velocity, target_, &f_, pool, &scratch_);
@@ -245,29 +244,9 @@ void TissueSimulation::StepImplicit(double h, int iterations, int linear_iterati
                      s.mass[i] * (x_.row(node) - inertial.row(node)).cast<double>();
     }
     SolveLinear(s.step, 1.0, h, h * h, x_, linear_iterations, 1e-2);
-    start = x_;
-    double step = 1.0, largest = 0;
-    for (size_t i = 0; i < s.nodes.size(); ++i)
-      largest = std::max(largest, s.solution.row(i).norm());
-    bool moved = false;
-    for (int halving = 0; halving < 20 && !moved; ++halving, step *= 0.5) {
-      for (size_t i = 0; i < s.nodes.size(); ++i) {
-        const int node = s.nodes[i];
-        x_.row(node) = start.row(node) + static_cast<float>(step) * s.solution.row(i).cast<float>();
-      }
-      KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
-      const double trial = objective();
-      if (trial <= phi) {
-        phi = trial;
-        moved = true;
-      }
-    }
-    if (!moved) {  // no step lowers it (or the direction was not finite): keep what was
-      x_ = start;
-      break;
-    }
-    step *= 2;  // the step taken
-    if (step * largest < 1e-7 * std::max(1.0f, mesh_.rest.cwiseAbs().maxCoeff())) break;
+    const double step = LineSearch(20, objective, &phi);
+    if (step == 0) break;  // no step lowers it (or the direction was not finite)
+    if (step * LargestMove() < 1e-7 * std::max(1.0f, mesh_.rest.cwiseAbs().maxCoeff())) break;
   }
   for (const int32_t node : s.nodes)
     v_.row(node) = (x_.row(node) - previous.row(node)) / static_cast<float>(h);
@@ -288,38 +267,46 @@ int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int line
   // gradients (a descent direction: K is positive semi-definite), halved until the energy goes
   // down, so that a far first guess (a strained geometric pose) cannot throw it off.
   double energy = PotentialEnergy();
-  Positions& start = scratch_.predicted;
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
     TissueForces(mesh_, x_, nullptr, target_, &f_, pool, &scratch_);
     f_ += external_;
     s.Gather(f_, 1.0);
     SolveLinear(s.statics, 0.0, 0.0, 1.0, x_, linear_iterations, 1e-2);
-    double largest = 0;
-    for (size_t i = 0; i < s.nodes.size(); ++i)
-      largest = std::max(largest, s.solution.row(i).norm());
-    start = x_;
-    double step = 1.0;
-    bool moved = false;
-    for (int halving = 0; halving < 30 && !moved; ++halving, step *= 0.5) {
-      for (size_t i = 0; i < s.nodes.size(); ++i) {
-        const int node = s.nodes[i];
-        x_.row(node) = start.row(node) + static_cast<float>(step) * s.solution.row(i).cast<float>();
-      }
-      KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
-      const double trial = PotentialEnergy();
-      if (trial <= energy) {
-        energy = trial;
-        moved = true;
-      }
-    }
-    if (!moved) {  // converged as far as the energy can tell
-      x_ = start;
-      return iteration;
-    }
-    step *= 2;
-    if (step * largest < tolerance) return iteration;
+    const double step = LineSearch(
+        30, [this] { return PotentialEnergy(); }, &energy);
+    if (step == 0) return iteration;  // converged as far as the energy can tell
+    if (step * LargestMove() < tolerance) return iteration;
   }
   return max_iterations;
+}
+
+double TissueSimulation::LargestMove() const {
+  double largest = 0;
+  for (Eigen::Index i = 0; i < solver_->solution.rows(); ++i)
+    largest = std::max(largest, solver_->solution.row(i).norm());
+  return largest;
+}
+
+double TissueSimulation::LineSearch(int halvings, const std::function<double()>& objective,
+                                    double* value) {
+  const Solver& s = *solver_;
+  Positions& start = scratch_.start;
+  start = x_;
+  double step = 1.0;
+  for (int halving = 0; halving < halvings; ++halving, step *= 0.5) {
+    for (size_t i = 0; i < s.nodes.size(); ++i) {
+      const int node = s.nodes[i];
+      x_.row(node) = start.row(node) + static_cast<float>(step) * s.solution.row(i).cast<float>();
+    }
+    KeepOutOfTheSkull(mesh_, target_, normals_, &x_, nullptr);
+    const double trial = objective();
+    if (trial <= *value) {
+      *value = trial;
+      return step;
+    }
+  }
+  x_ = start;
+  return 0;
 }
 
 double TissueSimulation::StabilityLimit() {

@@ -25,6 +25,7 @@ struct TissueForceScratch {
   Positions predicted;           // the implicit step's x + h v
   Positions previous;            // the implicit step's x at the start
   Positions velocity;            // the implicit step's (x - previous) / h
+  Positions start;               // a line search's starting point
   Positions direction, product;  // a conjugate-gradient direction and its stiffness product
 };
 

@@ -19,6 +19,7 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <functional>
 #include <memory>
 
 #include "facies/core/thread_pool.h"
@@ -72,6 +73,12 @@ class TissueSimulation {
  private:
   struct Solver;
   void MoveKinematic(double h);
+  // Moves the simulated nodes along the last solution by the largest of 1, 1/2, 1/4, ... (at
+  // most `halvings`) that does not raise `objective` above *value (which it updates), the
+  // skull kept out; returns that step, or 0 and the nodes where they were.
+  double LineSearch(int halvings, const std::function<double()>& objective, double* value);
+  // The largest node move in the last solution.
+  double LargestMove() const;
   int SolveLinear(const Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>& factor, double a,
                   double b, double c, const Positions& x, int max_iterations, double tolerance);
   const Solver& Factor(double h);
