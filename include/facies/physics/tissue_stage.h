@@ -14,10 +14,12 @@
 //    column's attachment to the bone needs to hold that displacement (times muscle_gain). The
 //    forces are the sum of every muscle's (the geometric pose less the bone's, which also
 //    carries them on the jaw);
-//  - the border: the pinned columns follow the geometric pose.
-// A single pose is solved statically; between Rig::BeginSequence and EndSequence each frame
-// steps the simulation by 1 / fps (the first frame solved statically), so that the tissue has
-// inertia. One simulation: frames from one thread, in order (skin_stage.h).
+//  - the border: the pinned columns' skin follows the geometric pose.
+// A single pose is solved statically. Between Rig::BeginSequence and EndSequence the first
+// frame is solved statically and each later one as the configured integrator says: at rest
+// again from the last frame's rest (static, the default), or stepped by 1 / fps (implicit,
+// symplectic), so that the tissue has inertia. One simulation: frames from one thread, in
+// order (skin_stage.h).
 #pragma once
 
 #include <memory>
