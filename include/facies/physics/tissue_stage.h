@@ -11,7 +11,8 @@
 //  - the muscles: each muscle's Lee et al. force on the fascia node of every column it reaches,
 //    along the displacement its geometric twin gives there (Waters' fibre direction and
 //    fall-off for linear muscles, toward the centre for sphincters), with the magnitude the
-//    column's attachment to the bone needs to hold that displacement (times muscle_gain). The
+//    column's hold on the bone (its muscle layer in series with the bone node's tether) needs
+//    to keep that displacement (times muscle_gain). The
 //    forces are the sum of every muscle's (the geometric pose less the bone's, which also
 //    carries them on the jaw);
 //  - the border: the pinned columns' skin follows the geometric pose.
