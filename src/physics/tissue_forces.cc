@@ -96,6 +96,10 @@ void AddRange(const TissueMesh& mesh, const float* __restrict x, const float* __
 
 }  // namespace
 
+float TissuePrismVolume(const Positions& x, const TissuePrism& prism, Vec3f gradient[6]) {
+  return PrismVolume(x.data(), prism, gradient);
+}
+
 void TissueForces(const TissueMesh& mesh, const Positions& x, const Positions* v,
                   const Positions& anchors, Positions* f, ThreadPool* pool,
                   TissueForceScratch* scratch) {

@@ -6,6 +6,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/triangulation.h"
+#include "facies/physics/tissue_forces.h"
 #include "facies/rig/rig.h"
 
 namespace facies {
@@ -67,9 +68,14 @@ std::vector<float> Thickness(const Rig& rig, const Positions& points, const Tiss
   return depth;
 }
 
-// Signed volume of tetrahedron (p0, p1, p2, p3) times 6.
-float Det(const Vec3f& p0, const Vec3f& p1, const Vec3f& p2, const Vec3f& p3) {
-  return (p1 - p0).dot((p2 - p0).cross(p3 - p0));
+// The prism under a tissue triangle between node surfaces `top` and top + 1.
+TissuePrism LayerPrism(const std::array<int32_t, 3>& triangle, int top) {
+  TissuePrism prism;
+  for (int k = 0; k < 3; ++k) {
+    prism.nodes[k] = TissueMesh::Node(triangle[k], top);
+    prism.nodes[k + 3] = TissueMesh::Node(triangle[k], top + 1);
+  }
+  return prism;
 }
 
 }  // namespace
@@ -376,17 +382,13 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   // element's, physics/tissue_forces.h).
   auto folds = [&](const std::array<int32_t, 3>& t) {
     const Vec3f n = mesh.normals.row(t[0]) + mesh.normals.row(t[1]) + mesh.normals.row(t[2]);
-    Vec3f p[TissueMesh::kSurfaces][3];
+    Vec3f gradient[6];
     for (int s = 0; s < TissueMesh::kSurfaces; ++s) {
-      for (int k = 0; k < 3; ++k) p[s][k] = mesh.rest.row(TissueMesh::Node(t[k], s));
-      if (!((p[s][1] - p[s][0]).cross(p[s][2] - p[s][0]).dot(n) > 0)) return true;
-      if (s == 0) continue;
-      const Vec3f* q = p[s - 1];
-      const Vec3f* r = p[s];
-      if (!(Det(q[0], q[1], q[2], r[0]) + Det(q[1], q[2], r[0], r[1]) +
-                Det(q[2], r[0], r[1], r[2]) <
-            0))
-        return true;
+      const Vec3f a = mesh.rest.row(TissueMesh::Node(t[0], s)),
+                  b = mesh.rest.row(TissueMesh::Node(t[1], s)),
+                  c = mesh.rest.row(TissueMesh::Node(t[2], s));
+      if (!((b - a).cross(c - a).dot(n) > 0)) return true;
+      if (s > 0 && !(TissuePrismVolume(mesh.rest, LayerPrism(t, s - 1), gradient) > 0)) return true;
     }
     return false;
   };
@@ -463,16 +465,9 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   };
   for (const auto& t : mesh.triangles) {
     for (int s = 0; s + 1 < TissueMesh::kSurfaces; ++s) {
-      TissuePrism prism;
-      for (int k = 0; k < 3; ++k) {
-        prism.nodes[k] = TissueMesh::Node(t[k], s);
-        prism.nodes[k + 3] = TissueMesh::Node(t[k], s + 1);
-      }
-      Vec3f p[6];
-      for (int k = 0; k < 6; ++k) p[k] = mesh.rest.row(prism.nodes[k]);
-      prism.rest_volume = -(Det(p[0], p[1], p[2], p[3]) + Det(p[1], p[2], p[3], p[4]) +
-                            Det(p[2], p[3], p[4], p[5])) /
-                          6.0f;
+      TissuePrism prism = LayerPrism(t, s);
+      Vec3f gradient[6];
+      prism.rest_volume = TissuePrismVolume(mesh.rest, prism, gradient);
       const LayerMaterial& material = *layers[s];
       prism.bulk = static_cast<float>(material.bulk_ratio * material.young_pa * unit);
       mesh.prisms.push_back(prism);

@@ -58,20 +58,10 @@ struct TissueSimulation::Solver {
     // the six nodes' clique Laplacian (g sums to zero); half as much again for the gradient's
     // growth under strain.
     for (const TissuePrism& prism : mesh.prisms) {
-      Eigen::Vector3f p[6];
-      for (int q = 0; q < 6; ++q) p[q] = mesh.rest.row(prism.nodes[q]);
-      double g2 = 0;
       Eigen::Vector3f grad[6];
-      for (auto& g : grad) g.setZero();
-      for (int t = 0; t < 3; ++t) {
-        const Eigen::Vector3f e1 = p[t + 1] - p[t], e2 = p[t + 2] - p[t], e3 = p[t + 3] - p[t];
-        const Eigen::Vector3f g1 = e2.cross(e3), g2v = e3.cross(e1), g3 = e1.cross(e2);
-        grad[t + 1] += g1;
-        grad[t + 2] += g2v;
-        grad[t + 3] += g3;
-        grad[t] -= g1 + g2v + g3;
-      }
-      for (auto& g : grad) g2 += (g / 6.0f).squaredNorm();
+      TissuePrismVolume(mesh.rest, prism, grad);
+      double g2 = 0;
+      for (const Eigen::Vector3f& g : grad) g2 += g.squaredNorm();
       const double w = 1.5 * prism.bulk * g2 / (6.0 * prism.rest_volume);
       for (int a = 0; a < 6; ++a) {
         for (int b = a + 1; b < 6; ++b) pair(&k, prism.nodes[a], prism.nodes[b], w);
@@ -88,9 +78,10 @@ struct TissueSimulation::Solver {
     damping.setFromTriplets(c.begin(), c.end());
   }
 
-  void Gather(const Positions& f, double scale) {
+  // The simulated nodes' rows of f, as the right-hand side.
+  void Gather(const Positions& f) {
     rhs.resize(static_cast<Eigen::Index>(nodes.size()), 3);
-    for (size_t i = 0; i < nodes.size(); ++i) rhs.row(i) = scale * f.row(nodes[i]).cast<double>();
+    for (size_t i = 0; i < nodes.size(); ++i) rhs.row(i) = f.row(nodes[i]).cast<double>();
   }
 };
 
@@ -270,7 +261,7 @@ int TissueSimulation::SolveStatic(int max_iterations, double tolerance, int line
   for (int iteration = 1; iteration <= max_iterations; ++iteration) {
     TissueForces(mesh_, x_, nullptr, target_, &f_, pool, &scratch_);
     f_ += external_;
-    s.Gather(f_, 1.0);
+    s.Gather(f_);
     SolveLinear(s.statics, 0.0, 0.0, 1.0, x_, linear_iterations, 1e-2);
     const double step = LineSearch(
         30, [this] { return PotentialEnergy(); }, &energy);

@@ -19,6 +19,11 @@
 
 namespace facies {
 
+// A prism's volume at x (mesh units^3): minus a sixth of the determinants of its three
+// tetrahedra (nodes t .. t + 3), positive for the skin's outward triangles; and its gradient by
+// node. The rest volumes are this at rest, so the forces vanish there exactly.
+float TissuePrismVolume(const Positions& x, const TissuePrism& prism, Vec3f gradient[6]);
+
 // Per-thread force buffers, kept across calls so that a step allocates nothing.
 struct TissueForceScratch {
   std::vector<Positions> buffers;
