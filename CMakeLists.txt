@@ -17,8 +17,8 @@ option(FACIES_BUILD_EXAMPLES "Build the example programs" ON)
 option(FACIES_BUILD_FUZZERS "Build libFuzzer targets for the readers (needs clang)" OFF)
 option(FACIES_WERROR "Treat compiler warnings as errors (CI turns it on: .ci/run)" OFF)
 # The optional modules, each with the dependencies only it needs: turn one off to build without
-# them (docs/architecture.md, "Optional modules"). core, model, rig, anim and physics are always
-# built.
+# them (docs/architecture.md, "Optional modules"). core, model, rig, anim, physics and mocap
+# are always built.
 option(FACIES_WITH_SPEECH "Build the speech module (espeak-ng, libsndfile, libsamplerate; GPL)" ON)
 option(FACIES_WITH_RENDER "Build the render module (EGL, libepoxy)" ON)
 option(FACIES_WITH_CAPTURE "Build the capture and calibrate modules (Ceres)" ON)
@@ -42,6 +42,7 @@ add_subdirectory(src/model)
 add_subdirectory(src/rig)
 add_subdirectory(src/anim)
 add_subdirectory(src/physics)
+add_subdirectory(src/mocap)
 if(FACIES_WITH_RENDER)
   add_subdirectory(src/render)
 endif()

@@ -1,6 +1,7 @@
 facies_add_benchmark(NAME io SOURCES core/io_bench.cc DEPS facies::model tinyobjloader::tinyobjloader)
 facies_add_benchmark(NAME deform SOURCES rig/deform_bench.cc DEPS facies::rig)
 facies_add_benchmark(NAME timeline SOURCES anim/timeline_bench.cc DEPS facies::anim)
+facies_add_benchmark(NAME mocap SOURCES mocap/solve_bench.cc DEPS facies::mocap facies::model)
 facies_add_benchmark(NAME physics SOURCES physics/tissue_bench.cc DEPS facies::physics facies::model)
 if(FACIES_WITH_RENDER)
 facies_add_benchmark(NAME render SOURCES render/render_bench.cc DEPS facies::render facies::model)

@@ -9,6 +9,8 @@ set(FACIES_FUZZERS
   rig=facies::rig landmarks=facies::rig example_shapes=facies::rig
   scene=facies::speech timeline=facies::anim arkit_csv=facies::anim
   capture_project=facies::capture surface=facies::model physics_config=facies::physics
+  c3d=facies::mocap trc=facies::mocap marker_csv=facies::mocap landmark_take=facies::mocap
+  marker_set=facies::mocap
   wav=facies::speech ssml=facies::speech dialogue=facies::speech)
 foreach(entry ${FACIES_FUZZERS})
   string(REPLACE "=" ";" parts ${entry})

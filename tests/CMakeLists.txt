@@ -22,7 +22,8 @@ facies_add_test(NAME core
 facies_add_test(NAME model
   SOURCES model/ict_head_test.cc model/morphable_head_test.cc model/nurbs_test.cc model/implicit_test.cc
     model/mesh_voxels_test.cc model/conformation_test.cc model/nurbs_fit_test.cc
-  DEPS facies_test_support facies::model)
+    model/face_fit_test.cc
+  DEPS facies_test_support facies::model facies::rig)
 add_library(facies_cli_test_support STATIC support/cli.cc)
 target_link_libraries(facies_cli_test_support PUBLIC facies_test_support PRIVATE facies_flags)
 target_compile_definitions(facies_cli_test_support PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
@@ -57,6 +58,16 @@ facies_add_test(NAME anim
     anim/animation_io_test.cc
   DEPS facies_rig_test_support facies::anim nlohmann_json::nlohmann_json)
 
+# Motion capture: the take, landmark and marker-set readers (label io: run under the sanitizers
+# too), and the solve.
+facies_add_test(NAME mocap_io
+  SOURCES mocap/marker_io_test.cc mocap/landmark_take_test.cc mocap/marker_set_test.cc
+  DEPS facies_rig_test_support facies::mocap nlohmann_json::nlohmann_json
+  LABELS io)
+facies_add_test(NAME mocap
+  SOURCES mocap/marker_solver_test.cc
+  DEPS facies_rig_test_support facies::mocap facies::model)
+
 if(FACIES_WITH_RENDER)
 facies_add_test(NAME render
   SOURCES render/renderer_test.cc render/video_writer_test.cc render/animation_video_test.cc
@@ -83,7 +94,7 @@ add_library(facies_capture_test_support STATIC support/synthetic_capture.cc)
 target_link_libraries(facies_capture_test_support PUBLIC facies_rig_test_support facies::capture PRIVATE facies_flags)
 facies_add_test(NAME capture
   SOURCES capture/camera_test.cc capture/calibration_test.cc capture/point_triangulation_test.cc
-    capture/bundle_adjustment_test.cc capture/face_fit_test.cc
+    capture/bundle_adjustment_test.cc
   DEPS facies_capture_test_support)
 endif()
 if(FACIES_WITH_CAPTURE AND FACIES_WITH_RENDER)  # photos of the head to reconstruct it from

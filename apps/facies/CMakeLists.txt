@@ -10,6 +10,7 @@ add_executable(facies
   commands/progress.cc
   commands/rig.cc
   commands/surface.cc
+  commands/track.cc
   commands/rig_common.cc)
 # The verbs of the optional modules: each file is built where every module it calls is, and
 # main.cc registers its verbs under the same FACIES_WITH_* conditions (the others are listed

@@ -17,7 +17,7 @@ namespace {
 constexpr void (*kVerbs[])(CLI::App&) = {
     facies::cli::AddInfoCommand,     facies::cli::AddConvertCommand, facies::cli::AddHeadCommand,
     facies::cli::AddPoseCommand,     facies::cli::AddRigCommand,
-    facies::cli::AddAnimateCommand,
+    facies::cli::AddAnimateCommand,  facies::cli::AddTrackCommand,
 #if FACIES_WITH_RENDER
     facies::cli::AddRenderCommand,
 #endif

@@ -4,7 +4,6 @@ facies_add_library(NAME capture
     calibration.cc
     capture_documents.cc
     capture_project.cc
-    face_fit.cc
     point_triangulation.cc
     reconstruct_head.cc
     texture.cc

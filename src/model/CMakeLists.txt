@@ -2,6 +2,7 @@ facies_add_library(NAME model
   SOURCES
     ict_head.cc
     morphable_head.cc
+    face_fit.cc
     conformation.cc
     implicit.cc
     marching_cubes.cc

@@ -359,6 +359,60 @@ void Rig::AddSkinStage(std::shared_ptr<SkinStage> stage) {
   skin_stages_.push_back(std::move(stage));
 }
 
+namespace {
+
+// The entries of a sorted vertex list (and of its parallel arrays) that `index` keeps,
+// renumbered: index[v] is v's new number or -1.
+template <typename... Arrays>
+void KeepVertices(const std::vector<int32_t>& index, std::vector<int32_t>* vertices,
+                  Arrays*... arrays) {
+  size_t out = 0;
+  for (size_t i = 0; i < vertices->size(); ++i) {
+    const int32_t v = index[(*vertices)[i]];
+    if (v < 0) continue;
+    (*vertices)[out] = v;
+    ((arrays->empty() ? void() : void((*arrays)[out] = (*arrays)[i])), ...);
+    ++out;
+  }
+  vertices->resize(out);
+  ((arrays->empty() ? void() : arrays->resize(out)), ...);
+}
+
+}  // namespace
+
+Rig Rig::Restrict(const std::vector<int32_t>& vertices) const {
+  std::vector<int32_t> index(rest_.NumVertices(), -1);
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    FACIES_CHECK(vertices[i] >= 0 && vertices[i] < rest_.NumVertices());
+    FACIES_CHECK(i == 0 || vertices[i] > vertices[i - 1]);
+    index[vertices[i]] = static_cast<int32_t>(i);
+  }
+  Rig out = *this;
+  out.skin_stages_.clear();
+  out.rest_ = Mesh();
+  out.rest_.positions.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  out.rest_normals_.resize(static_cast<Eigen::Index>(vertices.size()), 3);
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    out.rest_.positions.row(i) = rest_.positions.row(vertices[i]);
+    out.rest_normals_.row(i) = rest_normals_.row(vertices[i]);
+  }
+  out.rest_.meters_per_unit = rest_.meters_per_unit;
+  out.regions_ = FaceRegions();  // the skin stages' and masks' business, not the stages'
+  for (std::vector<Influence>* list : {&out.influences_, &out.direct_}) {
+    for (Influence& influence : *list)
+      KeepVertices(index, &influence.vertices, &influence.displacement, &influence.mask);
+  }
+  KeepVertices(index, &out.jaw_vertices_, &out.jaw_weights_);
+  KeepVertices(index, &out.tongue_vertices_, &out.tongue_weights_);
+  KeepVertices(index, &out.head_vertices_, &out.head_weights_);
+  for (internal::EyeRig& eye : out.eyes_) {
+    KeepVertices(index, &eye.upper, &eye.upper_blink, &eye.upper_weight);
+    KeepVertices(index, &eye.lower, &eye.lower_blink, &eye.lower_weight);
+    KeepVertices(index, &eye.eyeball);
+  }
+  return out;
+}
+
 Mesh Rig::Pose(const RigParams& params) const {
   Mesh mesh = rest_;
   Deform(params, &mesh.positions);

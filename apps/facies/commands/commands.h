@@ -12,6 +12,8 @@ void AddHeadCommand(CLI::App& app);
 void AddPoseCommand(CLI::App& app);
 void AddRigCommand(CLI::App& app);
 void AddAnimateCommand(CLI::App& app);
+// track, markers
+void AddTrackCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddSheetCommand(CLI::App& app);
 void AddSayCommand(CLI::App& app);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "facies/capture/capture_project.h"
-#include "facies/capture/face_fit.h"
+#include "facies/model/face_fit.h"
 #include "facies/capture/texture.h"
 #include "facies/core/image.h"
 #include "facies/core/mesh.h"

@@ -55,6 +55,11 @@ class Rig {
                       ThreadPool* pool = nullptr) const;
   // Deform() into a copy of the rest mesh.
   Mesh Pose(const RigParams& params) const;
+  // This rig on a few of its vertices only (sorted, unique, in range; vertex i of the result
+  // is vertices[i] here): the same parameters and geometric stages, exact, at the cost of
+  // those vertices alone, for solvers that pose a rig many times (the motion-capture solve
+  // differentiates it). Its rest mesh has positions only; skin stages are not carried over.
+  Rig Restrict(const std::vector<int32_t>& vertices) const;
 
   // Adds a producer that refines the posed skin after the geometric stages (skin_stage.h says
   // when it runs, on which thread, and who owns it). Copies of this rig share it.

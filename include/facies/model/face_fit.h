@@ -1,4 +1,5 @@
-// A personal head from measured 3D landmarks: the morphable model's identity fitted to them
+// A personal head from measured 3D landmarks (or any measured skin points: a motion-capture
+// actor's markers): the morphable model's identity fitted to them
 // (regularised least squares, alternating with a similarity transform: Blanz and Vetter
 // 1999's idea on landmarks), then a smooth non-rigid correction (a polyharmonic radial basis
 // function, r, with an affine part) so that the head passes through every measured point.
@@ -15,6 +16,14 @@ namespace facies {
 
 struct MeasuredLandmark {
   std::string name;  // one of the 68 (facies info --landmarks)
+  Eigen::Vector3d x;
+};
+
+// A measured point of the skin: where it lies on the head (vertices and weights summing to 1)
+// and where it was measured.
+struct MeasuredSurfacePoint {
+  std::vector<int32_t> vertices;
+  std::vector<float> weights;
   Eigen::Vector3d x;
 };
 
@@ -42,5 +51,14 @@ struct FaceFitSummary {
 // facies::Error for an unknown or repeated landmark name, or fewer than 4 landmarks.
 Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredLandmark>& landmarks,
                      const FaceFitOptions& options = {}, FaceFitSummary* summary = nullptr);
+// The same fit to any skin points of the model's topology. Throws facies::Error for fewer than
+// 4 points, a vertex out of range, weights that do not sum to 1 or a point not finite.
+Mesh FitPersonalHead(const MorphableHead& model, const std::vector<MeasuredSurfacePoint>& points,
+                     const FaceFitOptions& options = {}, FaceFitSummary* summary = nullptr);
+
+// Moves every vertex of `mesh` by the smooth correction (the 3D biharmonic spline, r, with an
+// affine part) that takes each skin point of `points` exactly to its measured x: a fit for
+// heads of any topology. Throws facies::Error as above.
+void WarpThroughPoints(const std::vector<MeasuredSurfacePoint>& points, Mesh* mesh);
 
 }  // namespace facies

@@ -1,4 +1,4 @@
-#include "facies/capture/face_fit.h"
+#include "facies/model/face_fit.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -1,0 +1,17 @@
+// libFuzzer entry point for the TRC marker take reader (MarkerTakeFromTrc): any input must either
+// read or throw facies::Error, under AddressSanitizer and UndefinedBehaviorSanitizer.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "facies/core/error.h"
+#include "facies/mocap/marker_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  try {
+    facies::MarkerTakeFromTrc(bytes, "fuzz.trc");
+  } catch (const facies::Error&) {
+  }
+  return 0;
+}

@@ -1,0 +1,122 @@
+#include "facies/mocap/lip_contact.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "facies/anim/timeline_sampler.h"
+#include "facies/core/error.h"
+#include "facies/core/limits.h"
+#include "facies/mocap/marker_solver.h"
+
+namespace facies {
+namespace {
+
+constexpr int kPairs[3][2] = {{61, 67}, {62, 66}, {63, 65}};
+
+RigParams WithoutHead(const Rig& rig, const RigParams& params) {
+  RigParams out = params;
+  for (const char* name : {"head_yaw", "head_pitch", "head_roll"}) {
+    const int i = rig.FindParam(name);
+    if (i >= 0) out.values[i] = 0.0f;
+  }
+  return out;
+}
+
+}  // namespace
+
+LipGap::LipGap(const Rig& rig) : rig_(rig) {
+  const std::vector<Landmark>& landmarks = rig.rest().landmarks;
+  if (landmarks.size() != 68)
+    throw Error("keeping lip contact needs the head's 68 landmarks, it has " +
+                std::to_string(landmarks.size()));
+  for (int i = 0; i < 3; ++i)
+    pairs_[i] = {landmarks[kPairs[i][0]].vertex, landmarks[kPairs[i][1]].vertex};
+  if (rig.rest().meters_per_unit > 0) mm_per_unit_ = rig.rest().meters_per_unit * 1000.0;
+  rest_mm_ = Mm(rig.Neutral());
+  if (!(rest_mm_ > 0.0))
+    throw Error("keeping lip contact: the head's inner lips overlap at rest (gap " +
+                FormatNumber(rest_mm_) + " mm)");
+}
+
+double LipGap::Mm(const RigParams& params) const {
+  std::vector<int32_t> vertices;
+  for (const auto& [upper, lower] : pairs_) vertices.push_back(upper), vertices.push_back(lower);
+  Positions posed;
+  rig_.DeformGeometry(WithoutHead(rig_, params), &posed);
+  double sum = 0.0;
+  for (const auto& [upper, lower] : pairs_) sum += posed(upper, 1) - posed(lower, 1);
+  return mm_per_unit_ * sum / 3.0;
+}
+
+void LipGap::Seal(RigParams* params, double fraction) const {
+  // The six inner-lip points, each pair drawn together about its midpoint until it is no
+  // further apart than at rest; the solve's prior keeps the rest of the face where it is.
+  std::vector<SolvePoint> points;
+  for (const auto& [upper, lower] : pairs_) {
+    points.push_back({{upper}, {1.0f}, Vec3f::Zero()});
+    points.push_back({{lower}, {1.0f}, Vec3f::Zero()});
+  }
+  MarkerSolveOptions options;
+  options.noise_mm = 0.05;  // the seal matters more than a little motion elsewhere
+  options.sparsity = 0.0;
+  options.smoothness = 1.0;
+  options.iterations = 8;
+  options.fixed = {"eye_*", "eyelid_*", "head_*"};
+  PointSolver solver(rig_, points, options);
+  RigParams rest = rig_.Neutral();
+  const Eigen::Matrix3Xd at_rest = solver.Points(rest);
+  RigParams pose = WithoutHead(rig_, *params);
+  const Eigen::Matrix3Xd now = solver.Points(pose);
+  Eigen::Matrix3Xd targets = now;
+  for (int i = 0; i < 3; ++i) {
+    const double gap = now(1, 2 * i) - now(1, 2 * i + 1);
+    const double rest_gap = at_rest(1, 2 * i) - at_rest(1, 2 * i + 1);
+    const double close = std::max(0.0, gap - fraction * rest_gap);
+    targets(1, 2 * i) -= 0.5 * close;
+    targets(1, 2 * i + 1) += 0.5 * close;
+  }
+  const std::vector<double> weights(points.size(), 1.0);
+  solver.Solve3d(targets, weights, &pose);
+  for (size_t i = 0; i < params->values.size(); ++i) {
+    const std::string& name = rig_.params()[i].name;
+    if (name.rfind("head_", 0) != 0) params->values[i] = pose.values[i];
+  }
+}
+
+Timeline KeepLipContacts(const Timeline& timeline, double fps, const Rig& source, const Rig& target,
+                         double tolerance_mm) {
+  CheckTiming(timeline.duration, fps, "keeping lip contact");
+  const LipGap source_gap(source), target_gap(target);
+  const TimelineSampler on_source(timeline, source), on_target(timeline, target);
+  const int frames = on_target.NumFrames(fps);
+  std::vector<std::vector<float>> values;
+  RigParams a, b;
+  for (int f = 0; f < frames; ++f) {
+    const double t = f / fps;
+    on_source.Sample(t, &a);
+    on_target.Sample(t, &b);
+    const double gap = source_gap.Mm(a);
+    if (gap <= source_gap.rest_mm() + tolerance_mm) {
+      const double pressed = std::clamp(gap / source_gap.rest_mm(), 0.0, 1.0);
+      if (target_gap.Mm(b) > pressed * target_gap.rest_mm()) target_gap.Seal(&b, pressed);
+    }
+    values.push_back(b.values);
+  }
+  Timeline out;
+  out.fps = timeline.fps;
+  out.duration = timeline.duration;
+  Layer layer;
+  layer.name = "mocap";
+  for (size_t p = 0; p < target.params().size(); ++p) {
+    bool moves = false;
+    for (const std::vector<float>& frame : values) moves = moves || frame[p] != 0.0f;
+    if (!moves) continue;
+    Track track{target.params()[p].name, {}};
+    for (int f = 0; f < frames; ++f) track.keys.push_back(MakeKey(f / fps, values[f][p]));
+    layer.tracks.push_back(std::move(track));
+  }
+  out.layers.push_back(std::move(layer));
+  return out;
+}
+
+}  // namespace facies

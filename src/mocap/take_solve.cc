@@ -1,0 +1,337 @@
+#include "facies/mocap/take_solve.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "facies/core/error.h"
+#include "facies/core/limits.h"
+#include "facies/mocap/synthetic_take.h"
+
+namespace facies {
+namespace {
+
+constexpr double kDegrees = 3.14159265358979323846 / 180.0;
+
+// The rig's head turn for a rotation in the rig's frame: R = Ry(yaw) Rx(-pitch) Rz(-roll), as
+// the rig's head stage composes it; degrees.
+Eigen::Vector3d HeadAngles(const Eigen::Matrix3d& r) {
+  const double b = std::asin(std::clamp(-r(1, 2), -1.0, 1.0));
+  const double a = std::atan2(r(0, 2), r(2, 2));
+  const double c = std::atan2(r(1, 0), r(1, 1));
+  return Eigen::Vector3d(a, -b, -c) / kDegrees;
+}
+
+// Per frame, every parameter's value; tracks for those that move (linear keys per frame).
+Timeline MakeTimeline(const Rig& rig, const std::vector<std::vector<float>>& values, double rate) {
+  Timeline timeline;
+  timeline.fps = std::clamp(rate, limits::kMinFps, limits::kMaxFps);
+  timeline.duration = values.empty() ? 0.0 : (values.size() - 1) / rate;
+  Layer layer;
+  layer.name = "mocap";
+  for (size_t p = 0; p < rig.params().size(); ++p) {
+    bool moves = false;
+    for (const std::vector<float>& frame : values) moves = moves || frame[p] != 0.0f;
+    if (!moves) continue;
+    Track track;
+    track.name = rig.params()[p].name;
+    track.keys.reserve(values.size());
+    for (size_t f = 0; f < values.size(); ++f)
+      track.keys.push_back(MakeKey(f / rate, values[f][p]));
+    layer.tracks.push_back(std::move(track));
+  }
+  timeline.layers.push_back(std::move(layer));
+  return timeline;
+}
+
+void SetHead(const Rig& rig, const Eigen::Vector3d& degrees, RigParams* params) {
+  const HeadSpec& head = rig.spec().head;
+  const float limits[3] = {head.max_yaw_deg, head.max_pitch_deg, head.max_roll_deg};
+  const char* names[3] = {"head_yaw", "head_pitch", "head_roll"};
+  for (int k = 0; k < 3; ++k) {
+    const int i = rig.FindParam(names[k]);
+    if (i >= 0)
+      params->values[i] = static_cast<float>(std::clamp(degrees(k) / limits[k], -1.0, 1.0));
+  }
+}
+
+double Median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+void Progress(const TakeSolveOptions& options, int done, int frames) {
+  if (options.progress) options.progress(done, frames);
+}
+
+}  // namespace
+
+std::string TakeSolution::Summary() const {
+  std::vector<double> rms, head;
+  int held = 0;
+  size_t worst = 0;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    if (frames[f].held) {
+      ++held;
+      continue;
+    }
+    rms.push_back(frames[f].fit.rms);
+    head.push_back(frames[f].head.rms);
+    if (frames[f].fit.rms > frames[worst].fit.rms || frames[worst].held) worst = f;
+  }
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "%zu frames in %.2f s (%.0f frames/s); median RMS %.3f, worst %.3f at %.3f s "
+                "(%s); median head-fit RMS %.3f; %d frames held",
+                frames.size(), seconds, seconds > 0 ? frames.size() / seconds : 0.0, Median(rms),
+                frames.empty() ? 0.0 : frames[worst].fit.rms,
+                frames.empty() ? 0.0 : frames[worst].time,
+                frames.empty() ? "-" : frames[worst].worst.c_str(), Median(head), held);
+  return text;
+}
+
+std::string TakeSolution::FrameTable() const {
+  std::string out =
+      "time_s\trms\tworst\tworst_residual\tused\thead_yaw_deg\thead_pitch_deg\t"
+      "head_roll_deg\thead_rms\n";
+  char line[300];
+  for (const TakeFrame& f : frames) {
+    std::snprintf(line, sizeof line, "%.4f\t%.3f\t%s\t%.3f\t%d\t%.2f\t%.2f\t%.2f\t%.3f%s\n", f.time,
+                  f.fit.rms, f.worst.empty() ? "-" : f.worst.c_str(), f.fit.worst_residual,
+                  f.fit.used, f.head_angles_deg.x(), f.head_angles_deg.y(), f.head_angles_deg.z(),
+                  f.head.rms, f.held ? "\theld" : "");
+    out += line;
+  }
+  return out;
+}
+
+TakeSolution SolveMarkerTake(const MarkerTake& measured, const Rig& rig, const MarkerSet& set,
+                             const TakeSolveOptions& options, const MorphableHead* model) {
+  const auto started = std::chrono::steady_clock::now();
+  measured.Validate("marker take");
+  MarkerTake take = measured;
+  FillShortGaps(options.fill_gaps_s, &take);
+  LowPassFilter(std::min(options.filter_hz, 0.45 * take.rate), &take);
+  options.solve.Check();
+  TakeSolution solution;
+  solution.actor = CalibrateActor(rig, set, take, options.actor, model);
+  const MarkerActor& actor = solution.actor;
+  solution.actor_rig = actor.rig;
+  const Rig& solved_rig = *actor.rig;
+  PointSolver solver(solved_rig, actor.skin_points, options.solve);
+  const double mm = (rig.rest().meters_per_unit > 0 ? rig.rest().meters_per_unit : 0.01) * 1000.0;
+  const double u = actor.units_per_take_unit;
+  const int frames = take.NumFrames();
+  Progress(options, 0, frames);
+  RigParams params = solved_rig.Neutral();
+  std::vector<std::vector<float>> values;
+  values.reserve(frames);
+  RigidPose pose;
+  bool have_pose = false;
+  Eigen::Matrix3d reference = Eigen::Matrix3d::Identity();
+  bool have_reference = false;
+  const int neutral = std::max(0, options.actor.neutral_frame);
+  std::vector<Eigen::Vector3d> rigid(actor.rigid_columns.size());
+  Eigen::Matrix3Xd targets(3, actor.skin_columns.size());
+  std::vector<double> weights(actor.skin_columns.size());
+  // The neutral frame's orientation first, so head angles are relative to it from frame 0.
+  for (int pass = 0; pass < 2; ++pass) {
+    const int first = pass == 0 ? neutral : 0,
+              last = pass == 0 ? std::min(neutral + 1, frames) : frames;
+    for (int f = first; f < last; ++f) {
+      for (size_t i = 0; i < rigid.size(); ++i) {
+        const int c = actor.rigid_columns[i];
+        rigid[i] = take.Valid(f, c) ? Eigen::Vector3d(u * take.At(f, c).cast<double>())
+                                    : Eigen::Vector3d::Constant(NAN);
+      }
+      TakeFrame frame;
+      frame.time = f / take.rate;
+      frame.head = FitHeadPose(actor.rigid_points, rigid, options.rigid_outlier_mm / mm);
+      if (frame.head.ok) {
+        pose = frame.head.pose, have_pose = true;
+        frame.head.rms *= mm;
+      }
+      if (pass == 0) {
+        if (frame.head.ok) reference = pose.rotation, have_reference = true;
+        continue;
+      }
+      if (!have_reference && have_pose) reference = pose.rotation, have_reference = true;
+      bool any = false;
+      for (size_t i = 0; i < actor.skin_columns.size(); ++i) {
+        const int c = actor.skin_columns[i];
+        const bool valid = have_pose && take.Valid(f, c);
+        targets.col(i) = valid ? Eigen::Vector3d(u * take.At(f, c).cast<double>())
+                               : Eigen::Vector3d::Constant(NAN);
+        weights[i] = !valid ? 0.0 : measured.Valid(f, c) ? 1.0 : options.filled_weight;
+        any = any || valid;
+      }
+      frame.held = !any;
+      if (any) {
+        // The rigid markers place the head; the skin refines it with the parameters.
+        frame.fit = solver.Solve3d(targets, weights, &params, &pose, actor.rigid_points, rigid);
+        if (frame.fit.worst >= 0) frame.worst = actor.skin_names[frame.fit.worst];
+      }
+      if (have_pose) frame.head_angles_deg = HeadAngles(reference.transpose() * pose.rotation);
+      RigParams out = params;
+      if (options.head_tracks) SetHead(solved_rig, frame.head_angles_deg, &out);
+      values.push_back(out.values);
+      solution.frames.push_back(frame);
+      Progress(options, f + 1, frames);
+    }
+  }
+  solution.animation.timeline = MakeTimeline(solved_rig, values, take.rate);
+  solution.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return solution;
+}
+
+TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
+                               const TrackingCamera& tracking, const TakeSolveOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  tracked.Validate("landmark take");
+  LandmarkTake take = tracked;
+  FillShortGaps(options.fill_gaps_s, &take);
+  LowPassFilter(std::min(options.filter_hz, 0.45 * take.rate), &take);
+  options.solve.Check();
+  const std::vector<Landmark>& landmarks = rig.rest().landmarks;
+  if (landmarks.size() != static_cast<size_t>(kTrackedLandmarks))
+    throw Error("the rig's head needs its 68 landmarks to follow a tracker's take, it has " +
+                std::to_string(landmarks.size()));
+  const Camera& camera = tracking.camera;
+  std::vector<SolvePoint> points;
+  std::vector<double> landmark_weight;
+  for (const Landmark& l : landmarks) {
+    points.push_back({{l.vertex}, {1.0f}, Vec3f::Zero()});
+    landmark_weight.push_back(points.size() <= 17 ? options.contour_weight : 1.0);
+  }
+  const int frames = take.NumFrames();
+  TakeSolution solution;
+  solution.actor_rig = std::make_shared<Rig>(rig);
+  Progress(options, 0, frames);
+  auto pixels_of = [&](int f, Eigen::Matrix2Xd* pixels, std::vector<double>* weights) {
+    int seen = 0;
+    for (int i = 0; i < kTrackedLandmarks; ++i) {
+      const Vec2f& p = take.At(f, i);
+      pixels->col(i) = p.cast<double>();
+      const double measured = tracked.At(f, i).allFinite() ? 1.0 : options.filled_weight;
+      (*weights)[i] = p.allFinite() ? measured * landmark_weight[i] * take.confidence[f] : 0.0;
+      seen += p.allFinite();
+    }
+    return seen;
+  };
+  Eigen::Matrix2Xd pixels(2, kTrackedLandmarks);
+  std::vector<double> weights(kTrackedLandmarks);
+  // A first pose for a frame: the face toward the camera at the depth its eye span says.
+  auto initial_pose = [&](int f) {
+    RigidPose pose;
+    pose.rotation = FacingCamera();
+    const Eigen::Vector3d a = rig.rest().positions.row(landmarks[36].vertex).cast<double>();
+    const Eigen::Vector3d b = rig.rest().positions.row(landmarks[45].vertex).cast<double>();
+    const Vec2f pa = take.At(f, 36), pb = take.At(f, 45);
+    double depth = 10.0 * rig.face_scale();
+    if (pa.allFinite() && pb.allFinite() && (pa - pb).norm() > 1.0f)
+      depth = camera.intrinsics.fx * (a - b).norm() / (pa - pb).cast<double>().norm();
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    Eigen::Vector3d model = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (int i = 0; i < kTrackedLandmarks; ++i) {
+      if (!take.At(f, i).allFinite()) continue;
+      centre += take.At(f, i).cast<double>();
+      model += rig.rest().positions.row(landmarks[i].vertex).cast<double>();
+      ++n;
+    }
+    centre /= std::max(n, 1);
+    model /= std::max(n, 1);
+    const Eigen::Vector3d at((centre.x() - camera.intrinsics.cx) / camera.intrinsics.fx * depth,
+                             (centre.y() - camera.intrinsics.cy) / camera.intrinsics.fy * depth,
+                             depth);
+    pose.translation = at - pose.rotation * model;
+    return pose;
+  };
+  MarkerSolveOptions pose_only = options.solve;
+  pose_only.fixed = {"*"};
+  pose_only.iterations = 30;
+  // The actor: each landmark's offset, across the view, from where the tracker puts it on
+  // this face at the neutral frame (the pose solved alone, the face at rest).
+  const int neutral = options.actor.neutral_frame;
+  RigidPose reference_pose;
+  bool have_reference = false;
+  if (neutral >= frames)
+    throw Error("neutral frame " + std::to_string(neutral) + ": the take has " +
+                std::to_string(frames) + " frames");
+  if (neutral >= 0 && pixels_of(neutral, &pixels, &weights) >= 20) {
+    PointSolver placing(rig, points, pose_only);
+    RigParams rest = rig.Neutral();
+    RigidPose pose = initial_pose(neutral);
+    placing.Solve2d(camera, pixels, weights, &pose, &rest);
+    const Eigen::Matrix3Xd at = placing.Points(rest);
+    for (int i = 0; i < kTrackedLandmarks; ++i) {
+      if (weights[i] == 0.0) continue;
+      const Eigen::Vector3d c = pose.Apply(at.col(i));
+      const Eigen::Vector2d seen = camera.Project(pose.Apply(at.col(i)));
+      const Eigen::Vector2d miss = pixels.col(i) - seen;
+      const Eigen::Vector3d across(miss.x() * c.z() / camera.intrinsics.fx,
+                                   miss.y() * c.z() / camera.intrinsics.fy, 0.0);
+      points[i].offset = (pose.rotation.transpose() * across).cast<float>();
+    }
+    reference_pose = pose;
+    have_reference = true;
+  }
+  PointSolver solver(rig, points, options.solve);
+  PointSolver placing(rig, points, pose_only);
+  RigParams params = rig.Neutral();
+  RigidPose pose;
+  bool have_pose = false;
+  std::vector<std::vector<float>> values;
+  values.reserve(frames);
+  const int yaw[2] = {rig.FindParam("eye_yaw_left"), rig.FindParam("eye_yaw_right")};
+  const int pitch[2] = {rig.FindParam("eye_pitch_left"), rig.FindParam("eye_pitch_right")};
+  for (int f = 0; f < frames; ++f) {
+    TakeFrame frame;
+    frame.time = take.times[f];
+    const int seen = pixels_of(f, &pixels, &weights);
+    frame.held = seen < 20 || take.confidence[f] <= 0.0f;
+    if (!frame.held) {
+      if (!have_pose) {
+        pose = initial_pose(f);
+        RigParams rest = params;
+        placing.Solve2d(camera, pixels, weights, &pose, &rest);
+        have_pose = true;
+      }
+      frame.fit = solver.Solve2d(camera, pixels, weights, &pose, &params);
+      frame.worst = frame.fit.worst >= 0 ? "landmark " + std::to_string(frame.fit.worst) : "";
+      frame.head.pose = pose;
+      frame.head.ok = true;
+      frame.head.used = frame.fit.used;
+      if (!have_reference) reference_pose = pose, have_reference = true;
+      frame.head_angles_deg = HeadAngles(reference_pose.rotation.transpose() * pose.rotation);
+    }
+    RigParams out = params;
+    if (!take.gaze.empty() && take.gaze[f].allFinite()) {
+      // OpenFace's angles (atan2 of the gaze vector in the camera's frame, x right, y down):
+      // x positive when the subject looks to their own left (the camera's right), as the rig's
+      // yaw; y positive when they look down, against the rig's pitch.
+      const EyesSpec& eyes = rig.spec().eyes;
+      for (int e = 0; e < 2; ++e) {
+        if (yaw[e] >= 0)
+          out.values[yaw[e]] = static_cast<float>(
+              std::clamp(take.gaze[f].x() / (eyes.max_yaw_deg * kDegrees), -1.0, 1.0));
+        if (pitch[e] >= 0)
+          out.values[pitch[e]] = static_cast<float>(
+              std::clamp(-take.gaze[f].y() / (eyes.max_pitch_deg * kDegrees), -1.0, 1.0));
+      }
+    }
+    if (options.head_tracks) SetHead(rig, frame.head_angles_deg, &out);
+    values.push_back(out.values);
+    solution.frames.push_back(frame);
+    Progress(options, f + 1, frames);
+  }
+  solution.animation.timeline = MakeTimeline(rig, values, take.rate);
+  solution.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return solution;
+}
+
+}  // namespace facies
