@@ -251,6 +251,26 @@ TEST(LandmarkTakeSolveTest, RecoversTheFaceFromATrackersLandmarksThroughACamera)
   }
 }
 
+TEST(LandmarkTakeSolveTest, OpenFacesGazeAnglesTurnTheEyes) {
+  const Rig& rig = test::DefaultRig();
+  const TrackingCamera camera = DefaultTrackingCamera(640, 480);
+  SyntheticTakeOptions options;
+  options.rate = 30.0;
+  LandmarkTake take = SampleLandmarkTake(TestAnimation(), rig, camera, 60.0, options);
+  // Looking to their own left (the camera's right) and up: OpenFace's x positive, y negative.
+  take.gaze.assign(take.NumFrames(), Vec2f(0.2f, -0.1f));
+  const TakeSolution solved = SolveLandmarkTake(take, rig, camera);
+  const TimelineSampler sampler(solved.animation.timeline, rig);
+  RigParams params;
+  sampler.Sample(1.0, &params);
+  const float yaw = 0.2f / (rig.spec().eyes.max_yaw_deg * float(M_PI) / 180.0f);
+  const float pitch = 0.1f / (rig.spec().eyes.max_pitch_deg * float(M_PI) / 180.0f);
+  for (const char* side : {"left", "right"}) {
+    EXPECT_NEAR(params.values[rig.FindParam(std::string("eye_yaw_") + side)], yaw, 1e-5);
+    EXPECT_NEAR(params.values[rig.FindParam(std::string("eye_pitch_") + side)], pitch, 1e-5);
+  }
+}
+
 }  // namespace
 }  // namespace facies
 
@@ -294,6 +314,38 @@ Animation BilabialAnimation(const Rig& rig) {
   }
   animation.timeline.layers.push_back(layer);
   return animation;
+}
+
+TEST(MarkerTakeSolveTest, TheActorsOwnHeadIsFittedSoTheSolveMeasuresMotion) {
+  // The actor is someone else (a morphable identity, rigged with the same rig); the solve
+  // starts from the built-in head and fits theirs from the neutral frame.
+  const Rig& rig = test::DefaultRig();
+  const MorphableHead model = MorphableHead::Load(FACIES_TEST_DATA_DIR);
+  Mesh actor_head = rig.rest();
+  actor_head.positions = model.Sample(5).positions;
+  const Rig actor = Rig::Build(rig.spec(), actor_head);
+  const MarkerSet set = DefaultMarkerSet(rig.rest());  // the same vertices on either head
+  const Animation truth = MuscleAnimation();
+  SyntheticTakeOptions take_options;
+  take_options.rate = 120.0;
+  take_options.head_turn_deg = 8.0;
+  const MarkerTake take = SampleMarkerTake(truth, actor, set, take_options);
+  const TakeSolution fitted = SolveMarkerTake(take, rig, set, {}, &model);
+  TakeSolveOptions none;
+  none.actor.neutral_frame = -1;
+  const TakeSolution plain = SolveMarkerTake(take, rig, set, none);
+  const RoundTrip with = Compare(truth, actor, fitted, take_options.rate);
+  const RoundTrip without = Compare(truth, actor, plain, take_options.rate);
+  std::printf("actor: neutral markers %.2f mm from the built-in head, %.2f after the fit\n",
+              fitted.actor.rms_before_mm, fitted.actor.rms_after_mm);
+  std::printf("calibrated: params %.3f, face %.3f mm; not calibrated: params %.3f, face %.3f mm\n",
+              with.param_rms, with.face_rms_mm, without.param_rms, without.face_rms_mm);
+  EXPECT_TRUE(fitted.actor.identity_fitted);
+  EXPECT_GT(fitted.actor.rms_before_mm, 2.0);
+  EXPECT_LT(fitted.actor.rms_after_mm, 0.5);
+  EXPECT_LE(with.face_rms_mm, 1.0);
+  EXPECT_LE(with.param_rms, 0.05);
+  EXPECT_LT(with.face_rms_mm, without.face_rms_mm);
 }
 
 TEST(MarkerTakeSolveTest, ABilabialStaysClosedOnAnotherHead) {
