@@ -35,6 +35,11 @@ target_compile_definitions(cli_test PRIVATE FACIES_SOURCE_DIR="${PROJECT_SOURCE_
   FACIES_WITH_SPEECH=$<BOOL:${FACIES_WITH_SPEECH}>
   FACIES_WITH_RENDER=$<BOOL:${FACIES_WITH_RENDER}>
   FACIES_WITH_CAPTURE=$<BOOL:${FACIES_WITH_CAPTURE}>)
+# facies track and facies markers (performance-driven animation) as a user runs them.
+facies_add_test(NAME track
+  SOURCES apps/track_test.cc
+  DEPS facies_cli_test_support facies_rig_test_support facies::mocap)
+add_dependencies(track_test facies)
 
 # cmake --install, then find_package(facies) from another project (examples/01_load_head).
 string(REPLACE ";" "," built_modules "${FACIES_MODULES}")

@@ -42,6 +42,9 @@ Eigen::Matrix3d Turned(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& w
 struct PointSolver::Problem {
   int residuals = 0;
   bool pose = false;
+  // The residuals' units per mm of skin motion (1 / noise in 3D; pixels per mm / noise in
+  // 2D), in which the priors weigh a parameter's face motion.
+  double units_per_mm = 1.0;
   std::function<void(const Eigen::Matrix3Xd&, const RigidPose&, double*)> eval;
 };
 
@@ -149,6 +152,7 @@ FrameFit PointSolver::Solve3d(const Eigen::Matrix3Xd& targets, const std::vector
   RigidPose identity;
   const RigidPose& at = pose != nullptr ? *pose : identity;
   Problem problem;
+  problem.units_per_mm = 1.0 / options_.noise_mm;
   problem.residuals = 3 * static_cast<int>(used.size() + rigid.size());
   problem.pose = pose != nullptr;
   problem.eval = [&](const Eigen::Matrix3Xd& points, const RigidPose& head, double* r) {
@@ -202,6 +206,9 @@ FrameFit PointSolver::Solve2d(const Camera& camera, const Eigen::Matrix2Xd& pixe
   Problem problem;
   problem.residuals = 2 * static_cast<int>(used.size());
   problem.pose = true;
+  // A millimetre of skin at the head's depth, in pixels.
+  problem.units_per_mm =
+      in.fx / std::max(1e-6, pose->translation.z() * mm_per_unit_) / options_.noise_px;
   problem.eval = [&](const Eigen::Matrix3Xd& points, const RigidPose& head, double* r) {
     for (size_t j = 0; j < used.size(); ++j) {
       const Eigen::Vector2d d =
@@ -231,12 +238,11 @@ FrameFit PointSolver::Solve(Problem& problem, RigParams* params, RigidPose* pose
   if (m == 0 || n == 0) return fit;  // nothing measured: the previous frame stands
   // unit[i]: a parameter's value in noise units of the face motion it makes.
   std::vector<double> range(p), unit(p), lo(p), hi(p), previous(p);
-  const double noise = problem.pose ? options_.noise_px : options_.noise_mm;
   for (int i = 0; i < p; ++i) {
     const RigParam& param = table[solved_[i]];
     lo[i] = param.min, hi[i] = param.max;
     range[i] = std::max(1e-6, double(param.max - param.min));
-    unit[i] = reach_mm_[i] / (range[i] * noise);
+    unit[i] = reach_mm_[i] * problem.units_per_mm / range[i];
     previous[i] = params->values[solved_[i]];
   }
   RigidPose no_pose;

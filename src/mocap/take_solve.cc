@@ -113,7 +113,8 @@ TakeSolution SolveMarkerTake(const MarkerTake& measured, const Rig& rig, const M
   measured.Validate("marker take");
   MarkerTake take = measured;
   FillShortGaps(options.fill_gaps_s, &take);
-  LowPassFilter(std::min(options.filter_hz, 0.45 * take.rate), &take);
+  LowPassFilter(std::min(options.filter_hz < 0 ? 10.0 : options.filter_hz, 0.45 * take.rate),
+                &take);
   options.solve.Check();
   TakeSolution solution;
   solution.actor = CalibrateActor(rig, set, take, options.actor, model);
@@ -193,7 +194,7 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
   tracked.Validate("landmark take");
   LandmarkTake take = tracked;
   FillShortGaps(options.fill_gaps_s, &take);
-  LowPassFilter(std::min(options.filter_hz, 0.45 * take.rate), &take);
+  LowPassFilter(std::min(options.filter_hz < 0 ? 6.0 : options.filter_hz, 0.45 * take.rate), &take);
   options.solve.Check();
   const std::vector<Landmark>& landmarks = rig.rest().landmarks;
   if (landmarks.size() != static_cast<size_t>(kTrackedLandmarks))
@@ -262,22 +263,35 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
     throw Error("neutral frame " + std::to_string(neutral) + ": the take has " +
                 std::to_string(frames) + " frames");
   if (neutral >= 0 && pixels_of(neutral, &pixels, &weights) >= 20) {
+    // Each frame of the held neutral face (0.2 s) placed alone, its misses averaged: one
+    // frame's tracker noise would otherwise be taken for the actor's shape.
     PointSolver placing(rig, points, pose_only);
-    RigParams rest = rig.Neutral();
-    RigidPose pose = initial_pose(neutral);
-    placing.Solve2d(camera, pixels, weights, &pose, &rest);
+    const RigParams rest = rig.Neutral();
     const Eigen::Matrix3Xd at = placing.Points(rest);
-    for (int i = 0; i < kTrackedLandmarks; ++i) {
-      if (weights[i] == 0.0) continue;
-      const Eigen::Vector3d c = pose.Apply(at.col(i));
-      const Eigen::Vector2d seen = camera.Project(pose.Apply(at.col(i)));
-      const Eigen::Vector2d miss = pixels.col(i) - seen;
-      const Eigen::Vector3d across(miss.x() * c.z() / camera.intrinsics.fx,
-                                   miss.y() * c.z() / camera.intrinsics.fy, 0.0);
-      points[i].offset = (pose.rotation.transpose() * across).cast<float>();
+    const int window = std::max(
+        1, std::min(frames - neutral,
+                    static_cast<int>(std::lround(options.actor.neutral_seconds * take.rate))));
+    std::vector<Eigen::Vector3d> sum(kTrackedLandmarks, Eigen::Vector3d::Zero());
+    std::vector<int> count(kTrackedLandmarks, 0);
+    RigidPose pose = initial_pose(neutral);
+    for (int f = neutral; f < neutral + window; ++f) {
+      if (pixels_of(f, &pixels, &weights) < 20) continue;
+      RigParams still = rest;
+      placing.Solve2d(camera, pixels, weights, &pose, &still);
+      if (f == neutral) reference_pose = pose, have_reference = true;
+      for (int i = 0; i < kTrackedLandmarks; ++i) {
+        if (weights[i] == 0.0) continue;
+        const Eigen::Vector3d c = pose.Apply(at.col(i));
+        const Eigen::Vector2d miss = pixels.col(i) - camera.Project(c);
+        const Eigen::Vector3d across(miss.x() * c.z() / camera.intrinsics.fx,
+                                     miss.y() * c.z() / camera.intrinsics.fy, 0.0);
+        sum[i] += pose.rotation.transpose() * across;
+        ++count[i];
+      }
     }
-    reference_pose = pose;
-    have_reference = true;
+    for (int i = 0; i < kTrackedLandmarks; ++i) {
+      if (count[i] > 0) points[i].offset = (sum[i] / count[i]).cast<float>();
+    }
   }
   PointSolver solver(rig, points, options.solve);
   PointSolver placing(rig, points, pose_only);

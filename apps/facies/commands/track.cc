@@ -36,7 +36,7 @@ struct TrackOptions {
   std::string rig;
   double fps = 0.0;
   std::string targets;
-  double filter_hz = 10.0;
+  double filter_hz = -1.0;  // by the take
   double smoothness = -1.0, sparsity = -1.0;
   bool no_head = false;
   bool no_identity = false;
@@ -220,12 +220,14 @@ void AddTrackCommand(CLI::App& app) {
   command->add_option("--targets", options->targets,
                       "glTF morph targets: params, arkit or baked (as animate)");
   command
-      ->add_option("--filter", options->filter_hz,
-                   "Low-pass cutoff of the trajectories, Hz (0: none; default 10)")
+      ->add_option(
+          "--filter", options->filter_hz,
+          "Low-pass cutoff of the trajectories, Hz (0: none; default 10 for markers, 6 for "
+          "landmarks)")
       ->check(FiniteNumber(0.0, 500.0));
   command
       ->add_option("--smoothness", options->smoothness,
-                   "Weight of a parameter's change between frames (default 2)")
+                   "Weight of a parameter's change between frames (default 0.5)")
       ->check(FiniteNumber(0.0, 1e6));
   command
       ->add_option("--sparsity", options->sparsity,

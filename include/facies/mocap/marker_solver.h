@@ -32,7 +32,7 @@ struct MarkerSolveOptions {
   double noise_px = 1.0;  // a 2D point's
   // Weight of a parameter's change from the previous frame, per (range)^2, against one
   // point's squared residual in noise units: larger is smoother and slower to follow.
-  double smoothness = 2.0;
+  double smoothness = 0.5;
   // Weight of |value| / range per parameter (an L1 prior: muscles that are not needed stay at
   // rest, so that similar muscles do not share a motion).
   double sparsity = 1.0;

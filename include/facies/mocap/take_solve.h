@@ -24,8 +24,10 @@ struct TakeSolveOptions {
   MarkerSolveOptions solve;
   ActorCalibrationOptions actor;
   // Low-pass cutoff for the measured trajectories before the solve (take_filter.h), Hz; 0:
-  // none. Faces move below ~8 Hz; a bilabial closure lasts 70 ms or more.
-  double filter_hz = 10.0;
+  // none; negative: by the take, 10 Hz for markers and 6 Hz for a tracker's landmarks (noisier
+  // a frame, and at video rates). Faces move below ~8 Hz; a bilabial closure lasts 70 ms or
+  // more.
+  double filter_hz = -1.0;
   // Gaps of at most this long are filled before filtering (take_filter.h) and their samples
   // weigh `filled_weight` in the solve; longer gaps weigh 0.
   double fill_gaps_s = 0.1;
