@@ -4,6 +4,7 @@ facies_add_library(NAME mocap
   SOURCES
     actor_calibration.cc
     c3d.cc
+    frame_timeline.cc
     head_pose.cc
     landmark_take.cc
     lip_contact.cc
@@ -15,6 +16,7 @@ facies_add_library(NAME mocap
     synthetic_take.cc
     take_filter.cc
     take_solve.cc
+    text_cells.cc
     tracking_camera.cc
     trc.cc
   PUBLIC_DEPS facies::core facies::model facies::rig facies::anim Eigen3::Eigen

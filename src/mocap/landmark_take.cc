@@ -13,54 +13,16 @@
 #include "facies/core/json_text.h"
 #include "facies/core/limits.h"
 #include "facies_internal/json_fields.h"
+#include "text_cells.h"
 
 namespace facies {
 
 namespace {
 
+using namespace mocap_text;
+
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr int kLandmarkTakeVersion = 1;
-
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-// OpenFace separates its cells by ", ": cells are trimmed.
-std::vector<std::string_view> SplitCells(std::string_view line) {
-  std::vector<std::string_view> cells;
-  for (size_t start = 0;;) {
-    const size_t comma = line.find(',', start);
-    cells.push_back(Trim(line.substr(
-        start, comma == std::string_view::npos ? std::string_view::npos : comma - start)));
-    if (comma == std::string_view::npos) return cells;
-    start = comma + 1;
-  }
-}
-
-bool IsMissing(std::string_view cell) {
-  if (cell.empty()) return true;
-  if (cell.front() == '-' || cell.front() == '+') cell.remove_prefix(1);
-  return cell.size() == 3 && (cell[0] | 0x20) == 'n' && (cell[1] | 0x20) == 'a' &&
-         (cell[2] | 0x20) == 'n';
-}
-
-// A finite number, the whole cell; nullopt otherwise.
-std::optional<double> ParseNumber(std::string_view cell) {
-  if (!cell.empty() && cell.front() == '+') cell.remove_prefix(1);
-  double value = 0.0;
-  const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-  if (cell.empty() || result.ec != std::errc() || result.ptr != cell.data() + cell.size() ||
-      !std::isfinite(value)) {
-    return std::nullopt;
-  }
-  return value;
-}
 
 // The rate of frames at `times` (seconds): the median step, refined by the mean of the steps
 // near it, so that timestamps rounded to milliseconds (0.033, 0.034, ...) give 30 rather than
@@ -202,14 +164,8 @@ LandmarkTake LandmarkTakeFromCsv(std::string_view text, std::string_view source_
   if (line_count > limits::kMaxTakeRows + 100) CheckFrameCount(line_count, source);
   std::vector<std::string_view> lines;
   lines.reserve(static_cast<size_t>(line_count) + 1);
-  for (size_t start = 0; start < text.size();) {
-    size_t end = text.find('\n', start);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(start, end - start);
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    lines.push_back(line);
-    start = end + 1;
-  }
+  Lines reader(text);
+  for (std::string_view line; reader.Next(&line);) lines.push_back(line);
   // Comments before the header: '#' lines, of which "# fps: 30" gives the rate.
   std::optional<double> fps;
   size_t h = 0;
@@ -228,7 +184,7 @@ LandmarkTake LandmarkTakeFromCsv(std::string_view text, std::string_view source_
   }
   if (h == lines.size()) Fail(source, "no header line (expected frame,time,x_0,... or OpenFace's)");
   const std::string header_where = source + ":" + std::to_string(h + 1);
-  const std::vector<std::string_view> header = SplitCells(lines[h]);
+  const std::vector<std::string_view> header = SplitCells(lines[h], ',');
   const CsvColumns columns = FindColumns(header, header_where);
   if (columns.time < 0 && !fps) {
     Fail(header_where,
@@ -241,7 +197,7 @@ LandmarkTake LandmarkTakeFromCsv(std::string_view text, std::string_view source_
   std::string where;
   auto split_row = [&](size_t l) {
     where = source + ":" + std::to_string(l + 1);
-    cells = SplitCells(lines[l]);
+    cells = SplitCells(lines[l], ',');
     if (cells.size() != header.size()) {
       Fail(where, std::to_string(cells.size()) + " cells, expected " +
                       std::to_string(header.size()) + " (as the header)");

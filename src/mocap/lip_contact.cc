@@ -7,6 +7,7 @@
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
 #include "facies/mocap/marker_solver.h"
+#include "frame_timeline.h"
 
 namespace facies {
 namespace {
@@ -102,20 +103,9 @@ Timeline KeepLipContacts(const Timeline& timeline, double fps, const Rig& source
     }
     values.push_back(b.values);
   }
-  Timeline out;
+  Timeline out = internal::FrameTimeline(target, values, fps);
   out.fps = timeline.fps;
   out.duration = timeline.duration;
-  Layer layer;
-  layer.name = "mocap";
-  for (size_t p = 0; p < target.params().size(); ++p) {
-    bool moves = false;
-    for (const std::vector<float>& frame : values) moves = moves || frame[p] != 0.0f;
-    if (!moves) continue;
-    Track track{target.params()[p].name, {}};
-    for (int f = 0; f < frames; ++f) track.keys.push_back(MakeKey(f / fps, values[f][p]));
-    layer.tracks.push_back(std::move(track));
-  }
-  out.layers.push_back(std::move(layer));
   return out;
 }
 

@@ -13,74 +13,13 @@
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
 #include "facies/mocap/marker_io.h"
+#include "text_cells.h"
 
 namespace facies {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
-
-// Lines one at a time (without "\n" or "\r\n"), numbered from 1.
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text) {}
-  bool Next(std::string_view* line) {
-    if (pos_ >= text_.size()) return false;
-    size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    *line = text_.substr(pos_, end - pos_);
-    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
-    pos_ = end + 1;
-    ++number_;
-    return true;
-  }
-  int number() const { return number_; }
-
- private:
-  std::string_view text_;
-  size_t pos_ = 0;
-  int number_ = 0;
-};
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-std::string Lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-// Comma-separated cells, trimmed, without the empty cells of trailing commas beyond `keep`.
-std::vector<std::string_view> Cells(std::string_view line, size_t keep = 0) {
-  std::vector<std::string_view> cells;
-  for (size_t start = 0;;) {
-    const size_t comma = line.find(',', start);
-    cells.push_back(
-        Trim(line.substr(start, comma == std::string_view::npos ? comma : comma - start)));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  while (cells.size() > keep && cells.back().empty()) cells.pop_back();
-  return cells;
-}
-
-bool IsMissing(std::string_view cell) { return cell.empty() || Lower(cell) == "nan"; }
-
-double Number(std::string_view cell, const std::string& where, const std::string& what) {
-  double value = 0;
-  const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-  if (result.ec != std::errc() || result.ptr != cell.data() + cell.size() ||
-      !std::isfinite(value)) {
-    Fail(where, what + ": expected a number, got '" + Excerpt(cell) + "'");
-  }
-  return value;
-}
+using namespace mocap_text;
 
 double MetersPerUnit(std::string_view unit, const std::string& where) {
   const std::string u = Lower(unit);
@@ -104,16 +43,6 @@ std::string Short(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof(buffer), "%.6g", value);
   return buffer;
-}
-
-void AppendNumber(std::string* out, double value) {
-  char buffer[32];
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
-}
-
-void AppendNumber(std::string* out, float value) {
-  char buffer[32];
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
 }
 
 }  // namespace
@@ -143,7 +72,7 @@ MarkerTake MarkerTakeFromCsv(std::string_view text, std::string_view source_view
       CheckMarkerTakeSize(0, 0, *stated_rate, where());
     }
   }
-  const std::vector<std::string_view> header = Cells(line);
+  const std::vector<std::string_view> header = SplitCells(line, ',', 0);
   if (header.size() < 2 || Lower(header[0]) != "frame" || Lower(header[1]) != "time") {
     Fail(where(), "expected the header frame,time,NAME_x,NAME_y,NAME_z,...");
   }
@@ -200,7 +129,7 @@ MarkerTake MarkerTakeFromCsv(std::string_view text, std::string_view source_view
       Fail(at, "more rows than facies reads in one take (" + std::to_string(max_rows) +
                    " frames, " + std::to_string(max_samples) + " samples); split the take");
     }
-    const std::vector<std::string_view> cells = Cells(line, columns);
+    const std::vector<std::string_view> cells = SplitCells(line, ',', columns);
     if (cells.size() != columns) {
       Fail(at,
            "expected " + std::to_string(columns) + " columns, got " + std::to_string(cells.size()));

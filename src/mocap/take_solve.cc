@@ -8,6 +8,7 @@
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
 #include "facies/mocap/synthetic_take.h"
+#include "frame_timeline.h"
 
 namespace facies {
 namespace {
@@ -21,28 +22,6 @@ Eigen::Vector3d HeadAngles(const Eigen::Matrix3d& r) {
   const double a = std::atan2(r(0, 2), r(2, 2));
   const double c = std::atan2(r(1, 0), r(1, 1));
   return Eigen::Vector3d(a, -b, -c) / kDegrees;
-}
-
-// Per frame, every parameter's value; tracks for those that move (linear keys per frame).
-Timeline MakeTimeline(const Rig& rig, const std::vector<std::vector<float>>& values, double rate) {
-  Timeline timeline;
-  timeline.fps = std::clamp(rate, limits::kMinFps, limits::kMaxFps);
-  timeline.duration = values.empty() ? 0.0 : (values.size() - 1) / rate;
-  Layer layer;
-  layer.name = "mocap";
-  for (size_t p = 0; p < rig.params().size(); ++p) {
-    bool moves = false;
-    for (const std::vector<float>& frame : values) moves = moves || frame[p] != 0.0f;
-    if (!moves) continue;
-    Track track;
-    track.name = rig.params()[p].name;
-    track.keys.reserve(values.size());
-    for (size_t f = 0; f < values.size(); ++f)
-      track.keys.push_back(MakeKey(f / rate, values[f][p]));
-    layer.tracks.push_back(std::move(track));
-  }
-  timeline.layers.push_back(std::move(layer));
-  return timeline;
 }
 
 void SetHead(const Rig& rig, const Eigen::Vector3d& degrees, RigParams* params) {
@@ -182,7 +161,7 @@ TakeSolution SolveMarkerTake(const MarkerTake& measured, const Rig& rig, const M
       Progress(options, f + 1, frames);
     }
   }
-  solution.animation.timeline = MakeTimeline(solved_rig, values, take.rate);
+  solution.animation.timeline = internal::FrameTimeline(solved_rig, values, take.rate);
   solution.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return solution;
@@ -342,7 +321,7 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
     solution.frames.push_back(frame);
     Progress(options, f + 1, frames);
   }
-  solution.animation.timeline = MakeTimeline(rig, values, take.rate);
+  solution.animation.timeline = internal::FrameTimeline(rig, values, take.rate);
   solution.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return solution;

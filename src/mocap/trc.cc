@@ -13,76 +13,13 @@
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
 #include "facies/mocap/marker_io.h"
+#include "text_cells.h"
 
 namespace facies {
 
 namespace {
 
-[[noreturn]] void Fail(const std::string& where, const std::string& what) {
-  throw Error(where + ": " + what);
-}
-
-// Lines one at a time (without "\n" or "\r\n"), numbered from 1, so that nothing is stored
-// per line.
-class Lines {
- public:
-  explicit Lines(std::string_view text) : text_(text) {}
-  bool Next(std::string_view* line) {
-    if (pos_ >= text_.size()) return false;
-    size_t end = text_.find('\n', pos_);
-    if (end == std::string_view::npos) end = text_.size();
-    *line = text_.substr(pos_, end - pos_);
-    if (!line->empty() && line->back() == '\r') line->remove_suffix(1);
-    pos_ = end + 1;
-    ++number_;
-    return true;
-  }
-  int number() const { return number_; }
-
- private:
-  std::string_view text_;
-  size_t pos_ = 0;
-  int number_ = 0;
-};
-
-std::string_view Trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-// Tab-separated cells, trimmed of spaces, without the empty cells that trailing tabs make
-// beyond `keep`.
-std::vector<std::string_view> Cells(std::string_view line, size_t keep = 0) {
-  std::vector<std::string_view> cells;
-  for (size_t start = 0;;) {
-    const size_t tab = line.find('\t', start);
-    cells.push_back(Trim(line.substr(start, tab == std::string_view::npos ? tab : tab - start)));
-    if (tab == std::string_view::npos) break;
-    start = tab + 1;
-  }
-  while (cells.size() > keep && cells.back().empty()) cells.pop_back();
-  return cells;
-}
-
-bool IsMissing(std::string_view cell) {
-  return cell.empty() || cell == "nan" || cell == "NaN" || cell == "NAN";
-}
-
-std::optional<double> ParseNumber(std::string_view cell) {
-  double value = 0;
-  const auto result = std::from_chars(cell.data(), cell.data() + cell.size(), value);
-  if (result.ec != std::errc() || result.ptr != cell.data() + cell.size()) return std::nullopt;
-  return value;
-}
-
-double Number(std::string_view cell, const std::string& where, const std::string& what) {
-  const std::optional<double> value = ParseNumber(cell);
-  if (!value || !std::isfinite(*value)) {
-    Fail(where, what + ": expected a number, got '" + Excerpt(cell) + "'");
-  }
-  return *value;
-}
+using namespace mocap_text;
 
 int64_t Whole(std::string_view cell, const std::string& where, const std::string& what) {
   const double value = Number(cell, where, what);
@@ -98,16 +35,6 @@ double MetersPerUnit(std::string_view unit) {
   return u == "mm" ? 0.001 : u == "cm" ? 0.01 : u == "m" ? 1.0 : 0.0;
 }
 
-void AppendNumber(std::string* out, double value) {
-  char buffer[32];
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
-}
-
-void AppendNumber(std::string* out, float value) {
-  char buffer[32];
-  out->append(buffer, std::to_chars(buffer, buffer + sizeof(buffer), value).ptr);
-}
-
 }  // namespace
 
 MarkerTake MarkerTakeFromTrc(std::string_view text, std::string_view source_view) {
@@ -119,9 +46,9 @@ MarkerTake MarkerTakeFromTrc(std::string_view text, std::string_view source_view
     Fail(source + ":1", "expected 'PathFileType\t4\t(X/Y/Z)\t<file>' (a TRC file's first line)");
   }
   if (!lines.Next(&line)) Fail(where(), "expected the header names line (DataRate ...)");
-  const std::vector<std::string_view> names = Cells(line);
+  const std::vector<std::string_view> names = SplitCells(line, '\t', 0);
   if (!lines.Next(&line)) Fail(where(), "expected the header values line");
-  const std::vector<std::string_view> values = Cells(line);
+  const std::vector<std::string_view> values = SplitCells(line, '\t', 0);
   const auto value_of = [&](std::string_view name) -> std::string_view {
     const auto it = std::find(names.begin(), names.end(), name);
     if (it == names.end()) {
@@ -145,7 +72,7 @@ MarkerTake MarkerTakeFromTrc(std::string_view text, std::string_view source_view
   if (!lines.Next(&line)) Fail(where(), "expected the marker names line (Frame#\tTime\t...)");
   const size_t columns = 2 + 3 * static_cast<size_t>(markers);
   {
-    const std::vector<std::string_view> cells = Cells(line);
+    const std::vector<std::string_view> cells = SplitCells(line, '\t', 0);
     if (cells.empty() || cells[0] != "Frame#") {
       Fail(where(), "expected the marker names line (Frame#\tTime\tname\t\t\tname ...)");
     }
@@ -187,7 +114,7 @@ MarkerTake MarkerTakeFromTrc(std::string_view text, std::string_view source_view
     if (rows == frames) {
       Fail(at, "a row beyond the " + std::to_string(frames) + " frames of NumFrames");
     }
-    const std::vector<std::string_view> cells = Cells(line, columns);
+    const std::vector<std::string_view> cells = SplitCells(line, '\t', columns);
     if (cells.size() != columns) {
       Fail(at,
            "expected " + std::to_string(columns) + " columns, got " + std::to_string(cells.size()));

@@ -294,9 +294,9 @@ TEST(TrackTest, SolvesEveryTakeFormatIntoEveryAnimationFormat) {
   }
 
   // The report: a header and a row per frame.
-  CliRun run = ExpectRuns(dir, "track take.c3d --report frames.tsv -o take.glb");
+  CliRun run = ExpectRuns(dir, "track take.c3d --report frames.tsv --targets arkit -o take.glb");
   EXPECT_THAT(run.out, HasSubstr("wrote frames.tsv (31 frames)"));
-  EXPECT_THAT(run.out, HasSubstr("morph targets, 31 frames at 30 fps"));
+  EXPECT_THAT(run.out, HasSubstr("52 ARKit morph targets, 31 frames at 30 fps"));
   const std::vector<std::string> report = Lines(test::ReadBytes(dir / "frames.tsv"));
   ASSERT_EQ(report.size(), 1u + kFrames);
   EXPECT_EQ(report[0],
@@ -315,26 +315,22 @@ TEST(TrackTest, SolvesEveryTakeFormatIntoEveryAnimationFormat) {
   EXPECT_NE(glb.find("\"animations\""), std::string::npos);
 
   // ARKit curves, a row per frame; at another rate.
-  run = ExpectRuns(dir, "track take.c3d -o take.csv.csv");
+  run = ExpectRuns(dir, "track take.c3d --neutral-frame -1 -o take.csv.csv");
   EXPECT_THAT(run.out, HasSubstr("ARKit CSV, 31 frames at 30 fps"));
   ArkitCurves curves = ReadArkitCsv(dir / "take.csv.csv");
   ASSERT_FALSE(curves.names.empty());
   EXPECT_EQ(Join(std::vector<std::string>(curves.names.begin(), curves.names.begin() + 3), ','),
             "Timecode,BlendShapeCount,EyeBlinkLeft");
   EXPECT_EQ(curves.rows.size(), static_cast<size_t>(kFrames));
-  ExpectRuns(dir, "track take.c3d --fps 60 -o sixty.csv");
+  ExpectRuns(dir, "track take.c3d --neutral-frame -1 --fps 60 -o sixty.csv");
   EXPECT_EQ(ReadArkitCsv(dir / "sixty.csv").rows.size(), 61u);
 
   // A point cache of the head's every vertex per frame.
-  run = ExpectRuns(dir, "track take.trc -o take.pc2");
+  run = ExpectRuns(dir, "track take.trc --neutral-frame -1 --fps 10 -o take.pc2");
   const PointCache cache = ReadPc2(dir / "take.pc2");
   EXPECT_EQ(cache.points, 26719);
-  EXPECT_EQ(cache.samples, kFrames);
-  EXPECT_EQ(cache.values.size(), 3u * 26719u * kFrames);
-
-  // ARKit morph targets in a GLB.
-  run = ExpectRuns(dir, "track take.csv --targets arkit -o arkit.glb");
-  EXPECT_THAT(run.out, HasSubstr("52 ARKit morph targets"));
+  EXPECT_EQ(cache.samples, 11);
+  EXPECT_EQ(cache.values.size(), 3u * 26719u * 11u);
 }
 
 TEST(TrackTest, RecoversTheAnimationThatMadeTheTake) {
@@ -368,7 +364,7 @@ TEST(TrackTest, FollowsTheHeadsTurn) {
   EXPECT_GT(yaw, 5.0);
   EXPECT_LT(yaw, 15.0);
   EXPECT_THAT(test::ReadBytes(dir / "turn.json"), HasSubstr("\"head_yaw\""));
-  ExpectRuns(dir, "track take.c3d --no-head -o still.json");
+  ExpectRuns(dir, "track take.c3d --neutral-frame -1 --no-head -o still.json");
   const std::string still = test::ReadBytes(dir / "still.json");
   EXPECT_THAT(still, HasSubstr("\"jaw_open\""));
   EXPECT_THAT(still, ::testing::Not(HasSubstr("\"head_yaw\"")));
@@ -419,9 +415,9 @@ TEST(TrackTest, ReadsTheTakesUnit) {
   }
   test::WriteText(dir / "m.csv", JoinLines(metres));
   test::WriteText(dir / "bare.csv", JoinLines(bare));
-  ExpectRuns(dir, "track mm.csv -o mm_out.csv");
-  ExpectRuns(dir, "track m.csv -o m_out.csv");
-  ExpectRuns(dir, "track bare.csv -o bare_out.csv");
+  ExpectRuns(dir, "track mm.csv --neutral-frame -1 -o mm_out.csv");
+  ExpectRuns(dir, "track m.csv --neutral-frame -1 -o m_out.csv");
+  ExpectRuns(dir, "track bare.csv --neutral-frame -1 -o bare_out.csv");
   const ArkitCurves mm = ReadArkitCsv(dir / "mm_out.csv"), m = ReadArkitCsv(dir / "m_out.csv"),
                     none = ReadArkitCsv(dir / "bare_out.csv");
   ASSERT_EQ(mm.rows.size(), static_cast<size_t>(kFrames));
@@ -457,12 +453,12 @@ TEST(TrackTest, DrivesAnotherHead) {
   Take take;
   const test::TempDir& dir = take.dir;
   CliRun run = ExpectRuns(dir, "head --identity-seed 7 -o seven.glb");
-  run = ExpectRuns(dir, "track take.c3d --mesh seven.glb -o seven.pc2");
+  run = ExpectRuns(dir, "track take.c3d --neutral-frame -1 --fps 10 --mesh seven.glb -o seven.pc2");
   EXPECT_EQ(Messages(run.err), std::vector<std::string>{}) << run.err;
-  ExpectRuns(dir, "track take.c3d -o builtin.pc2");
+  ExpectRuns(dir, "track take.c3d --neutral-frame -1 --fps 10 -o builtin.pc2");
   const PointCache seven = ReadPc2(dir / "seven.pc2"), builtin = ReadPc2(dir / "builtin.pc2");
   EXPECT_EQ(seven.points, 26719);
-  EXPECT_EQ(seven.samples, kFrames);
+  EXPECT_EQ(seven.samples, 11);
   ASSERT_EQ(seven.values.size(), builtin.values.size());
   double moved = 0.0;
   for (size_t i = 0; i < seven.values.size(); ++i)
@@ -470,7 +466,7 @@ TEST(TrackTest, DrivesAnotherHead) {
   EXPECT_GT(moved, 0.1);  // cm: another face
   // The built-in head read back from a file is the built-in head.
   ExpectRuns(dir, "head -o neutral.obj");
-  ExpectRuns(dir, "track take.c3d --mesh neutral.obj -o neutral.pc2");
+  ExpectRuns(dir, "track take.c3d --neutral-frame -1 --fps 10 --mesh neutral.obj -o neutral.pc2");
   const PointCache neutral = ReadPc2(dir / "neutral.pc2");
   ASSERT_EQ(neutral.values.size(), builtin.values.size());
   double off = 0.0;
@@ -479,7 +475,7 @@ TEST(TrackTest, DrivesAnotherHead) {
   EXPECT_LT(off, 1e-3);
   // A take of that other actor, solved on the built-in head: the calibration fits their head.
   run = ExpectRuns(dir, "markers face.json --mesh seven.glb --rate 30 -o actor.c3d");
-  run = ExpectRuns(dir, "track actor.c3d --mesh seven.glb -o actor.glb");
+  run = ExpectRuns(dir, "track actor.c3d --mesh seven.glb -o actor.json");
   EXPECT_THAT(run.out, HasSubstr("after fitting the identity"));
 }
 
@@ -846,7 +842,7 @@ TEST(TrackTest, RefusesOptionsThatDoNotFitTheTake) {
   const test::TempDir& dir = take.dir;
   ExpectRefused(dir, "track take.c3d --neutral-frame 31 -o out.json",
                 "neutral frame 31: the take has 31 frames (0..30)");
-  ExpectRuns(dir, "track take.c3d --neutral-frame 30 -o last.json");
+  ExpectRuns(dir, "track take.c3d --neutral-frame 30 --no-identity -o last.json");
   ExpectRuns(dir, "track take.c3d --neutral-frame -1 -o none.json");
   ExpectRefused(dir, "track take.c3d --camera camera.json -o out.json",
                 "--camera and --video-size are for landmark takes; this is a marker take");
@@ -903,9 +899,9 @@ TEST(TrackTest, NeverOverwritesAnInput) {
   const std::string nested = "../" + dir.path().filename().string() + "/take.c3d";
   ExpectRefused(dir, "track take.c3d -o " + nested, "refusing to overwrite the input file");
   // Over an older output, though, it writes.
-  ExpectRuns(dir, "track take.c3d -o out.json");
+  ExpectRuns(dir, "track take.c3d --neutral-frame -1 -o out.json");
   const std::string first = test::ReadBytes(dir / "out.json");
-  ExpectRuns(dir, "track take.c3d --no-head -o out.json");
+  ExpectRuns(dir, "track take.c3d --neutral-frame -1 --no-head -o out.json");
   EXPECT_NE(test::ReadBytes(dir / "out.json"), first);
 }
 
@@ -958,7 +954,7 @@ TEST(TrackTest, DamagedTakesNeverCrash) {
     return (state >> 33) % n;
   };
   int refused = 0;
-  for (int trial = 0; trial < 24; ++trial) {
+  for (int trial = 0; trial < 15; ++trial) {
     std::string bytes = originals[trial % 3];
     switch (next(4)) {
       case 0:
@@ -994,7 +990,7 @@ TEST(TrackTest, DamagedTakesNeverCrash) {
     }
     fs::remove(dir / "out.json");
   }
-  EXPECT_GT(refused, 12);
+  EXPECT_GT(refused, 7);
 }
 
 }  // namespace

@@ -15,7 +15,6 @@
 #include "facies/mocap/synthetic_take.h"
 #include "facies/mocap/take_filter.h"
 #include "facies/mocap/take_solve.h"
-#include "facies/model/ict_head.h"
 #include "facies/model/morphable_head.h"
 #include "facies/rig/expressions.h"
 #include "facies/rig/shape_metrics.h"
@@ -277,18 +276,6 @@ TEST(LandmarkTakeSolveTest, OpenFacesGazeAnglesTurnTheEyes) {
 namespace facies {
 namespace {
 
-// The mean vertical gap of the three inner-lip pairs (61-67, 62-66, 63-65), in mm.
-float InnerLipGapMm(const Positions& p) {
-  const std::pair<IctLandmark, IctLandmark> pairs[] = {
-      {IctLandmark::kUpperLipInnerLeft, IctLandmark::kLowerLipInnerLeft},
-      {IctLandmark::kUpperLipInnerCenter, IctLandmark::kLowerLipInnerCenter},
-      {IctLandmark::kUpperLipInnerRight, IctLandmark::kLowerLipInnerRight}};
-  float sum = 0.0f;
-  for (const auto& [upper, lower] : pairs)
-    sum += p(IctLandmarkVertex(upper), 1) - p(IctLandmarkVertex(lower), 1);
-  return 10.0f * sum / 3.0f;
-}
-
 // Neutral, open (aa), a bilabial (PP) held, open, neutral: keys of every parameter they move.
 Animation BilabialAnimation(const Rig& rig) {
   const RigParams rest = rig.Neutral();
@@ -366,34 +353,28 @@ TEST(MarkerTakeSolveTest, ABilabialStaysClosedOnAnotherHead) {
   const Timeline retargeted_timeline =
       KeepLipContacts(solved.animation.timeline, take_options.rate, *solved.actor_rig, other_rig);
   const TimelineSampler sampler(retargeted_timeline, other_rig);
+  const LipGap source_gap(rig), other_gap(other_rig), actor_gap(*solved.actor_rig);
+  const TimelineSampler own(solved.animation.timeline, *solved.actor_rig);
   RigParams params;
-  Positions posed;
   for (double t : {0.8, 0.875, 0.95}) {
     truth_sampler.Sample(t, &params);
-    rig.Deform(params, &posed);
-    const float source = InnerLipGapMm(posed);
-    other_rig.Deform(params, &posed);
-    const float truth_other = InnerLipGapMm(posed);
-    const TimelineSampler own(solved.animation.timeline, *solved.actor_rig);
+    const double source = source_gap.Mm(params);
+    const double truth_other = other_gap.Mm(params);
     own.Sample(t, &params);
-    solved.actor_rig->Deform(params, &posed);
-    const float solved_gap = InnerLipGapMm(posed);
+    const double solved_gap = actor_gap.Mm(params);
     sampler.Sample(t, &params);
-    other_rig.Deform(params, &posed);
-    const float retargeted = InnerLipGapMm(posed);
+    const double retargeted = other_gap.Mm(params);
     std::printf(
         "t %.3f s: inner lips %.2f mm apart in the take (rest %.2f), %.2f solved; on the other "
         "head %.2f with the take's parameters, %.2f retargeted (rest %.2f)\n",
-        t, source, LipGap(rig).rest_mm(), solved_gap, truth_other, retargeted,
-        LipGap(other_rig).rest_mm());
-    EXPECT_LT(source, 1.0f);
+        t, source, source_gap.rest_mm(), solved_gap, truth_other, retargeted, other_gap.rest_mm());
+    EXPECT_LT(source, 1.0);
     // Sealed: no further apart than the other head's lips at rest (1.12 mm for this one: the
     // issue's < 1 mm holds on heads whose rest gap is below it; docs/mocap.md).
-    EXPECT_LE(retargeted, std::max(1.0, LipGap(other_rig).rest_mm() + 0.05)) << t;
+    EXPECT_LE(retargeted, std::max(1.0, other_gap.rest_mm() + 0.05)) << t;
   }
   sampler.Sample(0.55, &params);
-  other_rig.Deform(params, &posed);
-  EXPECT_GT(InnerLipGapMm(posed), 5.0f) << "the open mouth opens on the other head too";
+  EXPECT_GT(other_gap.Mm(params), 5.0) << "the open mouth opens on the other head too";
 }
 
 }  // namespace
