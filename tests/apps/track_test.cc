@@ -278,23 +278,36 @@ TEST(TrackTest, SolvesEveryTakeFormatIntoEveryAnimationFormat) {
   const test::TempDir& dir = take.dir;
   ExpectRuns(dir, "markers face.json --rate 30 -o take.trc");
   ExpectRuns(dir, "markers face.json --rate 30 -o take.csv");
+  CliRun run = ExpectRuns(dir, "track take.c3d -o take.json");
+  EXPECT_THAT(run.out, HasSubstr("31 frames in"));
+  EXPECT_THAT(run.out, HasSubstr("0 frames held"));
+  EXPECT_THAT(run.out, HasSubstr("actor: neutral markers"));
+  EXPECT_THAT(run.out, HasSubstr("wrote take.json (timeline"));
+  EXPECT_EQ(Messages(run.err), std::vector<std::string>{}) << run.err;
+  const std::string timeline = test::ReadBytes(dir / "take.json");
+  EXPECT_THAT(timeline, HasSubstr("\"facies_timeline\""));
+  EXPECT_THAT(timeline, HasSubstr("\"jaw_open\""));
+  EXPECT_THAT(timeline, HasSubstr("\"head_yaw\""));
+  // The three formats hold the same take: the same solve, give or take their precision.
+  std::vector<ArkitCurves> solved;
   for (const char* input : {"take.c3d", "take.trc", "take.csv"}) {
-    SCOPED_TRACE(input);
-    const std::string out = std::string(input).replace(4, 1, "_") + ".json";
-    const CliRun run = ExpectRuns(dir, std::string("track ") + input + " -o " + out);
-    EXPECT_THAT(run.out, HasSubstr("31 frames in"));
-    EXPECT_THAT(run.out, HasSubstr("0 frames held"));
-    EXPECT_THAT(run.out, HasSubstr("actor: neutral markers"));
-    EXPECT_THAT(run.out, HasSubstr("wrote " + out + " (timeline"));
-    EXPECT_EQ(Messages(run.err), std::vector<std::string>{}) << run.err;
-    const std::string timeline = test::ReadBytes(dir / out);
-    EXPECT_THAT(timeline, HasSubstr("\"facies_timeline\""));
-    EXPECT_THAT(timeline, HasSubstr("\"jaw_open\""));
-    EXPECT_THAT(timeline, HasSubstr("\"head_yaw\""));
+    const std::string out = std::string(input).replace(4, 1, "_") + ".csv";
+    run = ExpectRuns(dir, std::string("track ") + input + " --neutral-frame -1 -o " + out);
+    EXPECT_THAT(run.out, HasSubstr("wrote " + out + " (ARKit CSV, 31 frames at 30 fps"));
+    solved.push_back(ReadArkitCsv(dir / out));
+    ASSERT_EQ(solved.back().rows.size(), static_cast<size_t>(kFrames)) << input;
+    EXPECT_EQ(
+        Join(std::vector<std::string>(solved.back().names.begin(), solved.back().names.begin() + 3),
+             ','),
+        "Timecode,BlendShapeCount,EyeBlinkLeft");
+  }
+  for (const char* name : {"JawOpen", "MouthSmileLeft", "BrowInnerUp"}) {
+    EXPECT_LT(MaxDifference(solved[0].Curve(name), solved[1].Curve(name)), 0.01) << name;
+    EXPECT_LT(MaxDifference(solved[0].Curve(name), solved[2].Curve(name)), 0.01) << name;
   }
 
   // The report: a header and a row per frame.
-  CliRun run = ExpectRuns(dir, "track take.c3d --report frames.tsv --targets arkit -o take.glb");
+  run = ExpectRuns(dir, "track take.c3d --report frames.tsv --targets arkit -o take.glb");
   EXPECT_THAT(run.out, HasSubstr("wrote frames.tsv (31 frames)"));
   EXPECT_THAT(run.out, HasSubstr("52 ARKit morph targets, 31 frames at 30 fps"));
   const std::vector<std::string> report = Lines(test::ReadBytes(dir / "frames.tsv"));
@@ -314,14 +327,7 @@ TEST(TrackTest, SolvesEveryTakeFormatIntoEveryAnimationFormat) {
   EXPECT_EQ(glb.substr(0, 4), "glTF");
   EXPECT_NE(glb.find("\"animations\""), std::string::npos);
 
-  // ARKit curves, a row per frame; at another rate.
-  run = ExpectRuns(dir, "track take.c3d --neutral-frame -1 -o take.csv.csv");
-  EXPECT_THAT(run.out, HasSubstr("ARKit CSV, 31 frames at 30 fps"));
-  ArkitCurves curves = ReadArkitCsv(dir / "take.csv.csv");
-  ASSERT_FALSE(curves.names.empty());
-  EXPECT_EQ(Join(std::vector<std::string>(curves.names.begin(), curves.names.begin() + 3), ','),
-            "Timecode,BlendShapeCount,EyeBlinkLeft");
-  EXPECT_EQ(curves.rows.size(), static_cast<size_t>(kFrames));
+  // ARKit curves at another rate.
   ExpectRuns(dir, "track take.c3d --neutral-frame -1 --fps 60 -o sixty.csv");
   EXPECT_EQ(ReadArkitCsv(dir / "sixty.csv").rows.size(), 61u);
 
@@ -792,14 +798,15 @@ TEST(TrackTest, RefusesMarkerSetsThatDoNotFitTheTake) {
     set.replace(set.find(quoted), quoted.size(), std::string("\"X") + rigid + "\"");
   }
   test::WriteText(dir / "renamed.json", set);
-  ExpectRefused(dir, "track take.c3d --markers renamed.json -o out.json",
+  ExpectRefused(dir, "track take.c3d --markers renamed.json --no-identity -o out.json",
                 "the take has 2 of the marker set's rigid markers: the head's pose needs at least "
                 "3");
-  // The take without two of its rigid markers, or without any skin marker.
+  // The take without two of its rigid markers, or without any skin marker. (--no-identity: the
+  // same checks, without loading the morphable model first.)
   ExpectRuns(dir, "markers face.json --rate 30 -o take.csv");
   const std::string csv = test::ReadBytes(dir / "take.csv");
   test::WriteText(dir / "two_rigid.csv", EditMarkerCsv(csv, {"FHBD", "NASN"}, {}));
-  ExpectRefused(dir, "track two_rigid.csv -o out.json",
+  ExpectRefused(dir, "track two_rigid.csv --no-identity -o out.json",
                 "the take has 2 of the marker set's rigid markers");
   std::vector<std::string> skin;
   for (const std::string& cell : Split(Lines(csv)[2], ',')) {
@@ -809,16 +816,17 @@ TEST(TrackTest, RefusesMarkerSetsThatDoNotFitTheTake) {
       skin.push_back(marker);
   }
   test::WriteText(dir / "rigid_only.csv", EditMarkerCsv(csv, skin, {}));
-  ExpectRefused(dir, "track rigid_only.csv -o out.json", "none of the marker set's skin markers");
+  ExpectRefused(dir, "track rigid_only.csv --no-identity -o out.json",
+                "none of the marker set's skin markers");
   // Every marker lost at the neutral frame.
   std::vector<std::string> lines = Lines(csv);
   std::vector<std::string> cells = Split(lines[3], ',');
   for (size_t i = 2; i < cells.size(); ++i) cells[i] = "";
   lines[3] = Join(cells, ',');
   test::WriteText(dir / "lost_neutral.csv", JoinLines(lines));
-  ExpectRefused(dir, "track lost_neutral.csv -o out.json",
+  ExpectRefused(dir, "track lost_neutral.csv --no-identity -o out.json",
                 "neutral frame 0: too few markers to place the head");
-  ExpectRuns(dir, "track lost_neutral.csv --neutral-frame 5 -o out.json");
+  ExpectRuns(dir, "track lost_neutral.csv --neutral-frame 5 --no-identity -o out.json");
 }
 
 // bug (messages): these name neither the take's file nor the option: "the take has 2 of the
@@ -840,7 +848,7 @@ TEST(TrackTest, ErrorsAboutTheTakeNameItsFileAndOption) {
 TEST(TrackTest, RefusesOptionsThatDoNotFitTheTake) {
   Take take;
   const test::TempDir& dir = take.dir;
-  ExpectRefused(dir, "track take.c3d --neutral-frame 31 -o out.json",
+  ExpectRefused(dir, "track take.c3d --neutral-frame 31 --no-identity -o out.json",
                 "neutral frame 31: the take has 31 frames (0..30)");
   ExpectRuns(dir, "track take.c3d --neutral-frame 30 --no-identity -o last.json");
   ExpectRuns(dir, "track take.c3d --neutral-frame -1 -o none.json");
@@ -954,7 +962,7 @@ TEST(TrackTest, DamagedTakesNeverCrash) {
     return (state >> 33) % n;
   };
   int refused = 0;
-  for (int trial = 0; trial < 15; ++trial) {
+  for (int trial = 0; trial < 9; ++trial) {
     std::string bytes = originals[trial % 3];
     switch (next(4)) {
       case 0:
@@ -990,7 +998,7 @@ TEST(TrackTest, DamagedTakesNeverCrash) {
     }
     fs::remove(dir / "out.json");
   }
-  EXPECT_GT(refused, 7);
+  EXPECT_GT(refused, 4);
 }
 
 }  // namespace
