@@ -175,11 +175,18 @@ Timeline RetargetToArkit(const Timeline& timeline, const Rig& rig, double fps) {
   RigParams params;
   Positions posed;
   std::array<float, 52> weights{};
+  // The head's turn is no blendshape: the shapes are fitted to the face as it moves on the head
+  // (a turned head's lips would otherwise be fitted as the mouth pulled sideways).
+  std::vector<int> head;
+  for (const char* name : {"head_yaw", "head_pitch", "head_roll"}) {
+    if (const int i = rig.FindParam(name); i >= 0) head.push_back(i);
+  }
   const int frames = sampler.NumFrames(fps);
   for (int f = 0; f < frames; ++f) {
     const double t = std::min(timeline.duration, f / fps);
     if (!tracks[0].keys.empty() && t <= tracks[0].keys.back().time) break;
     sampler.Sample(t, &params);
+    for (int i : head) params.values[i] = 0.0f;
     rig.Deform(params, &posed);
     retargeter.FitPose(params, posed, &weights);
     for (size_t i = 0; i < names.size(); ++i) tracks[i].keys.push_back(MakeKey(t, weights[i]));

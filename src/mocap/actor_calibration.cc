@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "facies/model/face_fit.h"
 
 namespace facies {
@@ -45,20 +46,37 @@ MarkerActor CalibrateActor(const Rig& rig, const MarkerSet& set, const MarkerTak
   actor.units_per_take_unit = take_mpu / rig_mpu;
   const double mm = rig_mpu * 1000.0;
   std::vector<const MarkerPlacement*> rigid, skin;
+  // A marker counts when the take has it and sees it at least once.
+  auto ever_seen = [&](int column) {
+    for (int f = 0; f < take.NumFrames(); ++f) {
+      if (take.Valid(f, column)) return true;
+    }
+    return false;
+  };
   for (const std::string& label : take.labels) {
     const MarkerPlacement* marker = set.Find(label);
-    if (marker == nullptr) {
-      actor.unused.push_back(label);
+    const int column = take.FindMarker(label);
+    if (marker == nullptr || !ever_seen(column)) {
+      (marker == nullptr ? actor.unused : actor.never_seen).push_back(label);
       continue;
     }
-    const int column = take.FindMarker(label);
     (marker->rigid ? actor.rigid_columns : actor.skin_columns).push_back(column);
     (marker->rigid ? actor.rigid_names : actor.skin_names).push_back(label);
     (marker->rigid ? rigid : skin).push_back(marker);
   }
-  if (rigid.size() < 3)
+  if (rigid.size() < 3) {
+    std::string all, missing;
+    for (const MarkerPlacement& m : set.markers) {
+      if (!m.rigid) continue;
+      all += (all.empty() ? "" : ", ") + m.name;
+      const int column = take.FindMarker(m.name);
+      if (column < 0 || !ever_seen(column)) missing += (missing.empty() ? "" : ", ") + m.name;
+    }
     throw Error("the take has " + std::to_string(rigid.size()) +
-                " of the marker set's rigid markers: the head's pose needs at least 3");
+                " of the marker set's rigid markers (" + all + "; not in the take or never seen: " +
+                (missing.empty() ? std::string("none") : missing) +
+                "): the head's pose needs at least 3");
+  }
   if (skin.empty()) throw Error("the take has none of the marker set's skin markers");
 
   const Mesh& rest = rig.rest();
@@ -136,19 +154,32 @@ MarkerActor CalibrateActor(const Rig& rig, const MarkerSet& set, const MarkerTak
   // The personal head through the measured skin markers (their skin points, below their
   // height).
   std::vector<MeasuredSurfacePoint> points;
-  std::vector<Eigen::Vector3d> before, seen;
+  std::vector<Eigen::Vector3d> before, seen_at_neutral;
   for (size_t i = 0; i < skin.size(); ++i) {
     const Eigen::Vector3d x = in_rig[rigid.size() + i];
     if (!x.allFinite()) continue;
     points.push_back({skin[i]->vertices, skin[i]->weights,
                       x - skin[i]->height * Normal(*skin[i], rig.rest_normals())});
     before.push_back(from[rigid.size() + i]);
-    seen.push_back(x);
+    seen_at_neutral.push_back(x);
   }
   if (points.size() < 4)
     throw Error("neutral frame " + std::to_string(f) + ": " + std::to_string(points.size()) +
                 " skin markers seen; fitting the actor's head needs at least 4");
-  actor.rms_before_mm = Rms(before, seen) * mm;
+  actor.rms_before_mm = Rms(before, seen_at_neutral) * mm;
+  // An actor's face differs from the head by millimetres: centimetres are a take in another
+  // unit than it says (or says none), or markers placed elsewhere than the set says.
+  if (actor.rms_before_mm > 30.0) {
+    throw Error("neutral frame " + std::to_string(f) + ": the markers are " +
+                FormatNumber(std::round(actor.rms_before_mm)) +
+                " mm (RMS) from the head placed among them, where an actor's face differs by a "
+                "few: the take's unit (" +
+                (take.meters_per_unit == 0.001  ? std::string("mm")
+                 : take.meters_per_unit == 0.01 ? std::string("cm")
+                 : take.meters_per_unit == 1.0  ? std::string("m")
+                                                : std::string("unknown, taken as mm")) +
+                ") or the marker set does not fit it");
+  }
   Mesh head;
   if (options.identity && model != nullptr &&
       model->neutral().NumVertices() == rest.NumVertices()) {
@@ -173,7 +204,7 @@ MarkerActor CalibrateActor(const Rig& rig, const MarkerSet& set, const MarkerTak
                                  (skin[i]->height * Normal(*skin[i], normals)).cast<float>()});
     if (in_rig[rigid.size() + i].allFinite()) after.push_back(OnHead(*skin[i], head, normals));
   }
-  actor.rms_after_mm = Rms(after, seen) * mm;
+  actor.rms_after_mm = Rms(after, seen_at_neutral) * mm;
   // Rigid markers: where the actor wears them (lost ones at the marker set's place), then
   // their mean shape over the whole take (generalised Procrustes analysis, Gower 1975): one
   // frame's noise would otherwise tilt every frame's head pose.

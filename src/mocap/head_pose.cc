@@ -47,7 +47,7 @@ HeadPoseFit FitHeadPose(const std::vector<Eigen::Vector3d>& model,
   FACIES_CHECK(model.size() == measured.size());
   std::vector<int> use;
   for (size_t i = 0; i < measured.size(); ++i) {
-    if (measured[i].allFinite()) use.push_back(static_cast<int>(i));
+    if (measured[i].allFinite() && model[i].allFinite()) use.push_back(static_cast<int>(i));
   }
   HeadPoseFit fit = Kabsch(model, measured, use);
   if (!fit.ok || use.size() < 4) return fit;

@@ -30,32 +30,10 @@ LipGap::LipGap(const Rig& rig) : rig_(rig) {
   if (landmarks.size() != 68)
     throw Error("keeping lip contact needs the head's 68 landmarks, it has " +
                 std::to_string(landmarks.size()));
-  for (int i = 0; i < 3; ++i)
-    pairs_[i] = {landmarks[kPairs[i][0]].vertex, landmarks[kPairs[i][1]].vertex};
-  if (rig.rest().meters_per_unit > 0) mm_per_unit_ = rig.rest().meters_per_unit * 1000.0;
-  rest_mm_ = Mm(rig.Neutral());
-  if (!(rest_mm_ > 0.0))
-    throw Error("keeping lip contact: the head's inner lips overlap at rest (gap " +
-                FormatNumber(rest_mm_) + " mm)");
-}
-
-double LipGap::Mm(const RigParams& params) const {
-  std::vector<int32_t> vertices;
-  for (const auto& [upper, lower] : pairs_) vertices.push_back(upper), vertices.push_back(lower);
-  Positions posed;
-  rig_.DeformGeometry(WithoutHead(rig_, params), &posed);
-  double sum = 0.0;
-  for (const auto& [upper, lower] : pairs_) sum += posed(upper, 1) - posed(lower, 1);
-  return mm_per_unit_ * sum / 3.0;
-}
-
-void LipGap::Seal(RigParams* params, double fraction) const {
-  // The six inner-lip points, each pair drawn together about its midpoint until it is no
-  // further apart than at rest; the solve's prior keeps the rest of the face where it is.
   std::vector<SolvePoint> points;
-  for (const auto& [upper, lower] : pairs_) {
-    points.push_back({{upper}, {1.0f}, Vec3f::Zero()});
-    points.push_back({{lower}, {1.0f}, Vec3f::Zero()});
+  for (const auto& [upper, lower] : kPairs) {
+    points.push_back({{landmarks[upper].vertex}, {1.0f}, Vec3f::Zero()});
+    points.push_back({{landmarks[lower].vertex}, {1.0f}, Vec3f::Zero()});
   }
   MarkerSolveOptions options;
   options.noise_mm = 0.05;  // the seal matters more than a little motion elsewhere
@@ -63,24 +41,39 @@ void LipGap::Seal(RigParams* params, double fraction) const {
   options.smoothness = 1.0;
   options.iterations = 8;
   options.fixed = {"eye_*", "eyelid_*", "head_*"};
-  PointSolver solver(rig_, points, options);
-  RigParams rest = rig_.Neutral();
-  const Eigen::Matrix3Xd at_rest = solver.Points(rest);
+  solver_ = std::make_unique<PointSolver>(rig, std::move(points), options);
+  if (rig.rest().meters_per_unit > 0) mm_per_unit_ = rig.rest().meters_per_unit * 1000.0;
+  rest_mm_ = Mm(rig.Neutral());
+  if (!(rest_mm_ > 0.0))
+    throw Error("keeping lip contact: the head's inner lips overlap at rest (gap " +
+                FormatNumber(rest_mm_) + " mm)");
+}
+
+LipGap::~LipGap() = default;
+
+double LipGap::Mm(const RigParams& params) const {
+  const Eigen::Matrix3Xd at = solver_->Points(WithoutHead(rig_, params));
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) sum += at(1, 2 * i) - at(1, 2 * i + 1);
+  return mm_per_unit_ * sum / 3.0;
+}
+
+void LipGap::Seal(RigParams* params, double fraction) const {
+  // Each pair drawn together about its midpoint until it is no further apart than `fraction`
+  // of its rest gap; the solve's prior keeps the rest of the face where it is.
+  const Eigen::Matrix3Xd at_rest = solver_->Points(rig_.Neutral());
   RigParams pose = WithoutHead(rig_, *params);
-  const Eigen::Matrix3Xd now = solver.Points(pose);
-  Eigen::Matrix3Xd targets = now;
+  Eigen::Matrix3Xd targets = solver_->Points(pose);
   for (int i = 0; i < 3; ++i) {
-    const double gap = now(1, 2 * i) - now(1, 2 * i + 1);
+    const double gap = targets(1, 2 * i) - targets(1, 2 * i + 1);
     const double rest_gap = at_rest(1, 2 * i) - at_rest(1, 2 * i + 1);
     const double close = std::max(0.0, gap - fraction * rest_gap);
     targets(1, 2 * i) -= 0.5 * close;
     targets(1, 2 * i + 1) += 0.5 * close;
   }
-  const std::vector<double> weights(points.size(), 1.0);
-  solver.Solve3d(targets, weights, &pose);
+  solver_->Solve3d(targets, std::vector<double>(6, 1.0), &pose);
   for (size_t i = 0; i < params->values.size(); ++i) {
-    const std::string& name = rig_.params()[i].name;
-    if (name.rfind("head_", 0) != 0) params->values[i] = pose.values[i];
+    if (rig_.params()[i].name.rfind("head_", 0) != 0) params->values[i] = pose.values[i];
   }
 }
 
@@ -99,7 +92,9 @@ Timeline KeepLipContacts(const Timeline& timeline, double fps, const Rig& source
     const double gap = source_gap.Mm(a);
     if (gap <= source_gap.rest_mm() + tolerance_mm) {
       const double pressed = std::clamp(gap / source_gap.rest_mm(), 0.0, 1.0);
-      if (target_gap.Mm(b) > pressed * target_gap.rest_mm()) target_gap.Seal(&b, pressed);
+      // (A hundredth of a millimetre is below any rig's or mesh file's precision: the same head
+      // read back from a file is left as it is.)
+      if (target_gap.Mm(b) > pressed * target_gap.rest_mm() + 0.01) target_gap.Seal(&b, pressed);
     }
     values.push_back(b.values);
   }

@@ -312,9 +312,11 @@ FrameFit PointSolver::Solve(Problem& problem, RigParams* params, RigidPose* pose
         hessian(i, i) += sparse * u2;
       }
     }
-    // Levenberg's damping keeps the pose's and weakly seen parameters' steps bounded.
-    hessian.diagonal() *= 1.0 + 1e-6;
-    hessian.diagonal().array() += 1e-9;
+    // Levenberg-Marquardt damping (1e-3 of each curvature, and a floor of 1e-6 of the
+    // largest) keeps the steps of the pose and of directions the points barely see bounded.
+    const double floor = 1e-6 * std::max(hessian.diagonal().maxCoeff(), 1e-12);
+    hessian.diagonal() *= 1.0 + 1e-3;
+    hessian.diagonal().array() += floor;
     // The active set: parameters on a bound that the gradient pushes outward stay there.
     std::vector<int> free;
     for (int i = 0; i < n; ++i) {

@@ -15,9 +15,11 @@ struct Biquad {
   double b0, b1, b2, a1, a2;
 };
 
-// The second-order Butterworth low-pass by the bilinear transform, the cutoff pre-warped.
+// The second-order Butterworth low-pass by the bilinear transform, the cutoff pre-warped. Run
+// forward and backward its gain is squared, so the cutoff is raised by Winter's correction
+// (1 / 0.802 for two passes of a second-order filter) to put the -3 dB point at `cutoff_hz`.
 Biquad Butterworth(double cutoff_hz, double rate) {
-  const double k = std::tan(M_PI * cutoff_hz / rate);
+  const double k = std::tan(M_PI * std::min(cutoff_hz / 0.802, 0.49 * rate) / rate);
   const double q = std::sqrt(2.0);
   const double norm = 1.0 / (1.0 + q * k + k * k);
   Biquad f;

@@ -7,6 +7,7 @@
 
 #include "facies/core/error.h"
 #include "facies/core/limits.h"
+#include "facies/mocap/lip_contact.h"
 #include "facies/mocap/synthetic_take.h"
 #include "frame_timeline.h"
 
@@ -39,6 +40,57 @@ double Median(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
   return values[values.size() / 2];
+}
+
+// The take's frames at whole multiples of 1 / rate from its first: each frame in the slot of
+// its time (the first one there wins), empty slots missing (NaN points, confidence 0).
+LandmarkTake OnEvenGrid(const LandmarkTake& take) {
+  const int frames = take.NumFrames();
+  if (frames == 0) return take;
+  const double t0 = take.times.front();
+  const int64_t slots = std::llround((take.times.back() - t0) * take.rate) + 1;
+  if (slots == frames) return take;
+  CheckTiming(static_cast<double>(slots - 1) / take.rate, take.rate, "landmark take");
+  LandmarkTake out;
+  out.rate = take.rate;
+  out.times.resize(slots);
+  for (int64_t k = 0; k < slots; ++k) out.times[k] = t0 + static_cast<double>(k) / take.rate;
+  out.points.assign(slots * kTrackedLandmarks, Vec2f::Constant(NAN));
+  out.confidence.assign(slots, 0.0f);
+  if (!take.points_3d.empty())
+    out.points_3d.assign(slots * kTrackedLandmarks, Vec3f::Constant(NAN));
+  if (!take.gaze.empty()) out.gaze.assign(slots, Vec2f::Constant(NAN));
+  std::vector<char> taken(slots, 0);
+  for (int f = 0; f < frames; ++f) {
+    const int64_t k =
+        std::clamp<int64_t>(std::llround((take.times[f] - t0) * take.rate), 0, slots - 1);
+    if (taken[k]) continue;
+    taken[k] = 1;
+    out.confidence[k] = take.confidence[f];
+    for (int i = 0; i < kTrackedLandmarks; ++i) {
+      out.points[k * kTrackedLandmarks + i] = take.At(f, i);
+      if (!take.points_3d.empty())
+        out.points_3d[k * kTrackedLandmarks + i] =
+            take.points_3d[static_cast<size_t>(f) * kTrackedLandmarks + i];
+    }
+    if (!take.gaze.empty()) out.gaze[k] = take.gaze[f];
+  }
+  return out;
+}
+
+void ThrowIfNothingSolved(const TakeSolution& solution, const std::string& why) {
+  for (const TakeFrame& frame : solution.frames) {
+    if (!frame.held) return;
+  }
+  throw Error("nothing to solve in " + std::to_string(solution.frames.size()) + " frames: " + why);
+}
+
+// Lips that touch in the solve (within lip_contact_mm of their rest gap: the noise of the
+// markers leaves them a little apart) are sealed on the rig itself (lip_contact.h).
+Timeline SealedLips(Timeline timeline, double rate, const Rig& rig,
+                    const TakeSolveOptions& options) {
+  if (!(options.lip_contact_mm > 0) || rig.rest().landmarks.size() != 68) return timeline;
+  return KeepLipContacts(timeline, rate, rig, rig, options.lip_contact_mm);
 }
 
 void Progress(const TakeSolveOptions& options, int done, int frames) {
@@ -129,6 +181,9 @@ TakeSolution SolveMarkerTake(const MarkerTake& measured, const Rig& rig, const M
       TakeFrame frame;
       frame.time = f / take.rate;
       frame.head = FitHeadPose(actor.rigid_points, rigid, options.rigid_outlier_mm / mm);
+      // A slipped marker stays out of the solve too.
+      if (frame.head.ok && frame.head.rejected >= 0)
+        rigid[frame.head.rejected] = Eigen::Vector3d::Constant(NAN);
       if (frame.head.ok) {
         pose = frame.head.pose, have_pose = true;
         frame.head.rms *= mm;
@@ -161,7 +216,9 @@ TakeSolution SolveMarkerTake(const MarkerTake& measured, const Rig& rig, const M
       Progress(options, f + 1, frames);
     }
   }
-  solution.animation.timeline = internal::FrameTimeline(solved_rig, values, take.rate);
+  ThrowIfNothingSolved(solution, "no frame has 3 rigid markers and a skin marker seen");
+  solution.animation.timeline = SealedLips(internal::FrameTimeline(solved_rig, values, take.rate),
+                                           take.rate, solved_rig, options);
   solution.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return solution;
@@ -171,7 +228,10 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
                                const TrackingCamera& tracking, const TakeSolveOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   tracked.Validate("landmark take");
-  LandmarkTake take = tracked;
+  // A tracker that lost the face leaves rows out: the frames go onto an even grid at the take's
+  // rate, lost ones missing, so that the animation keeps the video's time.
+  const LandmarkTake even = OnEvenGrid(tracked);
+  LandmarkTake take = even;
   FillShortGaps(options.fill_gaps_s, &take);
   LowPassFilter(std::min(options.filter_hz < 0 ? 6.0 : options.filter_hz, 0.45 * take.rate), &take);
   options.solve.Check();
@@ -195,7 +255,7 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
     for (int i = 0; i < kTrackedLandmarks; ++i) {
       const Vec2f& p = take.At(f, i);
       pixels->col(i) = p.cast<double>();
-      const double measured = tracked.At(f, i).allFinite() ? 1.0 : options.filled_weight;
+      const double measured = even.At(f, i).allFinite() ? 1.0 : options.filled_weight;
       (*weights)[i] = p.allFinite() ? measured * landmark_weight[i] * take.confidence[f] : 0.0;
       seen += p.allFinite();
     }
@@ -240,7 +300,7 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
   bool have_reference = false;
   if (neutral >= frames)
     throw Error("neutral frame " + std::to_string(neutral) + ": the take has " +
-                std::to_string(frames) + " frames");
+                std::to_string(frames) + " frames (0.." + std::to_string(frames - 1) + ")");
   if (neutral >= 0 && pixels_of(neutral, &pixels, &weights) >= 20) {
     // Each frame of the held neutral face (0.2 s) placed alone, its misses averaged: one
     // frame's tracker noise would otherwise be taken for the actor's shape.
@@ -302,18 +362,25 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
       frame.head_angles_deg = HeadAngles(reference_pose.rotation.transpose() * pose.rotation);
     }
     RigParams out = params;
-    if (!take.gaze.empty() && take.gaze[f].allFinite()) {
-      // OpenFace's angles (atan2 of the gaze vector in the camera's frame, x right, y down):
-      // x positive when the subject looks to their own left (the camera's right), as the rig's
-      // yaw; y positive when they look down, against the rig's pitch.
+    if (!take.gaze.empty() && take.gaze[f].allFinite() && have_pose) {
+      // OpenFace's angles are the gaze's direction in the camera's frame (x right, y down,
+      // looking along -z toward the camera: x = atan2(g.x, -g.z), y = atan2(g.y, -g.z));
+      // turned into the head's frame, so a head turn is not counted twice.
+      const Eigen::Vector3d in_camera =
+          Eigen::Vector3d(std::tan(take.gaze[f].x()), std::tan(take.gaze[f].y()), -1.0)
+              .normalized();
+      const Eigen::Vector3d g = pose.rotation.transpose() * in_camera;
+      // The rig's yaw turns +z toward +x (the subject's left), its pitch up toward +y.
+      const double yaw_rad = std::atan2(g.x(), g.z());
+      const double pitch_rad = std::atan2(g.y(), std::hypot(g.x(), g.z()));
       const EyesSpec& eyes = rig.spec().eyes;
       for (int e = 0; e < 2; ++e) {
         if (yaw[e] >= 0)
-          out.values[yaw[e]] = static_cast<float>(
-              std::clamp(take.gaze[f].x() / (eyes.max_yaw_deg * kDegrees), -1.0, 1.0));
+          out.values[yaw[e]] =
+              static_cast<float>(std::clamp(yaw_rad / (eyes.max_yaw_deg * kDegrees), -1.0, 1.0));
         if (pitch[e] >= 0)
           out.values[pitch[e]] = static_cast<float>(
-              std::clamp(-take.gaze[f].y() / (eyes.max_pitch_deg * kDegrees), -1.0, 1.0));
+              std::clamp(pitch_rad / (eyes.max_pitch_deg * kDegrees), -1.0, 1.0));
       }
     }
     if (options.head_tracks) SetHead(rig, frame.head_angles_deg, &out);
@@ -321,7 +388,9 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
     solution.frames.push_back(frame);
     Progress(options, f + 1, frames);
   }
-  solution.animation.timeline = internal::FrameTimeline(rig, values, take.rate);
+  ThrowIfNothingSolved(solution, "the tracker found the face (20 landmarks or more) in no frame");
+  solution.animation.timeline =
+      SealedLips(internal::FrameTimeline(rig, values, take.rate), take.rate, rig, options);
   solution.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return solution;

@@ -265,8 +265,9 @@ TEST(LandmarkTakeSolveTest, OpenFacesGazeAnglesTurnTheEyes) {
   const float yaw = 0.2f / (rig.spec().eyes.max_yaw_deg * float(M_PI) / 180.0f);
   const float pitch = 0.1f / (rig.spec().eyes.max_pitch_deg * float(M_PI) / 180.0f);
   for (const char* side : {"left", "right"}) {
-    EXPECT_NEAR(params.values[rig.FindParam(std::string("eye_yaw_") + side)], yaw, 1e-5);
-    EXPECT_NEAR(params.values[rig.FindParam(std::string("eye_pitch_") + side)], pitch, 1e-5);
+    // In the head's frame: the solved head faces the camera up to the tracker's noise.
+    EXPECT_NEAR(params.values[rig.FindParam(std::string("eye_yaw_") + side)], yaw, 0.02);
+    EXPECT_NEAR(params.values[rig.FindParam(std::string("eye_pitch_") + side)], pitch, 0.02);
   }
 }
 

@@ -15,6 +15,7 @@
 #include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/mocap/landmark_take.h"
+#include "facies/mocap/lip_contact.h"
 #include "facies/mocap/marker_io.h"
 #include "facies/mocap/marker_set.h"
 #include "facies/mocap/synthetic_take.h"
@@ -58,6 +59,8 @@ bool IsLandmarkTake(const TrackOptions& options) {
 }
 
 TrackingCamera CameraFor(const TrackOptions& options) {
+  if (!options.camera.empty() && !options.video_size.empty())
+    throw Error("--video-size: the camera file (--camera) says the video's size; give one");
   if (!options.camera.empty()) return ReadTrackingCamera(options.camera);
   int width = 640, height = 480;  // OpenFace's assumption without a calibration
   if (!options.video_size.empty()) {
@@ -87,14 +90,25 @@ void RunTrack(const TrackOptions& options) {
     CheckNotAnInput(options.report, {options.input, options.markers, options.camera, options.mesh,
                                      options.rig, options.output});
     CheckOutputFolder(options.report);
+    // Neither file exists yet, so CheckNotAnInput cannot tell them apart by identity.
+    if (std::filesystem::weakly_canonical(std::filesystem::absolute(options.report)) ==
+        std::filesystem::weakly_canonical(std::filesystem::absolute(options.output)))
+      throw Error("--report: '" + options.report + "' is also the output (-o)");
   }
-  const bool video =
-      AnimationFormatFor(options.output, write, CliAnimationFormats()).name() == "mp4";
+  const std::string format =
+      AnimationFormatFor(options.output, write, CliAnimationFormats()).name();
+  if (format == "wav" || format == "tsv" || format == "rhubarb-json")
+    throw Error(options.output + ": a take has no " +
+                (format == "wav" ? std::string("sound") : std::string("spoken phonemes")) +
+                " to write as " + format + " (write .glb, .json, .csv, .pc2, .obj or .mp4)");
+  const bool video = format == "mp4";
   CheckOutputFolder(options.output);
+  // The head to drive, before the solve: a bad --mesh fails at once.
+  const Rig solve_rig = LoadRig("", options.rig);
+  const Rig rig = options.mesh.empty() ? solve_rig : LoadRig(options.mesh, options.rig);
 
   // The solve runs on the built-in head with the rig (the actor's own head fitted from the
   // neutral frame); the result drives the output head.
-  const Rig solve_rig = LoadRig("", options.rig);
   TakeSolveOptions solve;
   solve.filter_hz = options.filter_hz;
   solve.actor.neutral_frame = options.neutral_frame;
@@ -110,23 +124,44 @@ void RunTrack(const TrackOptions& options) {
       bar->Update(done);
     }
   };
+  // The solve's own errors are about the take (too few markers, a neutral frame past its end):
+  // they name it.
+  const auto naming_the_take = [&](const auto& solve_it) {
+    try {
+      return solve_it();
+    } catch (const Error& e) {
+      const std::string what = e.what();
+      if (what.starts_with(options.input)) throw;
+      throw Error(options.input + ": " + what);
+    }
+  };
+  const auto check_neutral = [&](int frames) {
+    if (options.neutral_frame >= frames)
+      throw Error(options.input + ": --neutral-frame " + std::to_string(options.neutral_frame) +
+                  ": the take has " + std::to_string(frames) + " frames (0.." +
+                  std::to_string(frames - 1) + ")");
+  };
   TakeSolution solution = [&] {
     if (IsLandmarkTake(options)) {
       if (!options.markers.empty())
         throw Error("--markers: a landmark take has the tracker's 68 points; no marker set");
-      return SolveLandmarkTake(ReadLandmarkTake(options.input), solve_rig, CameraFor(options),
-                               solve);
+      const LandmarkTake take = ReadLandmarkTake(options.input);
+      check_neutral(take.NumFrames());
+      const TrackingCamera camera = CameraFor(options);
+      return naming_the_take([&] { return SolveLandmarkTake(take, solve_rig, camera, solve); });
     }
     if (!options.camera.empty() || !options.video_size.empty())
       throw Error("--camera and --video-size are for landmark takes; this is a marker take");
     const MarkerTake take = ReadMarkerTake(options.input);
+    check_neutral(take.NumFrames());
     const MarkerSet set = options.markers.empty()
                               ? DefaultMarkerSet(solve_rig.rest())
                               : ReadMarkerSet(options.markers, solve_rig.rest());
     std::unique_ptr<MorphableHead> model;
     if (solve.actor.identity && solve.actor.neutral_frame >= 0)
       model = std::make_unique<MorphableHead>(MorphableHead::Load());
-    return SolveMarkerTake(take, solve_rig, set, solve, model.get());
+    return naming_the_take(
+        [&] { return SolveMarkerTake(take, solve_rig, set, solve, model.get()); });
   }();
   std::printf("%s\n", solution.Summary().c_str());
   if (solution.actor.calibrated) {
@@ -137,12 +172,14 @@ void RunTrack(const TrackOptions& options) {
   for (const std::string& label : solution.actor.unused)
     std::fprintf(stderr, "facies: note: marker '%s' is not in the marker set; left out\n",
                  label.c_str());
-  if (!options.report.empty()) {
-    WriteFileAtomically(options.report, solution.FrameTable());
-    std::printf("wrote %s (%zu frames)\n", options.report.c_str(), solution.frames.size());
+  for (const std::string& label : solution.actor.never_seen)
+    std::fprintf(stderr, "facies: note: marker '%s' has no valid sample in the take; left out\n",
+                 label.c_str());
+  if (!options.mesh.empty()) {
+    // Another head: where the lips touch on the actor's, they are sealed on this one too.
+    const Timeline& solved = solution.animation.timeline;
+    solution.animation.timeline = KeepLipContacts(solved, solved.fps, *solution.actor_rig, rig);
   }
-
-  const Rig rig = options.mesh.empty() ? solve_rig : LoadRig(options.mesh, options.rig);
 #if FACIES_WITH_RENDER
   std::unique_ptr<Renderer> renderer;
   if (video) renderer = std::make_unique<Renderer>();
@@ -151,6 +188,11 @@ void RunTrack(const TrackOptions& options) {
   const AnimationFormats formats = CliAnimationFormats();
 #endif
   WriteAnimationFile(solution.animation, rig, options.output, write, formats, inputs, video);
+  // Last, so that a take whose animation could not be written leaves no report behind.
+  if (!options.report.empty()) {
+    WriteFileAtomically(options.report, solution.FrameTable());
+    std::printf("wrote %s (%zu frames)\n", options.report.c_str(), solution.frames.size());
+  }
 }
 
 struct MarkersOptions {

@@ -51,7 +51,8 @@ class ArkitRetargeter {
 };
 
 // The timeline sampled at `fps` and refitted as "arkit:" tracks (linear keys per frame; tracks
-// that stay at 0 are left out), for ARKit CSV and ARKit morph-target exports.
+// that stay at 0 are left out), for ARKit CSV and ARKit morph-target exports. The head's turn
+// (head_yaw, head_pitch, head_roll) is no blendshape: the face is fitted without it.
 Timeline RetargetToArkit(const Timeline& timeline, const Rig& rig, double fps);
 
 }  // namespace facies

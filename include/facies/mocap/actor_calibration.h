@@ -37,7 +37,8 @@ struct MarkerActor {
   std::vector<std::string> rigid_names, skin_names;
   std::vector<Eigen::Vector3d> rigid_points;
   std::vector<SolvePoint> skin_points;
-  std::vector<std::string> unused;  // labels of the take that the set does not place
+  std::vector<std::string> unused;      // labels of the take that the set does not place
+  std::vector<std::string> never_seen;  // labels of the set that the take never sees
   // At the neutral frame: marker RMS (mm) on the input head after a rigid alignment, and on
   // the personal head; whether the identity was fitted.
   double rms_before_mm = 0.0, rms_after_mm = 0.0;

@@ -30,7 +30,7 @@ struct HeadPoseFit {
   int rejected = -1;  // the marker left out as an outlier, or -1
 };
 
-// The pose taking model[i] to measured[i] for the markers whose measured point is finite.
+// The pose taking model[i] to measured[i] for the markers whose two points are finite.
 // With 4 or more, a marker whose residual exceeds `outlier` (points' units) and three times
 // the median is left out once and the pose refitted (a slipped or mislabelled marker).
 HeadPoseFit FitHeadPose(const std::vector<Eigen::Vector3d>& model,

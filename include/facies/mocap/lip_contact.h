@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 
 #include "facies/anim/timeline.h"
 #include "facies/rig/rig.h"
@@ -20,6 +21,8 @@ class LipGap {
   // Needs the 68 landmarks (Multi-PIE order); throws facies::Error otherwise. Keeps a
   // reference to the rig.
   explicit LipGap(const Rig& rig);
+  ~LipGap();
+  // Not thread-safe (the solver keeps scratch).
   double Mm(const RigParams& params) const;
   double rest_mm() const { return rest_mm_; }
   // Moves `params` as little as possible so that each pair's gap is at most `fraction` of its
@@ -28,7 +31,8 @@ class LipGap {
 
  private:
   const Rig& rig_;
-  std::array<std::pair<int32_t, int32_t>, 3> pairs_;
+  // The six inner-lip points on a rig restricted to them (marker_solver.h), built once.
+  std::unique_ptr<class PointSolver> solver_;
   double mm_per_unit_ = 10.0;
   double rest_mm_ = 0.0;
 };

@@ -30,11 +30,13 @@ struct SolvePoint {
 struct MarkerSolveOptions {
   double noise_mm = 0.5;  // a 3D point's measurement noise (its residual's unit)
   double noise_px = 1.0;  // a 2D point's
-  // Weight of a parameter's change from the previous frame, per (range)^2, against one
-  // point's squared residual in noise units: larger is smoother and slower to follow.
+  // The priors weigh a parameter by the face motion it makes (its RMS over the face area across
+  // its range, in the residuals' noise units): smoothness is the weight of the squared face
+  // motion of a parameter's change from the previous frame, against one point's squared
+  // residual; larger is smoother and slower to follow.
   double smoothness = 0.5;
-  // Weight of |value| / range per parameter (an L1 prior: muscles that are not needed stay at
-  // rest, so that similar muscles do not share a motion).
+  // The weight of the face motion a parameter makes at its value (an L1 prior: muscles that are
+  // not needed stay at rest, so that similar muscles do not share a motion).
   double sparsity = 1.0;
   int iterations = 6;  // Gauss-Newton iterations per frame at most
   // Parameters never solved (besides the head's, which the pose carries): names, or a prefix

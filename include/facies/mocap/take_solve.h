@@ -34,6 +34,9 @@ struct TakeSolveOptions {
   double filled_weight = 0.5;
   // The head's turn (relative to the neutral frame's) as the rig's head_yaw/pitch/roll tracks.
   bool head_tracks = true;
+  // Inner lips within this of their rest gap touch, and are sealed (lip_contact.h); 0: left
+  // as solved.
+  double lip_contact_mm = 0.5;
   // Rigid markers further than this from the skull's fit are left out as slipped (mm).
   double rigid_outlier_mm = 3.0;
   // 2D: the weight of the jawline's 17 landmarks, which trackers put on the silhouette rather
