@@ -19,7 +19,7 @@ option(FACIES_WERROR "Treat compiler warnings as errors (CI turns it on: .ci/run
 # The optional modules, each with the dependencies only it needs: turn one off to build without
 # them (docs/architecture.md, "Optional modules"). core, model, rig, anim, physics and mocap
 # are always built.
-option(FACIES_WITH_SPEECH "Build the speech module (espeak-ng, libsndfile, libsamplerate; GPL)" ON)
+option(FACIES_WITH_SPEECH "Build the speech module (espeak-ng, libsndfile, libsamplerate, PocketSphinx; GPL)" ON)
 option(FACIES_WITH_RENDER "Build the render module (EGL, libepoxy)" ON)
 option(FACIES_WITH_CAPTURE "Build the capture and calibrate modules (Ceres)" ON)
 # calibrate follows capture: the option is there to drop a dependency, and the two are the

@@ -22,4 +22,17 @@ if(FACIES_WITH_SPEECH)
   pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
   pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
   pkg_check_modules(SAMPLERATE REQUIRED IMPORTED_TARGET samplerate)
+  # Speech recognition (speech/recognizer.h); its en-us model is pocketsphinx-en-us's.
+  pkg_check_modules(POCKETSPHINX REQUIRED IMPORTED_TARGET pocketsphinx sphinxbase)
+  # Debian's pocketsphinx.pc names /usr/include/sphinxbase, which multiarch moved under
+  # /usr/include/<triplet>/: keep the folders that exist, or CMake refuses the target.
+  get_target_property(_ps_includes PkgConfig::POCKETSPHINX INTERFACE_INCLUDE_DIRECTORIES)
+  set(_ps_existing)
+  foreach(_dir IN LISTS _ps_includes)
+    if(EXISTS "${_dir}")
+      list(APPEND _ps_existing "${_dir}")
+    endif()
+  endforeach()
+  set_target_properties(PkgConfig::POCKETSPHINX PROPERTIES
+    INTERFACE_INCLUDE_DIRECTORIES "${_ps_existing}")
 endif()

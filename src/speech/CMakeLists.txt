@@ -6,6 +6,7 @@ facies_add_library(NAME speech
     dialogue_table.cc
     mfcc.cc
     mouth_cues.cc
+    recognizer.cc
     speak.cc
     speech_formats.cc
     spoken_scene.cc
@@ -13,4 +14,5 @@ facies_add_library(NAME speech
     synthesizer.cc
     visemes.cc
   PUBLIC_DEPS facies::core facies::rig facies::anim Eigen3::Eigen
-  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json PkgConfig::ESPEAK PkgConfig::SNDFILE PkgConfig::SAMPLERATE)
+  PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json PkgConfig::ESPEAK PkgConfig::SNDFILE PkgConfig::SAMPLERATE
+    PkgConfig::POCKETSPHINX)

@@ -86,4 +86,46 @@ SpokenAnimation Speak(std::string_view text, const Audio& recording, const Rig& 
   return out;
 }
 
+SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions& options) {
+  options.Check();
+  Recognition recognition = Recognize(recording, options.recognizer);
+  Utterance utterance;
+  utterance.audio = recording;
+  for (const RecognizedSegment& word : recognition.words) {
+    if (word.label != "SIL") utterance.words.push_back({word.label, word.start});
+  }
+  size_t word = 0;
+  for (const RecognizedSegment& phone : recognition.phones) {
+    Phoneme phoneme{ArpabetToIpa(phone.label), phone.start, phone.end, -1};
+    if (!phoneme.IsPause() && !utterance.words.empty()) {
+      while (word + 1 < utterance.words.size() && utterance.words[word + 1].start <= phone.start)
+        ++word;
+      if (utterance.words[word].start <= phone.start) phoneme.word = static_cast<int>(word);
+    }
+    utterance.phonemes.push_back(std::move(phoneme));
+  }
+  SpokenAnimation out = SpeakUtterance(std::move(utterance), rig, options);
+  double confidence = 0.0;
+  int words = 0;
+  for (const RecognizedSegment& w : recognition.words) {
+    if (w.label == "SIL") continue;
+    confidence += w.confidence;
+    ++words;
+  }
+  char line[200];
+  if (options.recognizer.mode == RecognizerMode::kWords) {
+    std::snprintf(line, sizeof line,
+                  "recognised %d words (mean confidence %.2f) and %zu phones in the %.2f s "
+                  "recording (%.0f ms)",
+                  words, words > 0 ? confidence / words : 0.0, recognition.phones.size(),
+                  recognition.duration, recognition.seconds * 1000);
+  } else {
+    std::snprintf(line, sizeof line, "recognised %zu phones in the %.2f s recording (%.0f ms)",
+                  recognition.phones.size(), recognition.duration, recognition.seconds * 1000);
+  }
+  out.notes.insert(out.notes.begin(), line);
+  out.recognition = std::move(recognition);
+  return out;
+}
+
 }  // namespace facies

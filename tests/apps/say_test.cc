@@ -66,7 +66,7 @@ TEST(SayTest, BadInputIsAClearErrorAndWritesNothing) {
       {"say '?! ...' -o x.tsv", "only punctuation, symbols or emoji"},
       {"say '😀🎉' -o x.tsv", "only punctuation, symbols or emoji"},
       {"say hi --voice en-uss -o x.tsv", "did you mean 'en-us'"},
-      {"say --audio nothing.wav -o x.tsv", "needs its transcript"},
+      {"say --audio nothing.wav -o x.tsv", "nothing.wav"},
       {"say --audio notes.txt --text hi -o x.tsv", "notes.txt: not an audio file"},
       {"say hi -o x.avi", "unknown animation format '.avi'"},
       {"say hi -o missing/x.tsv", "the folder 'missing' does not exist"},
@@ -98,6 +98,21 @@ TEST(SayTest, ARecordingWithItsTranscript) {
   ASSERT_EQ(run.code, 0) << run.err;
   EXPECT_THAT(run.err, HasSubstr("aligned the transcript"));
   EXPECT_THAT(test::ReadBytes(dir / "cues.tsv"), HasSubstr("\tA\n"));  // the m of "morning"
+}
+
+TEST(SayTest, ARecordingAloneIsRecognised) {
+  test::TempDir dir;
+  ASSERT_EQ(
+      Facies("say 'Good morning, everyone.' --voice en-us+f2 --rate 150 -o rec.wav", dir).code, 0);
+  for (const char* mode : {"words", "phonetic"}) {
+    const auto run =
+        Facies(std::string("say --audio rec.wav --recognizer ") + mode + " -o cues.tsv", dir);
+    ASSERT_EQ(run.code, 0) << run.err;
+    EXPECT_THAT(run.err, HasSubstr("recognised")) << mode;
+    const std::string cues = test::ReadBytes(dir / "cues.tsv");
+    EXPECT_THAT(cues, HasSubstr("\tX\n")) << mode;  // the silence before and after
+    EXPECT_GT(std::count(cues.begin(), cues.end(), '\n'), 4) << mode << cues;
+  }
 }
 
 TEST(SayTest, BatchDoesEveryLineOnceAndSkipsWhatIsDone) {

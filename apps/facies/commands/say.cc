@@ -1,7 +1,7 @@
-// facies say "TEXT" -o hello.mp4 | --audio voice.wav --text "transcript" | --batch lines.tsv -o
-// dir/: text (or a recording and its transcript) -> phonemes -> visemes -> muscle motion ->
-// video with the voice, GLB (ARKit morph targets) + WAV, JSON timeline, ARKit CSV or Rhubarb
-// mouth cues.
+// facies say "TEXT" -o hello.mp4 | --audio voice.wav [--text "transcript"] | --batch lines.tsv
+// -o dir/: text (or a recording, with its transcript or recognised) -> phonemes -> visemes ->
+// muscle motion -> video with the voice, GLB (ARKit morph targets) + WAV, JSON timeline, ARKit
+// CSV or Rhubarb mouth cues.
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -33,6 +33,7 @@ struct SayOptions {
   bool still = false;
   bool basic_shapes = false;
   int jobs = 0;
+  std::string recognizer = "words";
   PhysicsFlags physics;
 };
 
@@ -45,6 +46,8 @@ SpeakOptions SpeakOptionsOf(const SayOptions& o) {
   options.emotions = ParseAssignments(o.emotions, "--emotion");
   if (o.still) options.life = LifeOptions::Still();
   options.fps = o.fps;
+  options.recognizer.mode =
+      o.recognizer == "phonetic" ? RecognizerMode::kPhonetic : RecognizerMode::kWords;
   return options;
 }
 
@@ -68,8 +71,9 @@ AnimationWriteOptions WriteOptionsOf(const SayOptions& o, const std::string& for
 // The text said (with the recording, when there is one) as an animation.
 Animation Said(const SayOptions& o, const std::string& text, const Rig& rig, bool notes) {
   const SpeakOptions options = SpeakOptionsOf(o);
-  const SpokenAnimation spoken =
-      o.audio.empty() ? Speak(text, rig, options) : Speak(text, ReadAudio(o.audio), rig, options);
+  const SpokenAnimation spoken = o.audio.empty() ? Speak(text, rig, options)
+                                 : text.empty()  ? Speak(ReadAudio(o.audio), rig, options)
+                                                 : Speak(text, ReadAudio(o.audio), rig, options);
   if (notes) PrintNotes(spoken.notes);
   return spoken.ToAnimation(o.audio);
 }
@@ -155,12 +159,7 @@ void RunSay(const SayOptions& o) {
     RunBatch(o, LoadRig(o.mesh, o.rig, o.physics));
     return;
   }
-  if (!o.audio.empty() && text.empty()) {
-    throw Error("--audio " + o.audio +
-                ": a recording needs its transcript (--text \"what is said\"): facies times the "
-                "transcript's phonemes on the recording; it does not recognise speech");
-  }
-  if (text.empty())
+  if (text.empty() && o.audio.empty())
     throw Error("nothing to say: give the text (facies say \"Hello.\" -o hello.mp4)");
   // Fail early on what does not need the speech: the format, the output's folder, the render
   // options.
@@ -186,7 +185,14 @@ void AddSayCommand(CLI::App& app) {
   command->add_option("text", o->text_argument, "What to say (UTF-8)");
   command->add_option("--text", o->text, "What to say; with --audio, the recording's transcript");
   command->add_option("--audio", o->audio,
-                      "A recording (WAV, FLAC, OGG) of the text: its timing and sound are used");
+                      "A recording (WAV, FLAC, OGG): with --text, its transcript is timed on it; "
+                      "alone, its speech is recognised (US English, PocketSphinx)");
+  command
+      ->add_option("--recognizer", o->recognizer,
+                   "With --audio alone: words (the word model, then their phones) or phonetic "
+                   "(phones directly, for any voice)")
+      ->check(CLI::IsMember({"words", "phonetic"}))
+      ->capture_default_str();
   command->add_option("--batch", o->batch,
                       "A dialogue table: one 'id<TAB>text' per line; -o names the folder");
   command->add_option("--voice", o->voice, "espeak-ng voice (see 'facies voices')")

@@ -16,6 +16,7 @@
 #include "facies/rig/rig.h"
 #include "facies/speech/alignment.h"
 #include "facies/speech/coarticulation.h"
+#include "facies/speech/recognizer.h"
 #include "facies/speech/synthesizer.h"
 #include "facies/speech/utterance.h"
 #include "facies/speech/visemes.h"
@@ -24,7 +25,8 @@ namespace facies {
 
 struct SpeakOptions {
   SynthesisOptions synthesis;
-  AlignmentOptions alignment;  // with a recording
+  AlignmentOptions alignment;    // with a recording and its transcript
+  RecognizerOptions recognizer;  // with a recording alone
   CoarticulationOptions coarticulation;
   // The expression the line is said with: emotion names and intensities ({"happiness", 0.5}),
   // held over the whole line in an additive layer below the speech.
@@ -47,7 +49,8 @@ struct SpokenAnimation {
   VisemeSequence visemes;
   // Layers, lowest first: "expression" (with emotions), "life" (unless still), "speech".
   Timeline timeline;
-  std::optional<AlignmentSummary> alignment;  // with a recording
+  std::optional<AlignmentSummary> alignment;  // with a recording and its transcript
+  std::optional<Recognition> recognition;     // with a recording alone
   // What a caller should tell the user: how the recording aligned, its warnings, phonemes the
   // viseme table does not know.
   std::vector<std::string> notes;
@@ -64,5 +67,8 @@ SpokenAnimation Speak(std::string_view text, const Rig& rig, const SpeakOptions&
 // the recording (DTW on MFCCs), and the recording is the sound.
 SpokenAnimation Speak(std::string_view text, const Audio& recording, const Rig& rig,
                       const SpeakOptions& options = {});
+// A recording alone: its phones recognised (recognizer.h, options.recognizer), the recording
+// the sound. Throws facies::Error as Recognize does.
+SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions& options = {});
 
 }  // namespace facies
