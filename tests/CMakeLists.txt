@@ -84,7 +84,7 @@ endif()
 if(FACIES_WITH_SPEECH)
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
-    speech/alignment_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc speech/speak_test.cc
+    speech/alignment_test.cc speech/pauses_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc speech/speak_test.cc
     speech/recognizer_test.cc
   DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
 endif()

@@ -6,6 +6,7 @@ facies_add_library(NAME speech
     dialogue_table.cc
     mfcc.cc
     mouth_cues.cc
+    pauses.cc
     recognizer.cc
     speak.cc
     speech_formats.cc

@@ -41,6 +41,8 @@ void SpeakOptions::Check() const {
   synthesis.Check();
   alignment.Check();
   coarticulation.Check();
+  pauses.Check();
+  recognizer.Check();
   for (const auto& [name, value] : emotions) {
     EmotionFromString(name);  // a clear error for a wrong name
     if (!(value >= 0.0f && value <= 1.0f)) {
@@ -72,6 +74,8 @@ SpokenAnimation Speak(std::string_view text, const Audio& recording, const Rig& 
   const Utterance synthetic = Synthesize(std::string(text), options.synthesis);
   AlignmentSummary summary;
   Utterance aligned = AlignUtterance(synthetic, recording, options.alignment, &summary);
+  // The warp spreads the transcript over the whole recording: its pauses are made rest.
+  CarvePauses(FindPauses(recording, options.pauses), &aligned);
   SpokenAnimation out = SpeakUtterance(std::move(aligned), rig, options);
   char line[160];
   std::snprintf(line, sizeof line,
@@ -104,6 +108,7 @@ SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions
     }
     utterance.phonemes.push_back(std::move(phoneme));
   }
+  CarvePauses(FindPauses(recording, options.pauses), &utterance);
   SpokenAnimation out = SpeakUtterance(std::move(utterance), rig, options);
   double confidence = 0.0;
   int words = 0;

@@ -16,6 +16,7 @@
 #include "facies/rig/rig.h"
 #include "facies/speech/alignment.h"
 #include "facies/speech/coarticulation.h"
+#include "facies/speech/pauses.h"
 #include "facies/speech/recognizer.h"
 #include "facies/speech/synthesizer.h"
 #include "facies/speech/utterance.h"
@@ -27,6 +28,7 @@ struct SpeakOptions {
   SynthesisOptions synthesis;
   AlignmentOptions alignment;    // with a recording and its transcript
   RecognizerOptions recognizer;  // with a recording alone
+  PauseOptions pauses;           // with a recording: its pauses are rest
   CoarticulationOptions coarticulation;
   // The expression the line is said with: emotion names and intensities ({"happiness", 0.5}),
   // held over the whole line in an additive layer below the speech.
