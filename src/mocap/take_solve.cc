@@ -311,6 +311,7 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
         1, std::min(frames - neutral,
                     static_cast<int>(std::lround(options.actor.neutral_seconds * take.rate))));
     std::vector<Eigen::Vector3d> sum(kTrackedLandmarks, Eigen::Vector3d::Zero());
+    std::vector<Eigen::Vector2d> sum_px(kTrackedLandmarks, Eigen::Vector2d::Zero());
     std::vector<int> count(kTrackedLandmarks, 0);
     RigidPose pose = initial_pose(neutral);
     for (int f = neutral; f < neutral + window; ++f) {
@@ -325,11 +326,20 @@ TakeSolution SolveLandmarkTake(const LandmarkTake& tracked, const Rig& rig,
         const Eigen::Vector3d across(miss.x() * c.z() / camera.intrinsics.fx,
                                      miss.y() * c.z() / camera.intrinsics.fy, 0.0);
         sum[i] += pose.rotation.transpose() * across;
+        sum_px[i] += miss;
         ++count[i];
       }
     }
+    // A mean miss is the actor's shape only where it stands out of the tracker's noise: each
+    // is shrunk by max(0, 1 - (2 sigma)^2 / |miss|^2), sigma the noise of a mean of `count`
+    // frames (James and Stein's estimator, at two standard deviations), so that on a face the
+    // rig fits a neutral's noise is not taken for its shape.
     for (int i = 0; i < kTrackedLandmarks; ++i) {
-      if (count[i] > 0) points[i].offset = (sum[i] / count[i]).cast<float>();
+      if (count[i] == 0) continue;
+      const double sigma = options.solve.noise_px / std::sqrt(static_cast<double>(count[i]));
+      const double miss2 = (sum_px[i] / count[i]).squaredNorm();
+      const double keep = miss2 > 0 ? std::max(0.0, 1.0 - 4.0 * sigma * sigma / miss2) : 0.0;
+      points[i].offset = (keep * sum[i] / count[i]).cast<float>();
     }
   }
   PointSolver solver(rig, points, options.solve);

@@ -238,16 +238,45 @@ TEST(LandmarkTakeSolveTest, RecoversTheFaceFromATrackersLandmarksThroughACamera)
   take_options.dropout = 0.1;
   take_options.head_turn_deg = 10.0;
   take_options.head_sway_mm = 20.0;
-  for (const Animation& truth : {TestAnimation(), MuscleAnimation()}) {
+  for (const bool muscles : {false, true}) {
+    const Animation truth = muscles ? MuscleAnimation() : TestAnimation();
     const LandmarkTake take = SampleLandmarkTake(truth, rig, camera, 60.0, take_options);
     const TakeSolution solved = SolveLandmarkTake(take, rig, camera);
     const RoundTrip result = Compare(truth, rig, solved, take_options.rate);
     std::printf(
-        "%s\nparams: rms %.3f of range, worst %s %.3f; face: median %.3f mm, worst %.3f mm\n",
+        "%s\nparams: rms %.4f of range, worst %s %.3f; face: median %.3f mm, worst %.3f mm\n",
         solved.Summary().c_str(), result.param_rms, result.worst_param.c_str(),
         result.worst_param_rms, result.face_rms_mm, result.worst_face_mm);
     EXPECT_LE(result.face_rms_mm, 2.0);
+    // An emotion's recipe is one of many muscle mixes that make its face (as in 3D).
+    if (muscles) {
+      EXPECT_LE(result.param_rms, 0.05);
+    }
   }
+}
+
+TEST(LandmarkTakeSolveTest, TheNeutralFrameTakesAnotherActorsShape) {
+  // Another actor's landmarks (a morphable identity) solved on the built-in head: the neutral
+  // frame's offsets take their shape out of the motion.
+  const Rig& rig = test::DefaultRig();
+  const MorphableHead model = MorphableHead::Load(FACIES_TEST_DATA_DIR);
+  Mesh actor_head = rig.rest();
+  actor_head.positions = model.Sample(5).positions;
+  const Rig actor = Rig::Build(rig.spec(), actor_head);
+  const TrackingCamera camera = DefaultTrackingCamera(1280, 720);
+  SyntheticTakeOptions take_options;
+  take_options.rate = 30.0;
+  take_options.noise = 1.0;
+  const Animation truth = MuscleAnimation();
+  const LandmarkTake take = SampleLandmarkTake(truth, actor, camera, 60.0, take_options);
+  TakeSolveOptions none;
+  none.actor.neutral_frame = -1;
+  const RoundTrip with = Compare(truth, actor, SolveLandmarkTake(take, rig, camera), 30.0);
+  const RoundTrip without = Compare(truth, actor, SolveLandmarkTake(take, rig, camera, none), 30.0);
+  std::printf("another actor in 2D: face %.3f mm (%.3f without the neutral), params %.3f (%.3f)\n",
+              with.face_rms_mm, without.face_rms_mm, with.param_rms, without.param_rms);
+  EXPECT_LE(with.face_rms_mm, 2.0);
+  EXPECT_LT(with.face_rms_mm, without.face_rms_mm);
 }
 
 TEST(LandmarkTakeSolveTest, OpenFacesGazeAnglesTurnTheEyes) {
