@@ -42,7 +42,7 @@ MarkerActor CalibrateActor(const Rig& rig, const MarkerSet& set, const MarkerTak
                            const ActorCalibrationOptions& options, const MorphableHead* model) {
   MarkerActor actor;
   const double take_mpu = take.meters_per_unit > 0 ? take.meters_per_unit : 0.001;
-  const double rig_mpu = rig.rest().meters_per_unit > 0 ? rig.rest().meters_per_unit : 0.01;
+  const double rig_mpu = rig.rest().MetersPerUnitOrCm();
   actor.units_per_take_unit = take_mpu / rig_mpu;
   const double mm = rig_mpu * 1000.0;
   std::vector<const MarkerPlacement*> rigid, skin;

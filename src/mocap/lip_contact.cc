@@ -42,7 +42,7 @@ LipGap::LipGap(const Rig& rig) : rig_(rig) {
   options.iterations = 8;
   options.fixed = {"eye_*", "eyelid_*", "head_*"};
   solver_ = std::make_unique<PointSolver>(rig, std::move(points), options);
-  if (rig.rest().meters_per_unit > 0) mm_per_unit_ = rig.rest().meters_per_unit * 1000.0;
+  mm_per_unit_ = 1000.0 * rig.rest().MetersPerUnitOrCm();
   rest_mm_ = Mm(rig.Neutral());
   if (!(rest_mm_ > 0.0))
     throw Error("keeping lip contact: the head's inner lips overlap at rest (gap " +

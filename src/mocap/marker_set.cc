@@ -50,7 +50,7 @@ MarkerSet MarkerSetFromJson(std::string_view text, std::string_view source_view,
   for (const Landmark& landmark : mesh.landmarks) landmark_names.push_back(landmark.name);
   // A marker's height is given in millimetres whatever the mesh's unit (centimetres when the
   // mesh does not say, as the built-in head).
-  const double meters_per_unit = mesh.meters_per_unit > 0.0 ? mesh.meters_per_unit : 0.01;
+  const double meters_per_unit = mesh.MetersPerUnitOrCm();
 
   MarkerSet set;
   std::map<std::string, size_t, std::less<>> seen;

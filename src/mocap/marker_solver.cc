@@ -73,7 +73,7 @@ PointSolver::PointSolver(const Rig& rig, std::vector<SolvePoint> points,
       v = static_cast<int32_t>(std::lower_bound(vertices.begin(), vertices.end(), v) -
                                vertices.begin());
   }
-  if (rig.rest().meters_per_unit > 0) mm_per_unit_ = rig.rest().meters_per_unit * 1000.0;
+  mm_per_unit_ = 1000.0 * rig.rest().MetersPerUnitOrCm();
 
   // The parameters the points see. The head's turn is the pose's business.
   const RigParams neutral = rig.Neutral();
@@ -116,16 +116,21 @@ PointSolver::PointSolver(const Rig& rig, std::vector<SolvePoint> points,
 }
 
 Eigen::Matrix3Xd PointSolver::Points(const RigParams& params) {
+  Eigen::Matrix3Xd out;
+  PointsInto(params, &out);
+  return out;
+}
+
+void PointSolver::PointsInto(const RigParams& params, Eigen::Matrix3Xd* out) {
   restricted_.DeformGeometry(params, &scratch_);
-  Eigen::Matrix3Xd out(3, points_.size());
+  out->resize(3, static_cast<Eigen::Index>(points_.size()));  // no allocation once sized
   for (size_t i = 0; i < points_.size(); ++i) {
     const SolvePoint& p = points_[i];
     Eigen::Vector3d x = p.offset.cast<double>();
     for (size_t k = 0; k < p.vertices.size(); ++k)
       x += p.weights[k] * scratch_.row(p.vertices[k]).cast<double>().transpose();
-    out.col(i) = x;
+    out->col(i) = x;
   }
-  return out;
 }
 
 FrameFit PointSolver::Solve3d(const Eigen::Matrix3Xd& targets, const std::vector<double>& weights,
@@ -262,7 +267,8 @@ FrameFit PointSolver::Solve(Problem& problem, RigParams* params, RigidPose* pose
   };
   Eigen::VectorXd r(m), r_step(m);
   auto objective = [&](const RigParams& at, const RigidPose& at_pose, Eigen::VectorXd* out) {
-    problem.eval(Points(at), at_pose, out->data());
+    PointsInto(at, &points_scratch_);
+    problem.eval(points_scratch_, at_pose, out->data());
     return 0.5 * out->squaredNorm() + prior(at);
   };
   double f = objective(*params, head, &r);
@@ -270,7 +276,8 @@ FrameFit PointSolver::Solve(Problem& problem, RigParams* params, RigidPose* pose
   RigParams probe = *params;
   for (int it = 0; it < options_.iterations; ++it) {
     fit.iterations = it + 1;
-    const Eigen::Matrix3Xd base = Points(*params);
+    Eigen::Matrix3Xd& base = base_scratch_;
+    PointsInto(*params, &base);
     // The Jacobian by forward differences of the restricted rig, stepping into the range.
     probe.values = params->values;
     for (int i = 0; i < p; ++i) {
@@ -279,7 +286,8 @@ FrameFit PointSolver::Solve(Problem& problem, RigParams* params, RigidPose* pose
       const double h = (x + 0.01 * range[i] <= hi[i] ? 1.0 : -1.0) * 0.01 * range[i];
       probe.values[q] = static_cast<float>(x + h);
       const double actual = double(probe.values[q]) - x;
-      problem.eval(Points(probe), head, r_step.data());
+      PointsInto(probe, &points_scratch_);
+      problem.eval(points_scratch_, head, r_step.data());
       jacobian.col(i) = (r_step - r) / actual;
       probe.values[q] = params->values[q];
     }

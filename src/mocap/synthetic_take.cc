@@ -26,9 +26,7 @@ RigidPose HeadMotion(double t, const SyntheticTakeOptions& options, double units
   return pose;
 }
 
-double MmPerUnit(const Rig& rig) {
-  return rig.rest().meters_per_unit > 0 ? rig.rest().meters_per_unit * 1000.0 : 10.0;
-}
+double MmPerUnit(const Rig& rig) { return 1000.0 * rig.rest().MetersPerUnitOrCm(); }
 
 void CheckOptions(const SyntheticTakeOptions& options) {
   if (!(options.rate >= 1.0 && options.rate <= 1000.0)) throw Error("rate: must be in 1..1000");

@@ -153,7 +153,7 @@ TakeSolution SolveMarkerTake(const MarkerTake& measured, const Rig& rig, const M
   solution.actor_rig = actor.rig;
   const Rig& solved_rig = *actor.rig;
   PointSolver solver(solved_rig, actor.skin_points, options.solve);
-  const double mm = (rig.rest().meters_per_unit > 0 ? rig.rest().meters_per_unit : 0.01) * 1000.0;
+  const double mm = 1000.0 * rig.rest().MetersPerUnitOrCm();
   const double u = actor.units_per_take_unit;
   const int frames = take.NumFrames();
   Progress(options, 0, frames);

@@ -120,7 +120,7 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   const Mesh& head = rig.rest();
   const int n = head.NumVertices();
   TissueMesh mesh;
-  mesh.meters_per_unit = head.meters_per_unit > 0 ? head.meters_per_unit : 0.01;
+  mesh.meters_per_unit = head.MetersPerUnitOrCm();
   const double unit = mesh.meters_per_unit;
 
   // The skin that may take part, and the triangles wholly in it.

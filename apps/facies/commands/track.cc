@@ -6,6 +6,8 @@
 // record them (noise, lost samples, head motion), to try a capture pipeline with.
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string_view>
 
 #include "commands/animation_output.h"
 #include "commands/commands.h"
@@ -45,17 +47,19 @@ struct TrackOptions {
   std::string output;
 };
 
-// Landmarks or markers: by extension, and for CSV by its header (a tracker's has x_0).
-bool IsLandmarkTake(const TrackOptions& options) {
+// Landmarks or markers: by extension, and for CSV by its header (a tracker's has x_0). A CSV
+// read to look at its header is kept in `text`, for the reader.
+bool IsLandmarkTake(const TrackOptions& options, std::optional<std::string>* text) {
   if (options.kind != "auto") return options.kind == "landmarks";
   const std::filesystem::path path(options.input);
   std::string extension = path.extension().string();
   for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (extension == ".json") return true;
   if (extension != ".csv") return false;
-  const std::string text = ReadFileToString(path);
-  const std::string header = text.substr(0, std::min<size_t>(text.size(), 1 << 16));
-  return header.find("x_0") != std::string::npos && header.find("y_0") != std::string::npos;
+  *text = ReadFileToString(path);
+  const std::string_view header = std::string_view(**text).substr(0, 1 << 16);
+  return header.find("x_0") != std::string_view::npos &&
+         header.find("y_0") != std::string_view::npos;
 }
 
 TrackingCamera CameraFor(const TrackOptions& options) {
@@ -142,17 +146,20 @@ void RunTrack(const TrackOptions& options) {
                   std::to_string(frames - 1) + ")");
   };
   TakeSolution solution = [&] {
-    if (IsLandmarkTake(options)) {
+    std::optional<std::string> text;
+    if (IsLandmarkTake(options, &text)) {
       if (!options.markers.empty())
         throw Error("--markers: a landmark take has the tracker's 68 points; no marker set");
-      const LandmarkTake take = ReadLandmarkTake(options.input);
+      const LandmarkTake take =
+          text ? LandmarkTakeFromCsv(*text, options.input) : ReadLandmarkTake(options.input);
       check_neutral(take.NumFrames());
       const TrackingCamera camera = CameraFor(options);
       return naming_the_take([&] { return SolveLandmarkTake(take, solve_rig, camera, solve); });
     }
     if (!options.camera.empty() || !options.video_size.empty())
       throw Error("--camera and --video-size are for landmark takes; this is a marker take");
-    const MarkerTake take = ReadMarkerTake(options.input);
+    const MarkerTake take =
+        text ? MarkerTakeFromCsv(*text, options.input) : ReadMarkerTake(options.input);
     check_neutral(take.NumFrames());
     const MarkerSet set = options.markers.empty()
                               ? DefaultMarkerSet(solve_rig.rest())

@@ -80,6 +80,9 @@ struct Mesh {
 
   // Size of one mesh unit in metres (0.01 for centimetres); 0 when unknown.
   double meters_per_unit = 0.0;
+  // meters_per_unit, or 0.01 when unknown: what code that measures in millimetres assumes of a
+  // head that does not say (the kit's heads are in centimetres).
+  double MetersPerUnitOrCm() const { return meters_per_unit > 0 ? meters_per_unit : 0.01; }
 
   int NumVertices() const { return static_cast<int>(positions.rows()); }
   int NumFaces() const { return static_cast<int>(face_offsets.size()) - 1; }

@@ -86,6 +86,8 @@ class PointSolver {
  private:
   struct Problem;
   FrameFit Solve(Problem& problem, RigParams* params, RigidPose* pose);
+  // Points() into `out`, which the solve's loop reuses (one per finite-difference column).
+  void PointsInto(const RigParams& params, Eigen::Matrix3Xd* out);
   const Rig& rig_;
   Rig restricted_;
   std::vector<SolvePoint> points_;  // vertices renumbered into restricted_
@@ -94,6 +96,7 @@ class PointSolver {
   std::vector<double> reach_mm_;  // per solved parameter: the face motion it makes (RMS, mm)
   double mm_per_unit_ = 10.0;
   Positions scratch_;
+  Eigen::Matrix3Xd points_scratch_, base_scratch_;
 };
 
 }  // namespace facies
