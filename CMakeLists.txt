@@ -31,6 +31,14 @@ include(GNUInstallDirs)
 include(FaciesDependencies)
 include(FaciesFlags)
 include(FaciesLibrary)
+# The Python package (python/, docs/python.md): on by default where pybind11, NumPy and the
+# Python headers are found (cmake/FaciesPython.cmake), off under the sanitizers (an
+# instrumented module does not load into a plain interpreter).
+include(FaciesPython)
+if(FACIES_SANITIZE)
+  set(FACIES_PYTHON_AVAILABLE OFF)
+endif()
+option(FACIES_PYTHON "Build the Python package (pybind11, NumPy)" ${FACIES_PYTHON_AVAILABLE})
 
 # Where the library finds its built-in assets: the source tree while developing, the
 # installed share/facies otherwise (see src/core/data_dir.cc).
@@ -86,6 +94,9 @@ if(FACIES_BUILD_EXAMPLES)
 endif()
 if(FACIES_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+if(FACIES_PYTHON)
+  add_subdirectory(python)
 endif()
 
 include(FaciesInstall)
