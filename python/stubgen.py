@@ -159,8 +159,8 @@ def main(path):
         "import numpy\nimport numpy.typing\n\n",
     ]
     for name, value in ext.__dict__.items():
-        if name.startswith("__") and name != "__version__":
-            continue
+        if name.startswith("_") and name != "__version__":
+            continue  # private: the benchmark helpers
         if isinstance(value, type):
             emit_class(out, value)
         elif callable(value):

@@ -374,6 +374,8 @@ class Rig():
     @property
     def rest(self) -> Mesh:
         """The rest mesh (a copy)."""
+    def restrict(self: Rig, vertices: List[int]) -> Rig:
+        """This rig on a few of its vertices only (sorted, unique): the same parameters and geometric stages, exact, at the cost of those vertices alone (what solvers that pose a rig many times use). Its rest mesh has positions only; no skin stages."""
     def copy(self: Rig) -> Rig:
         """A copy (it shares the skin stages added so far; stages added later are its own)."""
     @property

@@ -1,5 +1,7 @@
 // anim: keys, tracks, layers and timelines; sampling them to (frames, params) arrays; the
 // animation formats (read and write every one the build has).
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -354,6 +356,26 @@ void BindAnim(py::module_& m) {
             return Own<double>(std::move(times), {n});
           },
           py::arg("fps") = py::none(), "(frames,) float64 times of sample_frames, s.");
+
+  // The C++ side of bench/python/timeline_bench.py: the median seconds of one
+  // TimelineSampler::SampleFrames (a std::vector of RigParams, as C++ callers get it).
+  m.def(
+      "_time_sample_frames",
+      [](const Timeline& timeline, const Rig& rig, double fps, int repeats) {
+        const TimelineSampler sampler(timeline, rig);
+        std::vector<double> seconds(std::max(repeats, 1));
+        py::gil_scoped_release release;
+        for (double& s : seconds) {
+          const auto start = std::chrono::steady_clock::now();
+          const std::vector<RigParams> frames = sampler.SampleFrames(fps);
+          s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (frames.empty()) s = 0;
+        }
+        std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+        return seconds[seconds.size() / 2];
+      },
+      py::arg("timeline"), py::arg("rig"), py::arg("fps"), py::arg("repeats"),
+      "Benchmark helper: the median seconds of one C++ SampleFrames over `repeats`.");
 
   py::class_<Animation>(m, "Animation",
                         "What the animation formats read and write: a timeline, its sound, and "

@@ -30,6 +30,8 @@ Audio ToAudio(const py::handle& samples, int sample_rate);
 
 // Rig parameters from an (P,) array or a {name: value} dict (others at rest), for `rig`.
 std::vector<float> ParamsOf(const Rig& rig, const py::handle& params);
+// The same into `values`, reusing its memory.
+void ParamsInto(const Rig& rig, const py::handle& params, std::vector<float>* values);
 
 // The lock that serialises posing a rig that has skin stages (a tissue simulation keeps state
 // between frames and wants them from one thread): locked only for such rigs.

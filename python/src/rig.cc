@@ -4,6 +4,8 @@
 
 #include <pybind11/eigen.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -55,11 +57,11 @@ Positions* OwnedPositions(const py::array& array) {
 
 // The (V, 3) float32 C-contiguous writeable array `out`, checked against the rig.
 py::array CheckedOut(const Rig& rig, const py::object& out) {
-  if (!py::isinstance<py::array>(out)) throw Error("out: expected a numpy array");
-  py::array array = out.cast<py::array>();
-  const bool ok = array.dtype().is(py::dtype::of<float>()) && array.ndim() == 2 &&
-                  array.shape(0) == rig.rest().NumVertices() && array.shape(1) == 3 &&
-                  (array.flags() & py::array::c_style) && array.writeable();
+  using Floats = py::array_t<float, py::array::c_style>;
+  const bool floats = Floats::check_(out);
+  py::array array = floats ? py::reinterpret_borrow<py::array>(out) : py::array();
+  const bool ok = floats && array.ndim() == 2 && array.shape(0) == rig.rest().NumVertices() &&
+                  array.shape(1) == 3 && array.writeable();
   if (!ok) {
     throw Error("out: expected a writeable C-contiguous float32 array of shape (" +
                 std::to_string(rig.rest().NumVertices()) + ", 3)");
@@ -80,6 +82,15 @@ void DeformInto(const Rig& rig, const RigParams& params, Positions* positions,
 
 RigParams CheckedParams(const Rig& rig, const py::handle& values) {
   RigParams params{ParamsOf(rig, values)};
+  rig.CheckParams(params);
+  return params;
+}
+
+// The same into this thread's buffer, which keeps its memory from call to call: what the
+// per-frame path (deform) uses, so that it allocates nothing for its parameters.
+const RigParams& CheckedParamsScratch(const Rig& rig, const py::handle& values) {
+  thread_local RigParams params;
+  ParamsInto(rig, values, &params.values);
   rig.CheckParams(params);
   return params;
 }
@@ -113,27 +124,43 @@ std::mutex stage_mutex;
 
 }  // namespace
 
-std::vector<float> ParamsOf(const Rig& rig, const py::handle& values) {
+void ParamsInto(const Rig& rig, const py::handle& values, std::vector<float>* params) {
+  const size_t count = rig.params().size();
+  // The fast path: a float32 C-contiguous array, as rig.neutral() and sampled frames are.
+  using Floats = py::array_t<float, py::array::c_style>;
+  if (Floats::check_(values)) {
+    const auto array = py::reinterpret_borrow<Floats>(values);
+    if (array.ndim() == 1 && static_cast<size_t>(array.shape(0)) == count) {
+      params->assign(array.data(), array.data() + count);
+      return;
+    }
+  }
   if (py::isinstance<py::dict>(values)) {
-    std::vector<float> params(rig.params().size(), 0.0f);
+    params->assign(count, 0.0f);
     for (const auto& [key, value] : values.cast<py::dict>()) {
       const std::string name = py::str(key);
       const int index = rig.FindParam(name);
       if (index < 0) throw Error("params: the rig has no parameter '" + name + "'");
-      params[index] = value.cast<float>();
+      (*params)[index] = value.cast<float>();
     }
-    return params;
+    return;
   }
   auto array = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(values);
   if (!array || array.ndim() != 1) {
-    throw Error("params: expected a 1-D array of " + std::to_string(rig.params().size()) +
+    throw Error("params: expected a 1-D array of " + std::to_string(count) +
                 " floats (Rig.param_names order) or a {name: value} dict");
   }
-  if (static_cast<size_t>(array.shape(0)) != rig.params().size()) {
+  if (static_cast<size_t>(array.shape(0)) != count) {
     throw Error("params: got " + std::to_string(array.shape(0)) + " rig parameters, the rig has " +
-                std::to_string(rig.params().size()));
+                std::to_string(count));
   }
-  return std::vector<float>(array.data(), array.data() + array.size());
+  params->assign(array.data(), array.data() + array.size());
+}
+
+std::vector<float> ParamsOf(const Rig& rig, const py::handle& values) {
+  std::vector<float> params;
+  ParamsInto(rig, values, &params);
+  return params;
 }
 
 std::unique_lock<std::mutex> StageLock(const Rig& rig) {
@@ -348,7 +375,7 @@ void BindRig(py::module_& m) {
           "deform",
           [](const Rig& rig, const py::handle& values, const py::object& out,
              const std::shared_ptr<SharedPool>& pool) -> py::object {
-            const RigParams params = CheckedParams(rig, values);
+            const RigParams& params = CheckedParamsScratch(rig, values);
             if (out.is_none()) {
               Positions positions;
               {
@@ -437,6 +464,22 @@ parameters, tongue and jaw, lids and eyes, head), then the skin stages (physics)
       .def_property_readonly(
           "rest", [](const Rig& rig) { return rig.rest(); }, "The rest mesh (a copy).")
       .def(
+          "restrict",
+          [](const Rig& rig, const std::vector<int32_t>& vertices) {
+            for (size_t i = 0; i < vertices.size(); ++i) {
+              if (vertices[i] < 0 || vertices[i] >= rig.rest().NumVertices() ||
+                  (i > 0 && vertices[i] <= vertices[i - 1])) {
+                throw Error("vertices: expected sorted, unique indices in [0, " +
+                            std::to_string(rig.rest().NumVertices()) + ")");
+              }
+            }
+            return std::make_shared<Rig>(rig.Restrict(vertices));
+          },
+          py::arg("vertices"),
+          "This rig on a few of its vertices only (sorted, unique): the same parameters and "
+          "geometric stages, exact, at the cost of those vertices alone (what solvers that pose "
+          "a rig many times use). Its rest mesh has positions only; no skin stages.")
+      .def(
           "copy", [](const Rig& rig) { return std::make_shared<Rig>(rig); },
           "A copy (it shares the skin stages added so far; stages added later are its own).")
       .def_property_readonly("face_scale", &Rig::face_scale,
@@ -507,6 +550,27 @@ visemes: {'PP': 1.0} (the 15 Meta visemes). params: {'jaw_open': 0.3}.)")
         return "<facies.Rig: " + std::to_string(rig.params().size()) + " parameters, " +
                std::to_string(rig.rest().NumVertices()) + " vertices>";
       });
+
+  // The C++ side of bench/python/deform_bench.py, timed in the same process: the median
+  // seconds of one Rig::Deform into a buffer of the right size (no Python in the loop).
+  m.def(
+      "_time_deform",
+      [](const Rig& rig, const py::handle& values, int calls) {
+        const RigParams params = CheckedParams(rig, values);
+        std::vector<double> seconds(std::max(calls, 1));
+        py::gil_scoped_release release;
+        thread_local Positions positions;  // sized by the first call, then reused
+        if (positions.rows() != rig.rest().NumVertices()) rig.Deform(params, &positions);
+        for (double& s : seconds) {
+          const auto start = std::chrono::steady_clock::now();
+          rig.Deform(params, &positions);
+          s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        }
+        std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
+        return seconds[seconds.size() / 2];
+      },
+      py::arg("rig"), py::arg("params"), py::arg("calls"),
+      "Benchmark helper: the median seconds of one C++ Rig::Deform over `calls` calls.");
 
   m.def(
       "emotions",

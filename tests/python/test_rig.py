@@ -179,3 +179,13 @@ def test_morphable_head_and_conformation():
     assert np.array_equal(same.vertices, head.vertices)
     with pytest.raises(facies.Error):
         facies.apply_conformation(head, {name: params[name].max + 10})
+
+
+def test_restrict_is_exact(rig):
+    params = pose_params(rig)
+    vertices = [5, 900, 12000, 20000]
+    small = rig.restrict(vertices)
+    assert small.num_vertices == 4
+    assert np.array_equal(small.deform(params), rig.deform(params)[vertices])
+    with pytest.raises(facies.Error, match="sorted"):
+        rig.restrict([3, 2])
