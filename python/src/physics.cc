@@ -4,6 +4,7 @@
 #include "common.h"
 #include "facies/physics/physics_config.h"
 #include "facies/physics/tissue_stage.h"
+#include "facies/core/mesh.h"
 #include "facies/rig/rig.h"
 
 namespace facies::python {
@@ -75,6 +76,15 @@ void BindPhysics(py::module_& m) {
       "add_tissue_physics",
       [](Rig& rig, const py::object& config) {
         const PhysicsConfig c = config.is_none() ? PhysicsConfig{} : config.cast<PhysicsConfig>();
+        // A restricted rig (Rig.restrict) keeps positions only, and BuildTissueMesh reads the
+        // face regions of every vertex: refuse it here rather than let the library crash.
+        const Mesh& head = rig.rest();
+        if (head.NumFaces() == 0 || head.uv_layout() == UvLayout::kNone ||
+            rig.regions().fixed.size() != static_cast<size_t>(head.NumVertices())) {
+          throw Error(
+              "tissue physics: the rig's head has no textured skin (a restricted rig has "
+              "positions only)");
+        }
         py::gil_scoped_release release;
         return AddTissuePhysics(&rig, c);
       },
