@@ -2,9 +2,9 @@
 #include <filesystem>
 
 #include "common.h"
+#include "facies/core/mesh.h"
 #include "facies/physics/physics_config.h"
 #include "facies/physics/tissue_stage.h"
-#include "facies/core/mesh.h"
 #include "facies/rig/rig.h"
 
 namespace facies::python {

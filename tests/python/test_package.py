@@ -14,6 +14,8 @@ import facies
 SOURCE = pathlib.Path(os.environ.get("FACIES_SOURCE_DIR", pathlib.Path(__file__).parents[2]))
 
 
+@pytest.mark.skipif(not (facies.with_speech and facies.with_render and facies.with_capture),
+                    reason="the committed stubs are those of a build with every module")
 def test_committed_stubs_are_the_generated_ones():
     built = pathlib.Path(facies.__file__).parent / "_facies.pyi"
     committed = SOURCE / "python" / "facies" / "_facies.pyi"
