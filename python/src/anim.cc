@@ -357,7 +357,7 @@ void BindAnim(py::module_& m) {
           },
           py::arg("fps") = py::none(), "(frames,) float64 times of sample_frames, s.");
 
-  // The C++ side of bench/python/timeline_bench.py: the median seconds of one
+  // The C++ side of bench/python/deform_bench.py: the median seconds of one
   // TimelineSampler::SampleFrames (a std::vector of RigParams, as C++ callers get it).
   m.def(
       "_time_sample_frames",
