@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <unordered_map>
+#include <vector>
 
+#include "facies/core/check.h"
 #include "facies/core/error.h"
 #include "facies/core/triangulation.h"
 #include "facies/physics/tissue_forces.h"
@@ -68,6 +71,33 @@ std::vector<float> Thickness(const Rig& rig, const Positions& points, const Tiss
   return depth;
 }
 
+// What the tissue needs of the rig, checked before any of it is read: a self-consistent head
+// with faces and texture coordinates, and the rig's face regions for every vertex. A rig made
+// by Rig::Restrict keeps positions only (no faces, texture coordinates or regions).
+void CheckTissueRig(const Rig& rig) {
+  const Mesh& head = rig.rest();
+  head.Validate("tissue physics: the rig's head");
+  const auto n = static_cast<size_t>(head.NumVertices());
+  if (n == 0) throw Error("tissue physics: the rig's head has no vertices");
+  FACIES_CHECK(static_cast<size_t>(rig.rest_normals().rows()) == n);
+  std::vector<std::string> lacks;
+  if (head.NumFaces() == 0) lacks.push_back("no faces");
+  if (head.uv_layout() == UvLayout::kNone) lacks.push_back("no texture coordinates");
+  const FaceRegions& regions = rig.regions();
+  const bool no_regions = regions.fixed.size() != n || regions.lip_side.size() != n;
+  if (no_regions) lacks.push_back("no face regions");
+  if (lacks.empty()) return;
+  std::string what = lacks[0];
+  for (size_t i = 1; i < lacks.size(); ++i)
+    what += (i + 1 == lacks.size() ? " and " : ", ") + lacks[i];
+  throw Error("tissue physics: the rig's head has " + what +
+              (no_regions ? " (a rig made by Rig::Restrict keeps positions only: add the physics "
+                            "to the rig it was restricted from)"
+                          : "") +
+              "; the tissue is laid out over the skin's triangles by their texture coordinates, "
+              "so it needs a rig built (Rig::Build) on a head with faces and texture coordinates");
+}
+
 // The prism under a tissue triangle between node surfaces `top` and top + 1.
 TissuePrism LayerPrism(const std::array<int32_t, 3>& triangle, int top) {
   TissuePrism prism;
@@ -117,6 +147,8 @@ void TissueNormals(const TissueMesh& mesh, const Positions& points, int passes,
 }
 
 TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
+  options.Check();
+  CheckTissueRig(rig);
   const Mesh& head = rig.rest();
   const int n = head.NumVertices();
   TissueMesh mesh;
@@ -134,8 +166,6 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   for (int v = 0; v < n; ++v) {
     if (eyes[v] || rig.regions().fixed[v]) skin[v] = 0;
   }
-  if (head.uv_layout() == UvLayout::kNone)
-    throw Error("tissue physics: the head has no texture coordinates to lay the tissue out on");
   // The skin's triangles with their corners' texture coordinates.
   struct SkinTriangle {
     std::array<int32_t, 3> v;
@@ -156,7 +186,11 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
     }
     skin_triangles.push_back(st);
   }
-  if (skin_triangles.empty()) throw Error("tissue physics: the head has no skin triangles");
+  if (skin_triangles.empty()) {
+    throw Error(
+        "tissue physics: the head has no skin triangles to grow the tissue on (the face part's, "
+        "or every triangle's without one, less the lids and the fixed vertices)");
+  }
 
   // Texture space to mesh units, on average, and the grid's step.
   double length_3d = 0, length_uv = 0;
@@ -169,8 +203,11 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
     }
   }
   if (!(length_uv > 0)) throw Error("tissue physics: the skin's texture coordinates are all equal");
+  if (!(length_3d > 0)) throw Error("tissue physics: the skin's vertices are all at one point");
   const float spacing_3d = static_cast<float>(options.spacing_mm * 1e-3 / unit);
   const float step = static_cast<float>(spacing_3d * length_uv / length_3d);
+  if (!(step > 0) || !std::isfinite(step))
+    throw Error("tissue physics: spacing_mm makes no grid over the skin's texture coordinates");
   // The grid is centred on the face's midline in texture space (the nose tip's), so that a
   // symmetric face gets a mirror-symmetric tissue.
   Vec2f origin = bounds.min();
@@ -185,10 +222,12 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
       }
     }
   }
-  const int nx = static_cast<int>(std::ceil((bounds.max().x() - origin.x()) / step)) + 1;
-  const int ny = static_cast<int>(std::ceil(bounds.sizes().y() / step)) + 1;
-  if (static_cast<double>(nx) * ny > 4e6)
+  // The grid's size before it is cast to int (a tiny spacing would overflow it).
+  const double grid_x = std::ceil((bounds.max().x() - origin.x()) / step) + 1;
+  const double grid_y = std::ceil(bounds.sizes().y() / step) + 1;
+  if (!(grid_x * grid_y <= 4e6))
     throw Error("tissue physics: spacing_mm makes a grid of more than 4 million points");
+  const int nx = static_cast<int>(grid_x), ny = static_cast<int>(grid_y);
 
   // Which skin triangle holds a texture point, and where: buckets of the grid's cells.
   std::vector<std::vector<int32_t>> buckets(static_cast<size_t>(nx) * ny);
@@ -416,6 +455,8 @@ TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options) {
   // to the rig: those triangles go, and their columns follow the geometric pose.
   if (find_folds()) {
     std::erase_if(mesh.triangles, folds);
+    if (mesh.triangles.empty())
+      throw Error("tissue physics: every tissue triangle folds over (the skin is too creased)");
     for (int c = 0; c < columns; ++c) {
       if (folded[c]) mesh.pinned[c] = 1;
     }

@@ -11,6 +11,7 @@
 #include "facies/physics/tissue_stage.h"
 #include "facies/rig/rig.h"
 #include "support/default_rig.h"
+#include "support/test_meshes.h"
 
 namespace facies {
 namespace {
@@ -305,6 +306,92 @@ TEST(PhysicsConfigTest, ReadsAndRefusesWithTheField) {
             "to 1): upgrade facies");
   EXPECT_EQ(message(R"({"integrator": "implicit"})"),
             "p.json: facies_physics: missing (expected a version number)");
+}
+
+// A restricted rig (Rig::Restrict) keeps positions only: the tissue refuses it, saying what it
+// lacks and what it needs, where it used to read the face regions past their end (SIGSEGV).
+TEST(TissueMeshTest, RefusesARestrictedRig) {
+  std::vector<int32_t> vertices(500);
+  for (int i = 0; i < 500; ++i) vertices[i] = 10 * i;
+  Rig restricted = test::DefaultRig().Restrict(vertices);
+  const std::string expected =
+      "tissue physics: the rig's head has no faces, no texture coordinates and no face regions "
+      "(a rig made by Rig::Restrict keeps positions only: add the physics to the rig it was "
+      "restricted from); the tissue is laid out over the skin's triangles by their texture "
+      "coordinates, so it needs a rig built (Rig::Build) on a head with faces and texture "
+      "coordinates";
+  EXPECT_EQ(test::ErrorOf([&] { BuildTissueMesh(restricted, TestConfig().tissue); }), expected);
+  EXPECT_EQ(test::ErrorOf([&] { AddTissuePhysics(&restricted, TestConfig()); }), expected);
+  EXPECT_TRUE(restricted.skin_stages().empty());
+  // Restricted to every vertex: still positions only.
+  std::vector<int32_t> all(test::DefaultRig().rest().NumVertices());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int32_t>(i);
+  EXPECT_EQ(test::ErrorOf([&] { BuildTissueMesh(test::DefaultRig().Restrict(all)); }), expected);
+  EXPECT_EQ(test::ErrorOf([&] { BuildTissueMesh(test::DefaultRig().Restrict({})); }),
+            "tissue physics: the rig's head has no vertices");
+}
+
+// The head's other preconditions: texture coordinates, skin triangles, a consistent mesh.
+TEST(TissueMeshTest, RefusesAHeadWithoutTexturedSkin) {
+  const RigSpec& spec = test::DefaultRig().spec();
+  Mesh untextured = test::BuiltinHead();
+  untextured.uvs.resize(0, 2);
+  untextured.corner_uvs.clear();
+  EXPECT_EQ(test::ErrorOf([&] { BuildTissueMesh(Rig::Build(spec, untextured)); }),
+            "tissue physics: the rig's head has no texture coordinates; the tissue is laid out "
+            "over the skin's triangles by their texture coordinates, so it needs a rig built "
+            "(Rig::Build) on a head with faces and texture coordinates");
+  // A face part with no triangle wholly in it (one vertex).
+  Mesh sparse = test::BuiltinHead();
+  for (Part& part : sparse.parts) {
+    if (part.role == PartRole::kFace) part.vertices.resize(1);
+  }
+  EXPECT_EQ(test::ErrorOf([&] { BuildTissueMesh(Rig::Build(spec, sparse), TestConfig().tissue); }),
+            "tissue physics: the head has no skin triangles to grow the tissue on (the face "
+            "part's, or every triangle's without one, less the lids and the fixed vertices)");
+}
+
+// Options are checked before the tissue is built, naming the field.
+TEST(TissueMeshTest, RefusesBadOptionsWithTheField) {
+  const Rig& rig = test::DefaultRig();
+  auto message = [&](auto change) {
+    TissueOptions options = TestConfig().tissue;
+    change(&options);
+    return test::ErrorOf([&] { BuildTissueMesh(rig, options); });
+  };
+  EXPECT_EQ(message([](TissueOptions* o) { o->spacing_mm = 0; }),
+            "tissue physics: spacing_mm: expected a number > 0, got 0");
+  EXPECT_EQ(message([](TissueOptions* o) { o->spacing_mm = std::nanf(""); }),
+            "tissue physics: spacing_mm: expected a number > 0, got nan");
+  EXPECT_EQ(message([](TissueOptions* o) { o->spacing_mm = 1e-6f; }),
+            "tissue physics: spacing_mm makes a grid of more than 4 million points");
+  EXPECT_EQ(message([](TissueOptions* o) { o->fat.young_pa = -1; }),
+            "tissue physics: fat.young_pa: expected a number > 0, got -1");
+  EXPECT_EQ(message([](TissueOptions* o) { o->muscle.high_ratio = 0.5; }),
+            "tissue physics: muscle.high_ratio: expected a number >= 1, got 0.5");
+  EXPECT_EQ(message([](TissueOptions* o) { o->muscle_fraction = 1; }),
+            "tissue physics: muscle_fraction: expected a fraction in (0, 1), got 1");
+  EXPECT_EQ(message([](TissueOptions* o) { o->normal_smoothing = -1; }),
+            "tissue physics: normal_smoothing: expected a count >= 0, got -1");
+  EXPECT_EQ(message([](TissueOptions* o) { o->thickness[4].radius = 0; }),
+            "tissue physics: thickness[4] (landmark 'nose_tip').radius: expected a number > 0, "
+            "got 0");
+  EXPECT_NO_THROW(TissueOptions{}.Check());
+  EXPECT_NO_THROW(PhysicsConfigFromJson(R"({"facies_physics": 1})", "p.json").tissue.Check());
+}
+
+// docs/formats.md, "Reading rules": members a format does not define are ignored (a file may
+// carry notes of its own); the static solve's settings are under "static".
+TEST(PhysicsConfigTest, IgnoresMembersItDoesNotDefine) {
+  const PhysicsConfig config = PhysicsConfigFromJson(
+      R"({"facies_physics": 1, "static_iterations": 2, "note": "mine",
+          "static": {"iterations": 7, "comment": 1}, "layers": {"skin": {"young_pa": -1},
+          "fat": {"youngs": 1}}, "thickness": [{"landmark": "chin", "mm": 9, "why": "x"}]})",
+      "p.json");
+  EXPECT_EQ(config.static_iterations, 7);
+  EXPECT_EQ(config.tissue.fat.young_pa, TissueOptions{}.fat.young_pa);
+  ASSERT_EQ(config.tissue.thickness.size(), 1u);
+  EXPECT_EQ(config.tissue.thickness[0].millimetres, 9.0f);
 }
 
 }  // namespace

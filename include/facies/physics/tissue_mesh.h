@@ -86,7 +86,10 @@ struct TissueMesh {
 // rig stages own (the lids, which slide over the eyes, and the fixed vertices); grid cells do
 // not bridge the lips. One ring of border columns is pinned to the geometric rig. Depths come
 // from the thickness table, shortened where the inward columns would fold a prism over.
-// Throws facies::Error when the head has no textured skin to grow it on.
+// Throws facies::Error, before it reads the rig, when `options` fail TissueOptions::Check, when
+// the head is not self-consistent (Mesh::Validate) or lacks faces, texture coordinates or the
+// rig's face regions (a rig made by Rig::Restrict keeps positions only); and later when there
+// is no textured skin to grow it on (no skin triangle, a grid too fine or too coarse for it).
 TissueMesh BuildTissueMesh(const Rig& rig, const TissueOptions& options = {});
 
 // Each column's point on the skin of a pose of the rig (#V by 3) -> #columns by 3.

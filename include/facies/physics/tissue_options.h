@@ -59,6 +59,11 @@ struct TissueOptions {
   // The bone node's tether to the skull, as a multiple of the muscle layer above it: the
   // periosteum and retaining ligaments hold the deep tissue closer than the muscles do.
   float tether_ratio = 10.0f;
+
+  // Throws facies::Error "tissue physics: <field>: ..." naming the first bad field (a length,
+  // modulus, density, ratio or weight that is not finite or out of its range, a negative
+  // smoothing, a thickness anchor without a positive radius or depth).
+  void Check() const;
 };
 
 }  // namespace facies
