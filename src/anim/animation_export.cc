@@ -84,6 +84,40 @@ GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, do
   return scene;
 }
 
+int KeepMovedTargets(GltfScene* scene) {
+  std::vector<MorphTarget>& targets = scene->mesh.morph_targets;
+  std::vector<Eigen::Index> kept;
+  for (Eigen::Index t = 0; t < static_cast<Eigen::Index>(targets.size()); ++t) {
+    bool moved = false;
+    for (const MorphAnimation& animation : scene->animations) {
+      for (const Eigen::MatrixXf* m :
+           {&animation.weights, &animation.in_tangents, &animation.out_tangents}) {
+        moved = moved || (t < m->cols() && m->rows() > 0 && m->col(t).cwiseAbs().maxCoeff() > 0);
+      }
+    }
+    if (moved) kept.push_back(t);
+  }
+  const int dropped = static_cast<int>(targets.size() - kept.size());
+  if (dropped == 0) return 0;
+  std::vector<MorphTarget> moved_targets;
+  for (const Eigen::Index t : kept) moved_targets.push_back(std::move(targets[t]));
+  targets = std::move(moved_targets);
+  auto keep_columns = [&kept](Eigen::MatrixXf* m) {
+    if (m->cols() == 0) return;  // no tangents
+    Eigen::MatrixXf out(m->rows(), static_cast<Eigen::Index>(kept.size()));
+    for (size_t k = 0; k < kept.size(); ++k)
+      out.col(static_cast<Eigen::Index>(k)) = m->col(kept[k]);
+    *m = std::move(out);
+  };
+  for (MorphAnimation& animation : scene->animations) {
+    keep_columns(&animation.weights);
+    keep_columns(&animation.in_tangents);
+    keep_columns(&animation.out_tangents);
+  }
+  if (kept.empty()) scene->animations.clear();
+  return dropped;
+}
+
 std::vector<std::array<float, 52>> SampleArkitWeights(const Timeline& timeline, double fps) {
   const TimelineSampler sampler(timeline, ParamSpace::Arkit());
   std::vector<std::array<float, 52>> frames(sampler.NumFrames(fps));

@@ -72,9 +72,15 @@ std::string WriteGltfAnimation(const Animation& animation, const Rig& rig, const
     throw Error("targets: unknown value '" + Excerpt(targets) +
                 "' (expected params, arkit or baked)");
   }
-  WriteGltf(scene, path);
-  return Printf("%zu %s morph targets, %d frames at %g fps", scene.mesh.morph_targets.size(),
-                targets == "arkit" ? "ARKit" : targets.c_str(), sampler.NumFrames(fps), fps);
+  const int dropped = options.only_moved_targets ? KeepMovedTargets(&scene) : 0;
+  GltfWriteOptions gltf;
+  gltf.quantize_morph_targets = options.quantize;
+  WriteGltf(scene, path, gltf);
+  std::string kept = Printf("%zu %s morph targets", scene.mesh.morph_targets.size(),
+                            targets == "arkit" ? "ARKit" : targets.c_str());
+  if (options.only_moved_targets) kept += Printf(" (the ones it moves; %d dropped)", dropped);
+  return kept + Printf(", %d frames at %g fps%s", sampler.NumFrames(fps), fps,
+                       options.quantize ? ", quantized" : "");
 }
 
 std::string WriteTimelineFile(const Animation& animation, const Rig&, const fs::path& path,

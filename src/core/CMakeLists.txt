@@ -25,6 +25,7 @@ facies_add_library(NAME core
     normals.cc
     triangulation.cc
     io/gltf.cc
+    io/gltf_morph_targets.cc
     io/image.cc
     io/mesh_io.cc
     io/metadata.cc

@@ -7,6 +7,7 @@
 
 #include "facies/anim/animation_export.h"
 #include "facies/anim/timeline_io.h"
+#include "facies/core/io/mesh_io.h"
 #include "facies/rig/expressions.h"
 #include "support/default_rig.h"
 #include "support/test_meshes.h"
@@ -129,6 +130,18 @@ TEST(WriteAnimationTest, GltfTargetsAreTheRigsOrArkitsOrBaked) {
   options.targets = "arkit";
   EXPECT_THAT(WriteAnimation(Smile(), DefaultRig(), dir / "b.glb", options).description,
               HasSubstr("52 ARKit morph targets"));
+  // Only the ARKit shapes that a smile retargets onto, and in 16-bit steps.
+  options.only_moved_targets = true;
+  options.quantize = true;
+  const std::string lean =
+      WriteAnimation(Smile(), DefaultRig(), dir / "lean.glb", options).description;
+  EXPECT_THAT(lean, HasSubstr("ARKit morph targets (the ones it moves; "));
+  EXPECT_THAT(lean, HasSubstr("quantized"));
+  EXPECT_LT(std::filesystem::file_size(dir / "lean.glb"),
+            std::filesystem::file_size(dir / "b.glb"));
+  EXPECT_LT(ReadMesh(dir / "lean.glb").morph_targets.size(), 52u);
+  options.only_moved_targets = false;
+  options.quantize = false;
   options.targets = "baked";
   EXPECT_THAT(WriteAnimation(Smile(0.2), DefaultRig(), dir / "c.glb", options).description,
               HasSubstr("3 baked morph targets"));

@@ -1,6 +1,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "facies/anim/animation_export.h"
@@ -78,6 +80,75 @@ TEST(AnimationExportTest, WeightsReproduceTheRigForMuscles) {
   Positions posed;
   DefaultRig().Deform(params, &posed);
   EXPECT_LT((blended - posed).cwiseAbs().maxCoeff(), 1e-5f);
+}
+
+// The morphed positions of a scene at time t (its first animation, LINEAR): the rest plus each
+// target's displacement by its weight, interpolated between the keys.
+Positions MorphedAt(const GltfScene& scene, double t) {
+  const MorphAnimation& animation = scene.animations.at(0);
+  const std::vector<float>& times = animation.times;
+  const size_t next = std::upper_bound(times.begin(), times.end(), t) - times.begin();
+  const size_t k = next == 0 ? 0 : std::min(next - 1, times.size() - 1);
+  const size_t k1 = std::min(k + 1, times.size() - 1);
+  const double u = k1 == k ? 0.0 : std::clamp((t - times[k]) / (times[k1] - times[k]), 0.0, 1.0);
+  Positions out = scene.mesh.positions;
+  for (size_t i = 0; i < scene.mesh.morph_targets.size(); ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    const float w =
+        static_cast<float>((1 - u) * animation.weights(static_cast<Eigen::Index>(k), c) +
+                           u * animation.weights(static_cast<Eigen::Index>(k1), c));
+    if (w != 0.0f) out += w * scene.mesh.morph_targets[i].deltas;
+  }
+  return out;
+}
+
+TEST(AnimationExportTest, LeanGltfPlaysTheSameAnimationAsTheDenseOne) {
+  // Three ARKit shapes move; the other 49 stay at 0.
+  Timeline timeline;
+  timeline.duration = 1.0;
+  timeline.fps = 10.0;
+  timeline.layers = {
+      {"l",
+       LayerMode::kAdditive,
+       1.0f,
+       {},
+       {{"arkit:jawOpen", {MakeKey(0.0, 0.0f), MakeKey(0.5, 0.8f), MakeKey(1.0, 0.0f)}},
+        {"arkit:mouthSmileLeft", {MakeKey(0.2, 0.0f), MakeKey(0.9, 0.6f)}},
+        {"arkit:eyeBlinkRight", {MakeKey(0.3, 0.0f), MakeKey(0.4, 1.0f)}}},
+       {}}};
+  // In memory, every target with every vertex: what the dense files held.
+  const GltfScene dense = MakeArkitAnimation(DefaultRig(), timeline, 10.0);
+  ASSERT_EQ(dense.mesh.morph_targets.size(), 52u);
+  GltfScene lean = dense;
+  EXPECT_EQ(KeepMovedTargets(&lean), 49);
+  ASSERT_EQ(lean.mesh.morph_targets.size(), 3u);
+  EXPECT_EQ(lean.mesh.morph_targets[0].name, "eyeBlinkRight");  // ARKit's order is kept
+  EXPECT_EQ(lean.animations.at(0).weights.cols(), 3);
+
+  test::TempDir dir;
+  WriteGltf(dense, dir / "all.glb");
+  WriteGltf(lean, dir / "used.glb");
+  GltfWriteOptions quantized;
+  quantized.quantize_morph_targets = true;
+  WriteGltf(lean, dir / "used_q.glb", quantized);
+  EXPECT_LT(std::filesystem::file_size(dir / "used.glb"),
+            std::filesystem::file_size(dir / "all.glb"));
+  EXPECT_LT(std::filesystem::file_size(dir / "used_q.glb"),
+            std::filesystem::file_size(dir / "used.glb"));
+  const GltfScene all_back = ReadGltf(dir / "all.glb");
+  const GltfScene used_back = ReadGltf(dir / "used.glb");
+  const GltfScene quantized_back = ReadGltf(dir / "used_q.glb");
+  ASSERT_EQ(all_back.mesh.morph_targets.size(), 52u);
+  for (size_t t = 0; t < 52; ++t) {  // sparse is exact
+    EXPECT_EQ(all_back.mesh.morph_targets[t].deltas, dense.mesh.morph_targets[t].deltas) << t;
+  }
+  for (const double t : {0.0, 0.25, 0.4, 0.5, 0.73, 1.0}) {
+    const Positions expected = MorphedAt(dense, t);
+    EXPECT_LT((MorphedAt(all_back, t) - expected).cwiseAbs().maxCoeff(), 1e-5f) << t;
+    EXPECT_LT((MorphedAt(used_back, t) - expected).cwiseAbs().maxCoeff(), 1e-5f) << t;
+    // Half a step (2^-13 cm for these shapes) per target, by at most three weights of 1.
+    EXPECT_LT((MorphedAt(quantized_back, t) - expected).cwiseAbs().maxCoeff(), 2e-4f) << t;
+  }
 }
 
 TEST(AnimationExportTest, BakedAndPointCache) {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "support/test_meshes.h"
@@ -101,6 +102,136 @@ TEST(GltfTest, StructureIsWhatEnginesExpect) {
     triangles += gltf["accessors"][p["indices"].get<int>()]["count"].get<size_t>() / 3;
   EXPECT_EQ(triangles, 12u);
   EXPECT_EQ(gltf["materials"][1]["alphaMode"], "BLEND");
+}
+
+// Two separate quads with a material each (so two primitives) and targets that move one
+// vertex of the first quad, all of both, and nothing.
+Mesh TwoQuads() {
+  Mesh mesh;
+  mesh.positions.resize(8, 3);
+  for (int v = 0; v < 8; ++v) {
+    mesh.positions.row(v) << static_cast<float>(v & 1) + (v >= 4 ? 3.0f : 0.0f),
+        static_cast<float>((v >> 1) & 1), 0.0f;
+  }
+  mesh.AddFace({0, 1, 3, 2});
+  mesh.AddFace({4, 5, 7, 6});
+  mesh.materials = {{"a", Vec3f(1, 0, 0), Vec3f(0, 0, 0), 8.0f, 1.0f, ""},
+                    {"b", Vec3f(0, 0, 1), Vec3f(0, 0, 0), 8.0f, 1.0f, ""}};
+  mesh.face_materials = {0, 1};
+  MorphTarget corner{"corner", Positions::Zero(8, 3)};
+  corner.deltas.row(3) << 0.25f, -0.5f, 1.75f;
+  MorphTarget lift{"lift", Positions::Zero(8, 3)};
+  for (int v = 0; v < 8; ++v) lift.deltas.row(v) << 0.0f, 0.0f, 0.125f * static_cast<float>(v + 1);
+  mesh.morph_targets = {corner, lift, {"still", Positions::Zero(8, 3)}};
+  return mesh;
+}
+
+TEST(GltfTest, MorphTargetsAreStoredTheSmallestWay) {
+  test::TempDir dir;
+  const Mesh mesh = TwoQuads();
+  const json gltf = WrittenJson(dir, mesh);
+  const json& primitives = gltf["meshes"][0]["primitives"];
+  ASSERT_EQ(primitives.size(), 2u);
+  auto accessor = [&](int primitive, int target) -> const json& {
+    return gltf["accessors"][primitives[primitive]["targets"][target]["POSITION"].get<int>()];
+  };
+  // corner: one moved vertex, sparse (a 1-byte index and 12 bytes, against 8 x 12 dense), on
+  // the first quad's primitive only; the second quad gets the all-zero accessor.
+  const json& corner = accessor(0, 0);
+  EXPECT_FALSE(corner.contains("bufferView"));
+  EXPECT_EQ(corner["sparse"]["count"], 1);
+  EXPECT_EQ(corner["sparse"]["indices"]["componentType"], 5121);
+  EXPECT_EQ(corner["min"], json({0.0, -0.5, 0.0}));
+  EXPECT_EQ(corner["max"], json({0.25, 0.0, 1.75}));
+  const json& zero = accessor(1, 0);
+  EXPECT_FALSE(zero.contains("bufferView") || zero.contains("sparse"));
+  EXPECT_EQ(zero["count"], 8);
+  EXPECT_EQ(zero["min"], json({0.0, 0.0, 0.0}));
+  // lift moves every vertex: dense, the same accessor on both primitives.
+  EXPECT_TRUE(accessor(0, 1).contains("bufferView"));
+  EXPECT_FALSE(accessor(0, 1).contains("sparse"));
+  EXPECT_EQ(primitives[0]["targets"][1], primitives[1]["targets"][1]);
+  // still moves nothing: no bytes at all, on every primitive (glTF needs the same number of
+  // targets on each).
+  EXPECT_EQ(primitives[0]["targets"][2], primitives[1]["targets"][0]);
+  EXPECT_EQ(primitives[1]["targets"][2], primitives[1]["targets"][0]);
+  // 16-bit indices for a small mesh.
+  EXPECT_EQ(gltf["accessors"][primitives[0]["indices"].get<int>()]["componentType"], 5123);
+  // And it all reads back exactly, as GLB too.
+  EXPECT_EQ(DescribeDifference(mesh, ReadGltf(dir / "m.gltf").mesh), "");
+  WriteGltf(mesh, dir / "m.glb");
+  EXPECT_EQ(DescribeDifference(mesh, ReadGltf(dir / "m.glb").mesh), "");
+}
+
+TEST(GltfTest, QuantizedMorphTargetsAreWithinHalfAStep) {
+  test::TempDir dir;
+  const Mesh mesh = TwoQuads();
+  GltfWriteOptions options;
+  options.quantize_morph_targets = true;
+  WriteGltf(mesh, dir / "q.gltf", options);
+  const json gltf = json::parse(test::ReadBytes(dir / "q.gltf"));
+  EXPECT_EQ(gltf["extensionsRequired"], json({"KHR_mesh_quantization"}));
+  EXPECT_EQ(gltf["extensionsUsed"], json({"KHR_mesh_quantization"}));
+  // The largest displacement is 1.75: the smallest power of two with 1.75 <= 32767 x step.
+  const double step = gltf["meshes"][0]["extras"]["facies"]["quantizationStep"];
+  EXPECT_EQ(step, std::ldexp(1.0, -14));
+  EXPECT_EQ(gltf["nodes"][0]["scale"], json({step, step, step}));
+  const json& primitive = gltf["meshes"][0]["primitives"][0];
+  const json& corner = gltf["accessors"][primitive["targets"][0]["POSITION"].get<int>()];
+  EXPECT_EQ(corner["componentType"], 5122);  // SHORT, not normalised
+  EXPECT_EQ(corner["max"][2], std::round(1.75 / step));
+  // Packed 6-byte values and 1-byte indices beat 8-byte dense elements even when every vertex
+  // moves.
+  EXPECT_TRUE(gltf["accessors"][primitive["targets"][1]["POSITION"].get<int>()].contains("sparse"));
+  auto expect_close = [](const Mesh& back, const Mesh& mesh, double step) {
+    EXPECT_EQ(back.positions, mesh.positions);  // a power-of-two step is exact
+    EXPECT_EQ(back.meters_per_unit, mesh.meters_per_unit);
+    ASSERT_EQ(back.morph_targets.size(), mesh.morph_targets.size());
+    for (size_t t = 0; t < mesh.morph_targets.size(); ++t) {
+      EXPECT_LE((back.morph_targets[t].deltas - mesh.morph_targets[t].deltas).cwiseAbs().maxCoeff(),
+                step / 2)
+          << t;
+    }
+  };
+  expect_close(ReadGltf(dir / "q.gltf").mesh, mesh, step);
+
+  // A grid of 20 x 20 vertices (2-byte sparse indices) that one target moves entirely: dense
+  // SHORTs, each padded to 8 bytes (vertex attributes are 4-byte aligned).
+  Mesh grid;
+  grid.positions.resize(400, 3);
+  for (int v = 0; v < 400; ++v) grid.positions.row(v) << v % 20, v / 20, 0.0f;
+  for (int y = 0; y + 1 < 20; ++y) {
+    for (int x = 0; x + 1 < 20; ++x)
+      grid.AddFace({20 * y + x, 20 * y + x + 1, 20 * y + x + 21, 20 * y + x + 20});
+  }
+  MorphTarget wave{"wave", Positions::Zero(400, 3)};
+  for (int v = 0; v < 400; ++v) wave.deltas(v, 2) = std::sin(0.1f * static_cast<float>(v)) + 2;
+  grid.morph_targets.push_back(wave);
+  WriteGltf(grid, dir / "grid.gltf", options);
+  const json grid_gltf = json::parse(test::ReadBytes(dir / "grid.gltf"));
+  const json& dense =
+      grid_gltf["accessors"]
+               [grid_gltf["meshes"][0]["primitives"][0]["targets"][0]["POSITION"].get<int>()];
+  EXPECT_EQ(grid_gltf["bufferViews"][dense["bufferView"].get<int>()]["byteStride"], 8);
+  expect_close(ReadGltf(dir / "grid.gltf").mesh, grid,
+               grid_gltf["meshes"][0]["extras"]["facies"]["quantizationStep"]);
+}
+
+TEST(GltfTest, BadSparseAccessorsAreRefused) {
+  test::TempDir dir;
+  json gltf = WrittenJson(dir, TwoQuads());
+  const int corner = gltf["meshes"][0]["primitives"][0]["targets"][0]["POSITION"];
+  gltf["accessors"][corner]["sparse"]["count"] = 9;
+  test::WriteText(dir / "bad.gltf", gltf.dump());
+  EXPECT_THAT(ErrorOf([&] { ReadGltf(dir / "bad.gltf"); }),
+              HasSubstr("accessor " + std::to_string(corner) +
+                        " (primitive 0 morph target 0 POSITION): sparse.count is 9, expected 1 "
+                        "to 8"));
+  gltf["accessors"][corner]["sparse"]["count"] = 1;
+  gltf["accessors"][corner]["sparse"]["indices"]["componentType"] = 5126;
+  test::WriteText(dir / "bad.gltf", gltf.dump());
+  EXPECT_THAT(ErrorOf([&] { ReadGltf(dir / "bad.gltf"); }),
+              HasSubstr("sparse indices of component type 5126"));
 }
 
 TEST(GltfTest, ReadsFilesFromOtherToolsAsTriangles) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Every kind of glTF/GLB facies writes (and the shipped data/head.glb), checked by the Khronos glTF validator (0 errors and 0
 # warnings): the head as GLB and glTF, a posed head, the rig's ARKit blendshapes, a keyframed
-# scene with morph targets and baked, speech, a converted mesh, surfaces, and the textured
+# scene with morph targets and baked, speech (also lean: sparse, only the moved targets,
+# quantized), a converted mesh, surfaces, and the textured
 # personal head that reconstruct_test builds from rendered photos.
 # Usage: gltf_outputs.sh FACIES SOURCE_DIR RECONSTRUCT_TEST (run by CTest; the validator from
 # tools/gltf-validator).
@@ -25,6 +26,10 @@ cd "$work"
 "$facies" animate "$source_dir/examples/scenes/surprise_then_happy.json" --fps 10 --baked \
   -o baked.glb >/dev/null
 "$facies" say "Hello there." -o hello.glb >/dev/null
+# Lean outputs: only the moved targets, quantized (KHR_mesh_quantization), as glTF JSON too.
+"$facies" say "Hello there." --targets used --quantize -o hello_lean.gltf >/dev/null
+"$facies" animate "$source_dir/examples/scenes/surprise_then_happy.json" --targets arkit,used \
+  --quantize -o scene_lean.glb >/dev/null
 "$facies" convert "$source_dir/data/ict-facekit/generic_neutral_mesh.obj" converted.glb >/dev/null
 "$facies" surface "$source_dir/examples/surfaces/bump.json" -o bump.glb >/dev/null
 "$facies" surface "$source_dir/examples/surfaces/snowman.json" -o snowman.gltf >/dev/null

@@ -20,6 +20,7 @@ struct AnimateOptions {
   double fps = 0.0;
   std::string targets;
   bool baked = false;
+  bool quantize = false;
   PhysicsFlags physics;
   std::string output;
 };
@@ -27,10 +28,9 @@ struct AnimateOptions {
 void RunAnimate(const AnimateOptions& options) {
   AnimationWriteOptions write;
   write.fps = options.fps;
-  write.targets = options.baked ? "baked" : options.targets;
-  if (!write.targets.empty() && write.targets != "params" && write.targets != "arkit" &&
-      write.targets != "baked")
-    throw Error("--targets: unknown value '" + write.targets + "' (expected params or arkit)");
+  ParseTargets(options.targets, &write);
+  if (options.baked) write.targets = "baked";
+  write.quantize = options.quantize;
   const bool video =
       AnimationFormatFor(options.output, write, CliAnimationFormats()).name() == "mp4";
   CheckNotAnInput(options.output,
@@ -65,10 +65,11 @@ void AddAnimateCommand(CLI::App& app) {
   command->add_option("--rig", options->rig, "Rig file (default: the built-in head's rig)");
   command->add_option("--fps", options->fps, "Frame rate of the output (default: the input's)")
       ->check(FiniteNumber(1.0, 240.0));
-  command->add_option(
-      "--targets", options->targets,
-      "glTF morph targets: params (the rig's own shapes) or arkit (the 52; needs arkit: tracks). "
-      "Default: arkit for ARKit-only animations, else params");
+  command->add_option("--targets", options->targets,
+                      TargetsHelp("arkit for ARKit-only animations, else params"));
+  command->add_flag("--quantize", options->quantize,
+                    "glTF: morph-target displacements as 16-bit integers (KHR_mesh_quantization; "
+                    "smaller, engines must support the extension)");
   command->add_flag("--baked", options->baked,
                     "glTF with one exact morph target per frame (large; docs/formats.md; "
                     "always with --physics)");

@@ -1,5 +1,6 @@
 #include "commands/animation_output.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <limits>
 #include <memory>
@@ -59,6 +60,32 @@ void WriteAnimationFile(const Animation& animation, const Rig& rig,
   if (files.size() > 1 && files.back().extension() == ".wav" && path.extension() != ".wav") {
     std::printf("wrote %s (the sound, %.2f s)\n", files.back().c_str(), animation.sound.Duration());
   }
+}
+
+void ParseTargets(const std::string& value, AnimationWriteOptions* options) {
+  if (value.empty()) return;
+  size_t begin = 0;
+  while (begin <= value.size()) {
+    const size_t comma = std::min(value.find(',', begin), value.size());
+    const std::string word = value.substr(begin, comma - begin);
+    if (word == "params" || word == "arkit" || word == "baked") {
+      options->targets = word;
+    } else if (word == "used" || word == "all") {
+      options->only_moved_targets = word == "used";
+    } else {
+      throw Error("--targets: unknown value '" + Excerpt(word) +
+                  "' (expected params, arkit or baked); add ',used' for only the targets the "
+                  "animation moves");
+    }
+    begin = comma + 1;
+  }
+}
+
+std::string TargetsHelp(const std::string& default_set) {
+  return "glTF morph targets: params (the rig's own shapes), arkit (the 52) or baked (one per "
+         "frame), and/or used (only those the animation moves; default all), e.g. arkit,used. "
+         "Default set: " +
+         default_set;
 }
 
 #if FACIES_WITH_RENDER

@@ -30,6 +30,13 @@ void WriteAnimationFile(const Animation& animation, const Rig& rig,
                         const AnimationFormats& formats, const std::vector<std::string>& inputs,
                         bool progress);
 
+// "--targets": a morph-target set (params, arkit or baked) and/or which of its targets (all, or
+// used: only those the animation moves), comma-separated: "arkit", "used", "arkit,used". Sets
+// options.targets (left as it was without a set) and options.only_moved_targets.
+void ParseTargets(const std::string& value, AnimationWriteOptions* options);
+// The help text of --targets; `default_set` says what the verb writes without one.
+std::string TargetsHelp(const std::string& default_set);
+
 #if FACIES_WITH_RENDER
 // "--size WxH" into options.width/height, checked (names the option on error).
 void ParseSize(const std::string& size, RenderOptions* options);

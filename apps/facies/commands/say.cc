@@ -32,6 +32,8 @@ struct SayOptions {
   double fps = 30.0;
   bool still = false;
   bool basic_shapes = false;
+  std::string targets;
+  bool quantize = false;
   int jobs = 0;
   std::string recognizer = "words";
   PhysicsFlags physics;
@@ -64,6 +66,8 @@ AnimationWriteOptions WriteOptionsOf(const SayOptions& o, const std::string& for
   options.format = format;
   options.fps = o.fps;
   options.targets = "arkit";  // engines take ARKit's 52 shapes
+  ParseTargets(o.targets, &options);
+  options.quantize = o.quantize;
   options.extended_mouth_shapes = !o.basic_shapes;
   return options;
 }
@@ -217,6 +221,10 @@ void AddSayCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_flag("--basic-shapes", o->basic_shapes,
                     "Rhubarb cues with shapes A-F only (no G, H, X)");
+  command->add_option("--targets", o->targets, TargetsHelp("arkit"));
+  command->add_flag("--quantize", o->quantize,
+                    "glTF: morph-target displacements as 16-bit integers (KHR_mesh_quantization; "
+                    "smaller, engines must support the extension)");
   command->add_option("--format", o->format,
                       "mp4, glb, gltf, json (timeline), csv (ARKit), tsv or rhubarb-json "
                       "(mouth cues), wav; default: by the output's extension (batch: mp4)");

@@ -39,6 +39,7 @@ struct TrackOptions {
   std::string rig;
   double fps = 0.0;
   std::string targets;
+  bool quantize = false;
   double filter_hz = -1.0;  // by the take
   double smoothness = -1.0, sparsity = -1.0;
   bool no_head = false;
@@ -81,11 +82,8 @@ TrackingCamera CameraFor(const TrackOptions& options) {
 void RunTrack(const TrackOptions& options) {
   AnimationWriteOptions write;
   write.fps = options.fps;
-  write.targets = options.targets;
-  if (!write.targets.empty() && write.targets != "params" && write.targets != "arkit" &&
-      write.targets != "baked")
-    throw Error("--targets: unknown value '" + write.targets +
-                "' (expected params, arkit or baked)");
+  ParseTargets(options.targets, &write);
+  write.quantize = options.quantize;
   const std::vector<std::string> inputs = {options.input, options.markers, options.camera,
                                            options.mesh,  options.rig,     options.report};
   CheckNotAnInput(options.output,
@@ -266,8 +264,9 @@ void AddTrackCommand(CLI::App& app) {
   command->add_option("--rig", options->rig, "Rig file (default: the built-in head's rig)");
   command->add_option("--fps", options->fps, "Frame rate of the output (default: the take's)")
       ->check(FiniteNumber(1.0, 1000.0));
-  command->add_option("--targets", options->targets,
-                      "glTF morph targets: params, arkit or baked (as animate)");
+  command->add_option("--targets", options->targets, TargetsHelp("as animate"));
+  command->add_flag("--quantize", options->quantize,
+                    "glTF: morph-target displacements as 16-bit integers (as animate)");
   command
       ->add_option(
           "--filter", options->filter_hz,

@@ -24,9 +24,16 @@ GltfScene MakeParamsAnimation(const Rig& rig, const TimelineSampler& sampler, do
 // Live Link CSV). Throws facies::Error naming the first track that is not an ARKit shape.
 GltfScene MakeArkitAnimation(const Rig& rig, const Timeline& timeline, double fps);
 // Exact shapes: one morph target per frame (posed - rest) and a STEP animation that shows
-// each in turn. Costs #frames x #glTF vertices x 12 bytes (docs/formats.md).
+// each in turn. Costs up to #frames x #glTF vertices x 12 bytes (each frame is sparse where
+// that is smaller; docs/formats.md).
 GltfScene MakeBakedAnimation(const Rig& rig, const TimelineSampler& sampler, double fps,
                              const KeyStates* states = nullptr);
+
+// Drops the morph targets that no animation of the scene moves (every weight and tangent 0),
+// with their weight columns; an animation left with no target is dropped too. Returns how
+// many were dropped. A target whose weight stays 0 still costs the vertices it moves in the
+// file, so this is what `--targets used` saves.
+int KeepMovedTargets(GltfScene* scene);
 
 // The posed positions at t: the key states' blend (the rest mesh without them) plus the rig's
 // deformation. `params` and `positions` are scratch reused across calls.

@@ -23,6 +23,12 @@ struct AnimationWriteOptions {
   // retargeted onto them) or "baked" (one exact target per frame). Empty: arkit when every
   // track is an ARKit shape, else params.
   std::string targets;
+  // glTF: only the morph targets the animation moves (a weight other than 0 at some key); the
+  // rest of the set is dropped ("--targets used"). The params set keeps only those anyway.
+  bool only_moved_targets = false;
+  // glTF: morph-target displacements as 16-bit integers (KHR_mesh_quantization;
+  // GltfWriteOptions::quantize_morph_targets).
+  bool quantize = false;
   bool extended_mouth_shapes = true;  // mouth cues: Rhubarb's G, H and X too
   // A format that holds no sound gets the animation's sound as a WAV beside it (same name,
   // .wav), when it has one that is not a recording (sound_file: the user has that file) and a

@@ -14,6 +14,8 @@
 #include "facies/core/limits.h"
 #include "facies/core/normals.h"
 #include "facies/core/triangulation.h"
+#include "io/gltf_model_builder.h"
+#include "io/gltf_morph_targets.h"
 #include "io/metadata.h"
 
 namespace facies {
@@ -49,67 +51,6 @@ tinygltf::Value ToValue(const json& j) {
 
 float FlipV(float v) { return static_cast<float>(1.0 - static_cast<double>(v)); }
 
-class ModelBuilder {
- public:
-  ModelBuilder() { model_.buffers.resize(1); }
-
-  // Appends `bytes` as a new buffer view (4-byte aligned) and returns its index.
-  int AddView(const void* data, size_t bytes, int target) {
-    std::vector<unsigned char>& buffer = model_.buffers[0].data;
-    while (buffer.size() % 4 != 0) buffer.push_back(0);
-    tinygltf::BufferView view;
-    view.buffer = 0;
-    view.byteOffset = buffer.size();
-    view.byteLength = bytes;
-    view.target = target;
-    const auto* begin = static_cast<const unsigned char*>(data);
-    buffer.insert(buffer.end(), begin, begin + bytes);
-    model_.bufferViews.push_back(view);
-    return static_cast<int>(model_.bufferViews.size()) - 1;
-  }
-
-  // A float accessor of `components` per element (1, 2 or 3), with min/max when asked.
-  int AddFloats(const std::vector<float>& values, int components, bool bounds, int target) {
-    tinygltf::Accessor accessor;
-    accessor.bufferView = AddView(values.data(), values.size() * sizeof(float), target);
-    accessor.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-    accessor.count = values.size() / components;
-    accessor.type = components == 1   ? TINYGLTF_TYPE_SCALAR
-                    : components == 2 ? TINYGLTF_TYPE_VEC2
-                                      : TINYGLTF_TYPE_VEC3;
-    if (bounds && accessor.count > 0) {
-      accessor.minValues.assign(components, INFINITY);
-      accessor.maxValues.assign(components, -INFINITY);
-      for (size_t i = 0; i < values.size(); ++i) {
-        double& lo = accessor.minValues[i % components];
-        double& hi = accessor.maxValues[i % components];
-        lo = std::min<double>(lo, values[i]);
-        hi = std::max<double>(hi, values[i]);
-      }
-    }
-    return Add(std::move(accessor));
-  }
-
-  template <typename T>
-  int AddScalars(const std::vector<T>& values, int component_type, int target) {
-    tinygltf::Accessor accessor;
-    accessor.bufferView = AddView(values.data(), values.size() * sizeof(T), target);
-    accessor.componentType = component_type;
-    accessor.count = values.size();
-    accessor.type = TINYGLTF_TYPE_SCALAR;
-    return Add(std::move(accessor));
-  }
-
-  tinygltf::Model& model() { return model_; }
-
- private:
-  int Add(tinygltf::Accessor accessor) {
-    model_.accessors.push_back(std::move(accessor));
-    return static_cast<int>(model_.accessors.size()) - 1;
-  }
-  tinygltf::Model model_;
-};
-
 tinygltf::Material ToGltf(const Material& m) {
   tinygltf::Material out;
   out.name = m.name;
@@ -127,7 +68,7 @@ tinygltf::Material ToGltf(const Material& m) {
 }
 
 void AddAnimation(const MorphAnimation& animation, int num_targets, const std::string& where,
-                  ModelBuilder* builder) {
+                  internal::GltfModelBuilder* builder) {
   const size_t keys = animation.times.size();
   const bool cubic = animation.interpolation == Interpolation::kCubicSpline;
   if (keys == 0) throw Error(where + ": the animation has no keys");
@@ -195,26 +136,55 @@ class AccessorReader {
     throw Error(std::string(source_) + ": " + what);
   }
 
-  // count by `components` floats. Float accessors only (normalised integers are refused).
-  std::vector<float> Floats(int index, int components, const std::string& what) const {
+  // count by `components` floats, with a sparse accessor's values substituted. Float
+  // accessors only, unless `quantized`: then also BYTE and SHORT, normalised or not, as
+  // KHR_mesh_quantization allows for morph-target displacements (values as stored, not
+  // dequantized: the node's transform does that).
+  std::vector<float> Floats(int index, int components, const std::string& what,
+                            bool quantized = false) const {
     const tinygltf::Accessor& accessor = Get(index, what);
-    if (accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT) {
-      Fail(Name(index, what) + ": component type " + std::to_string(accessor.componentType) +
-           " is not supported (expected 5126, float)");
+    const int type = accessor.componentType;
+    const size_t size = type == TINYGLTF_COMPONENT_TYPE_FLOAT                ? 4
+                        : type == TINYGLTF_COMPONENT_TYPE_SHORT && quantized ? 2
+                        : type == TINYGLTF_COMPONENT_TYPE_BYTE && quantized  ? 1
+                                                                             : 0;
+    if (size == 0) {
+      Fail(Name(index, what) + ": component type " + std::to_string(type) +
+           " is not supported (expected 5126, float" +
+           (quantized ? "; or 5120 or 5122, KHR_mesh_quantization's byte and short)" : ")"));
     }
     CheckType(index, accessor, components, what);
-    CheckRange(index, accessor, sizeof(float) * components, what);
+    const size_t element_size = size * components;
+    CheckRange(index, accessor, element_size, what);
+    // KHR_mesh_quantization's int-to-float: c, or max(c / 127, -1) and max(c / 32767, -1).
+    const float normal = accessor.normalized ? (size == 1 ? 127.0f : 32767.0f) : 1.0f;
+    auto decode = [&](const unsigned char* p, float* out) {
+      for (int c = 0; c < components; ++c) {
+        if (size == 4) {
+          std::memcpy(&out[c], p + 4 * c, 4);
+        } else {
+          int16_t v = 0;
+          if (size == 1) v = static_cast<int8_t>(p[c]);
+          if (size == 2) std::memcpy(&v, p + 2 * c, 2);
+          out[c] = accessor.normalized ? std::max(v / normal, -1.0f) : static_cast<float>(v);
+        }
+      }
+    };
     std::vector<float> out(accessor.count * components, 0.0f);
-    ForEachElement(index, accessor, sizeof(float) * components, what,
-                   [&](size_t i, const unsigned char* p) {
-                     std::memcpy(&out[i * components], p, sizeof(float) * components);
-                   });
+    ForEachElement(index, accessor, element_size, what,
+                   [&](size_t i, const unsigned char* p) { decode(p, &out[i * components]); });
+    if (accessor.sparse.isSparse) {
+      ForEachSparse(index, accessor, element_size, what,
+                    [&](size_t i, const unsigned char* p) { decode(p, &out[i * components]); });
+    }
     return out;
   }
 
   // A scalar accessor of unsigned integers (indices, vertex ids, face sizes).
   std::vector<uint32_t> Uints(int index, const std::string& what) const {
     const tinygltf::Accessor& accessor = Get(index, what);
+    if (accessor.sparse.isSparse)
+      Fail(Name(index, what) + ": a sparse accessor of integers is not supported");
     CheckType(index, accessor, 1, what);
     int size = 0;
     switch (accessor.componentType) {
@@ -276,9 +246,59 @@ class AccessorReader {
       Fail(what + " names accessor " + std::to_string(index) + ", but the file has " +
            std::to_string(model_.accessors.size()));
     }
-    const tinygltf::Accessor& accessor = model_.accessors[index];
-    if (accessor.sparse.isSparse) Fail(Name(index, what) + ": sparse accessors are not supported");
-    return accessor;
+    return model_.accessors[index];
+  }
+
+  // Visits a sparse accessor's substitutions (glTF 2.0, 3.6.2.3): (its element index, the
+  // value's bytes), after checking that there are 1 to count of them, that the indices
+  // strictly increase below count and that both arrays lie inside their buffer views.
+  template <typename Visit>
+  void ForEachSparse(int index, const tinygltf::Accessor& accessor, size_t element_size,
+                     const std::string& what, Visit&& visit) const {
+    const auto& sparse = accessor.sparse;
+    if (sparse.count < 1 || static_cast<size_t>(sparse.count) > accessor.count) {
+      Fail(Name(index, what) + ": sparse.count is " + std::to_string(sparse.count) +
+           ", expected 1 to " + std::to_string(accessor.count));
+    }
+    tinygltf::Accessor indices;
+    indices.bufferView = sparse.indices.bufferView;
+    indices.byteOffset = sparse.indices.byteOffset;
+    indices.componentType = sparse.indices.componentType;
+    indices.count = sparse.count;
+    const size_t index_size = indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE    ? 1
+                              : indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT ? 2
+                              : indices.componentType == TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT   ? 4
+                                                                                                : 0;
+    if (index_size == 0) {
+      Fail(Name(index, what) + ": sparse indices of component type " +
+           std::to_string(indices.componentType) + " (expected 5121, 5123 or 5125)");
+    }
+    tinygltf::Accessor values;
+    values.bufferView = sparse.values.bufferView;
+    values.byteOffset = sparse.values.byteOffset;
+    values.count = sparse.count;
+    if (indices.bufferView < 0 || values.bufferView < 0)
+      Fail(Name(index, what) + ": sparse indices and values need buffer views");
+    std::vector<uint32_t> at(sparse.count);
+    ForEachElement(index, indices, index_size, what + " sparse indices",
+                   [&](size_t i, const unsigned char* p) {
+                     uint32_t v = 0;
+                     if (index_size == 1) v = p[0];
+                     if (index_size == 2) {
+                       uint16_t v16;
+                       std::memcpy(&v16, p, 2);
+                       v = v16;
+                     }
+                     if (index_size == 4) std::memcpy(&v, p, 4);
+                     if (v >= accessor.count || (i > 0 && v <= at[i - 1])) {
+                       Fail(Name(index, what) + ": sparse index " + std::to_string(i) + " is " +
+                            std::to_string(v) + ", expected increasing indices below " +
+                            std::to_string(accessor.count));
+                     }
+                     at[i] = v;
+                   });
+    ForEachElement(index, values, element_size, what + " sparse values",
+                   [&](size_t i, const unsigned char* p) { visit(at[i], p); });
   }
 
   void CheckType(int index, const tinygltf::Accessor& accessor, int components,
@@ -423,6 +443,7 @@ struct VertexSet {
   int position_accessor = -1;
   size_t first = 0;  // index of its first vertex in the file's vertex list
   size_t count = 0;
+  std::vector<std::vector<int>> target_accessors;  // per target: the accessors read into it
 };
 
 // Bit for bit on purpose: -0 and 0 (or two NaNs) are not the same stored value.
@@ -433,7 +454,7 @@ bool BitEqual3(const float* a, const float* b) {
 
 }  // namespace
 
-void WriteGltf(const GltfScene& scene, const fs::path& path) {
+void WriteGltf(const GltfScene& scene, const fs::path& path, const GltfWriteOptions& options) {
   const Mesh& mesh = scene.mesh;
   const std::string where = path.string();
   mesh.Validate(where);
@@ -495,10 +516,22 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
     }
   }
 
-  ModelBuilder builder;
+  // Quantized displacements count steps of a power of two; the base positions are stored in
+  // the same units (divided exactly by the step) and the node scales them back (KHR_mesh_
+  // quantization: "deltas are quantized using the same transform as the base positions").
+  const double step = options.quantize_morph_targets ? internal::QuantizationStep(mesh) : 0.0;
+  if (step > 0) {
+    for (float& p : positions) p = static_cast<float>(p / step);
+  }
+
+  internal::GltfModelBuilder builder;
   tinygltf::Model& model = builder.model();
   model.asset.version = "2.0";
   model.asset.generator = "facies";
+  if (step > 0) {
+    model.extensionsUsed.push_back("KHR_mesh_quantization");
+    model.extensionsRequired.push_back("KHR_mesh_quantization");
+  }
   std::map<std::string, int> attributes;
   attributes["POSITION"] = builder.AddFloats(positions, 3, true, TINYGLTF_TARGET_ARRAY_BUFFER);
   attributes["NORMAL"] = builder.AddFloats(normal_values, 3, false, TINYGLTF_TARGET_ARRAY_BUFFER);
@@ -517,17 +550,8 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
   attributes[kVertexIdAttribute] =
       builder.AddFloats(vertex_ids, 1, false, TINYGLTF_TARGET_ARRAY_BUFFER);
 
-  std::vector<std::map<std::string, int>> targets;
   tinygltf::Value::Array target_names;
-  for (const MorphTarget& target : mesh.morph_targets) {
-    std::vector<float> deltas(count * 3);
-    for (size_t g = 0; g < count; ++g) {
-      for (int i = 0; i < 3; ++i) deltas[3 * g + i] = target.deltas(keys[g].first, i);
-    }
-    targets.push_back(
-        {{"POSITION", builder.AddFloats(deltas, 3, true, TINYGLTF_TARGET_ARRAY_BUFFER)}});
-    target_names.emplace_back(target.name);
-  }
+  for (const MorphTarget& target : mesh.morph_targets) target_names.emplace_back(target.name);
 
   for (const Material& m : mesh.materials) {
     tinygltf::Material material = ToGltf(m);
@@ -554,34 +578,56 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
   }
 
   // One primitive per run of faces with one material keeps the faces in order.
-  tinygltf::Mesh gltf_mesh;
-  gltf_mesh.name = "facies_mesh";
   const int num_faces = mesh.NumFaces();
-  int t = 0;
+  if (num_faces == 0) throw Error(where + ": glTF needs at least one face");
+  std::vector<std::vector<uint32_t>> primitive_indices;
+  std::vector<int> primitive_materials;
+  std::vector<std::vector<bool>> uses;  // per primitive: which glTF vertices it draws
   for (int f = 0; f < num_faces;) {
     const int material = mesh.face_materials.empty() ? -1 : mesh.face_materials[f];
-    std::vector<uint32_t> indices;
+    std::vector<uint32_t>& indices = primitive_indices.emplace_back();
+    std::vector<bool>& used = uses.emplace_back(count, false);
     for (; f < num_faces && (mesh.face_materials.empty() ? -1 : mesh.face_materials[f]) == material;
          ++f) {
       const int first = mesh.face_offsets[f];
-      for (int i = 1; i + 1 < mesh.FaceSize(f); ++i, ++t) {
+      for (int i = 1; i + 1 < mesh.FaceSize(f); ++i) {
         indices.push_back(gltf_of_corner[first]);
         indices.push_back(gltf_of_corner[first + i]);
         indices.push_back(gltf_of_corner[first + i + 1]);
       }
     }
+    for (const uint32_t g : indices) used[g] = true;
+    primitive_materials.push_back(material);
+  }
+  std::vector<int32_t> vertex_of(count);
+  for (size_t g = 0; g < count; ++g) vertex_of[g] = keys[g].first;
+  const std::vector<std::vector<std::map<std::string, int>>> targets =
+      internal::AddMorphTargets(mesh, vertex_of, uses, step, &builder);
+
+  tinygltf::Mesh gltf_mesh;
+  gltf_mesh.name = "facies_mesh";
+  for (size_t p = 0; p < primitive_indices.size(); ++p) {
     tinygltf::Primitive primitive;
     primitive.attributes = attributes;
-    primitive.indices = builder.AddScalars(indices, TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
-                                           TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
-    primitive.material = material;
+    // 16-bit indices when they fit (the built-in head's 28,911 vertices do): half the bytes.
+    // glTF forbids the type's largest value, which APIs read as a primitive restart.
+    if (count < 0xFFFF) {
+      const std::vector<uint16_t> shorts(primitive_indices[p].begin(), primitive_indices[p].end());
+      primitive.indices = builder.AddScalars(shorts, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                                             TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    } else {
+      primitive.indices =
+          builder.AddScalars(primitive_indices[p], TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT,
+                             TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER);
+    }
+    primitive.material = primitive_materials[p];
     primitive.mode = TINYGLTF_MODE_TRIANGLES;
-    primitive.targets = targets;
+    primitive.targets = targets[p];
     gltf_mesh.primitives.push_back(std::move(primitive));
   }
-  if (num_faces == 0) throw Error(where + ": glTF needs at least one face");
 
   json record = internal::MetadataToJson(mesh, false);
+  if (step > 0) record["quantizationStep"] = step;  // mesh units per stored unit
   bool all_triangles = true;
   int max_face = 0;
   for (int f = 0; f < num_faces; ++f) {
@@ -613,9 +659,9 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
   tinygltf::Node node;
   node.name = "facies_mesh";
   node.mesh = 0;
-  if (mesh.meters_per_unit > 0 && mesh.meters_per_unit != 1.0) {
-    node.scale.assign(3, mesh.meters_per_unit);
-  }
+  const double node_scale =
+      (mesh.meters_per_unit > 0 ? mesh.meters_per_unit : 1.0) * (step > 0 ? step : 1.0);
+  if (node_scale != 1.0) node.scale.assign(3, node_scale);
   model.nodes.push_back(node);
   tinygltf::Scene gltf_scene;
   gltf_scene.nodes.push_back(0);
@@ -630,7 +676,9 @@ void WriteGltf(const GltfScene& scene, const fs::path& path) {
   WriteFileAtomically(path, Serialize(&model, binary));
 }
 
-void WriteGltf(const Mesh& mesh, const fs::path& path) { WriteGltf(GltfScene{mesh, {}}, path); }
+void WriteGltf(const Mesh& mesh, const fs::path& path, const GltfWriteOptions& options) {
+  WriteGltf(GltfScene{mesh, {}}, path, options);
+}
 
 GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
                              const fs::path& base_dir) {
@@ -757,19 +805,33 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
       } else {
         has_ids = false;
       }
+      added.target_accessors.resize(num_targets);
       for (size_t t = 0; t < num_targets; ++t) {
-        const auto it = primitive.targets[t].find("POSITION");
-        const std::string what = where + " morph target " + std::to_string(t) + " POSITION";
-        if (it == primitive.targets[t].end()) {
-          target_deltas[t].resize(target_deltas[t].size() + 3 * added.count, 0.0f);
-          continue;
-        }
-        const std::vector<float> d3 = reader.Floats(it->second, 3, what);
-        check_count(it->second, d3.size() / 3, what);
-        target_deltas[t].insert(target_deltas[t].end(), d3.begin(), d3.end());
+        target_deltas[t].resize(target_deltas[t].size() + 3 * added.count, 0.0f);
       }
       sets.push_back(added);
       set = sets.end() - 1;
+    }
+    // Primitives that share vertices may each carry a target's displacements (facies gives the
+    // ones a target does not move the all-zero accessor): a vertex takes the first non-zero.
+    for (size_t t = 0; t < num_targets; ++t) {
+      const auto it = primitive.targets[t].find("POSITION");
+      if (it == primitive.targets[t].end()) continue;
+      std::vector<int>& done = set->target_accessors[t];
+      if (std::find(done.begin(), done.end(), it->second) != done.end()) continue;
+      done.push_back(it->second);
+      const std::string what = where + " morph target " + std::to_string(t) + " POSITION";
+      const std::vector<float> d3 = reader.Floats(it->second, 3, what, /*quantized=*/true);
+      if (d3.size() / 3 != set->count) {
+        reader.Fail("accessor " + std::to_string(it->second) + " (" + what + ") has " +
+                    std::to_string(d3.size() / 3) + " elements, but the primitive has " +
+                    std::to_string(set->count) + " vertices");
+      }
+      float* into = &target_deltas[t][3 * set->first];
+      for (size_t v = 0; v < set->count; ++v) {
+        float* d = into + 3 * v;
+        if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) std::copy_n(&d3[3 * v], 3, d);
+      }
     }
     std::vector<uint32_t> indices;
     if (primitive.indices >= 0) {
@@ -922,6 +984,16 @@ GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
     if (scale.size() == 3 && scale[0] == scale[1] && scale[1] == scale[2] && scale[0] > 0) {
       mesh.meters_per_unit = scale[0];
     }
+  }
+  if (record.is_object() && record.contains("quantizationStep")) {
+    // facies' quantized files store positions and displacements in steps (gltf_morph_targets.h):
+    // back to the mesh's units (exact: the step is a power of two).
+    const json& step = record["quantizationStep"];
+    if (!step.is_number() || !(step.get<double>() > 0) || !std::isfinite(step.get<double>()))
+      reader.Fail("mesh.extras.facies.quantizationStep: expected a positive number");
+    const auto scale = static_cast<float>(step.get<double>());
+    mesh.positions *= scale;
+    for (MorphTarget& target : mesh.morph_targets) target.deltas *= scale;
   }
   if (record.is_object()) internal::ApplyMetadata(record, source, &mesh);
 

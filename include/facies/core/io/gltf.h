@@ -25,11 +25,23 @@ GltfScene ReadGltf(const std::filesystem::path& path);
 GltfScene ReadGltfFromMemory(std::string_view bytes, std::string_view source,
                              const std::filesystem::path& base_dir = {});
 
+struct GltfWriteOptions {
+  // Morph-target displacements as 16-bit integers (KHR_mesh_quantization, which the file then
+  // requires): 6 bytes a moved vertex instead of 12, on a grid of a power of two (the smallest
+  // that holds the largest displacement: 2^-13 cm for the built-in head's ARKit shapes), so
+  // the error is at most half of that. The base positions stay float, in the same units.
+  bool quantize_morph_targets = false;
+};
+
 // Writes .glb (binary) or .gltf (JSON with embedded buffers) by the extension, atomically.
 // Vertices are split at UV seams, as glTF needs; `_VERTEX_ID` records each one's mesh vertex.
 // The node is scaled by meters_per_unit, so engines show the head at its real size while the
 // buffers keep the mesh's own units. One primitive per run of faces with the same material.
-void WriteGltf(const GltfScene& scene, const std::filesystem::path& path);
-void WriteGltf(const Mesh& mesh, const std::filesystem::path& path);
+// Each morph target is stored the smallest way: sparse (only the vertices it moves) when that
+// is smaller than dense, and only on the primitives whose vertices it moves (docs/formats.md).
+void WriteGltf(const GltfScene& scene, const std::filesystem::path& path,
+               const GltfWriteOptions& options = {});
+void WriteGltf(const Mesh& mesh, const std::filesystem::path& path,
+               const GltfWriteOptions& options = {});
 
 }  // namespace facies
