@@ -280,5 +280,32 @@ TEST(CliTest, AnimateWritesEveryFormat) {
   EXPECT_EQ(Facies("animate scene.json -o a.fbx", dir).code, 1);
 }
 
+TEST(CliTest, AnimateWritesLeanGltf) {
+  if (!test::InThisBuild("animate")) GTEST_SKIP() << "left out of this build";
+  test::TempDir dir;
+  test::WriteText(dir / "scene.json", R"({"facies_scene": 1, "duration": 1, "fps": 4,
+    "emotions": [{"emotion": "happiness", "start": 0, "end": 1}]})");
+  const CliRun all = Facies("animate scene.json --targets arkit -o all.glb", dir);
+  ASSERT_EQ(all.code, 0) << all.err;
+  EXPECT_THAT(all.out, HasSubstr("52 ARKit morph targets"));
+  // Only the shapes a smile moves, as 16-bit displacements.
+  const CliRun lean = Facies("animate scene.json --targets arkit,used --quantize -o lean.glb", dir);
+  ASSERT_EQ(lean.code, 0) << lean.err;
+  EXPECT_THAT(lean.out, HasSubstr("(the ones it moves; "));
+  EXPECT_THAT(lean.out, HasSubstr("quantized"));
+  const size_t kept = ReadMesh(dir / "lean.glb").morph_targets.size();
+  EXPECT_GT(kept, 0u);
+  EXPECT_LT(kept, 52u);
+  EXPECT_LT(std::filesystem::file_size(dir / "lean.glb"),
+            std::filesystem::file_size(dir / "all.glb"));
+  // "used" alone keeps the default set.
+  EXPECT_EQ(Facies("animate scene.json --targets used -o used.glb", dir).code, 0);
+  const CliRun bad = Facies("animate scene.json --targets arkit,some -o bad.glb", dir);
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err,
+              HasSubstr("--targets: unknown value 'some' (expected params, arkit or baked)"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "bad.glb"));
+}
+
 }  // namespace
 }  // namespace facies
