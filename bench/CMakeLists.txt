@@ -11,6 +11,13 @@ facies_add_benchmark(NAME speech SOURCES speech/speech_bench.cc DEPS facies::spe
 target_compile_definitions(speech_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
 add_dependencies(speech_bench facies)
 endif()
+# Lip-sync accuracy against Rhubarb Lip Sync (FACIES_RHUBARB=its binary); prints a table, not
+# a Google Benchmark. Its scoring is the tests' (tests/support/lipsync_eval.h).
+if(FACIES_WITH_SPEECH AND TARGET facies_lipsync_test_support)
+add_executable(lipsync_compare speech/lipsync_compare.cc)
+target_link_libraries(lipsync_compare PRIVATE facies_lipsync_test_support
+  facies_rig_test_support facies::speech facies_flags)
+endif()
 if(FACIES_WITH_CAPTURE)
 facies_add_benchmark(NAME triangulate SOURCES capture/triangulate_bench.cc DEPS facies::capture)
 endif()

@@ -87,6 +87,13 @@ facies_add_test(NAME speech
     speech/alignment_test.cc speech/pauses_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc speech/speak_test.cc
     speech/recognizer_test.cc
   DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
+# Lip-sync from a recording scored against its known timing (support/lipsync_eval.h).
+add_library(facies_lipsync_test_support STATIC support/lipsync_eval.cc)
+target_link_libraries(facies_lipsync_test_support PUBLIC facies_test_support facies::speech
+  facies::mocap PRIVATE facies_flags)
+facies_add_test(NAME lipsync
+  SOURCES speech/lipsync_accuracy_test.cc
+  DEPS facies_rig_test_support facies_lipsync_test_support)
 endif()
 if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)  # the say verb (apps/facies/CMakeLists.txt)
 facies_add_test(NAME say

@@ -3,6 +3,7 @@ facies_add_library(NAME speech
     alignment.cc
     audio.cc
     coarticulation.cc
+    dialog_lm.cc
     dialogue_table.cc
     mfcc.cc
     mouth_cues.cc

@@ -24,7 +24,17 @@ std::vector<DialogueLine> ParseDialogueTable(std::string_view content,
     const size_t tab = line.find('\t');
     const std::string where = source + ":" + std::to_string(number);
     if (tab == std::string_view::npos) throw Error(where + ": expected id<TAB>text");
-    DialogueLine entry{std::string(line.substr(0, tab)), std::string(line.substr(tab + 1))};
+    DialogueLine entry{std::string(line.substr(0, tab)), std::string(line.substr(tab + 1)), {}};
+    // A third column: the line's recording (its text, if any, is then its transcript).
+    if (const size_t second = entry.text.find('\t'); second != std::string::npos) {
+      const std::string recording = entry.text.substr(second + 1);
+      entry.text.resize(second);
+      if (recording.empty() || recording.find('\t') != std::string::npos)
+        throw Error(where + ": expected id<TAB>text<TAB>recording (one recording file)");
+      entry.recording = recording;
+    }
+    if (entry.text.find_first_not_of(" ") == std::string::npos && entry.recording.empty())
+      throw Error(where + ": no text (expected id<TAB>text, or id<TAB><TAB>recording)");
     if (entry.id.empty() ||
         entry.id.find_first_not_of(
             "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
@@ -55,7 +65,12 @@ std::vector<DialogueLine> ParseDialogueTable(std::string_view content,
 }
 
 std::vector<DialogueLine> ReadDialogueTable(const std::filesystem::path& path) {
-  return ParseDialogueTable(ReadFileToString(path), path.string());
+  std::vector<DialogueLine> lines = ParseDialogueTable(ReadFileToString(path), path.string());
+  for (DialogueLine& line : lines) {
+    if (!line.recording.empty() && line.recording.is_relative())
+      line.recording = path.parent_path() / line.recording;
+  }
+  return lines;
 }
 
 }  // namespace facies

@@ -12,6 +12,8 @@ void PauseOptions::Check() const {
     throw Error("min_seconds: must be in 0.05..10");
   if (!(above_floor_db >= 1.0 && above_floor_db <= 60.0))
     throw Error("above_floor_db: must be in 1..60");
+  if (!(below_loud_db >= 10.0 && below_loud_db <= 120.0))
+    throw Error("below_loud_db: must be in 10..120");
   if (!(margin_seconds >= 0.0 && margin_seconds < 0.5 * min_seconds))
     throw Error("margin_seconds: must be at least 0 and under half of min_seconds");
 }
@@ -38,7 +40,8 @@ std::vector<std::pair<double, double>> FindPauses(const Audio& recording,
   std::vector<double> sorted = db;
   std::sort(sorted.begin(), sorted.end());
   const double floor = sorted[sorted.size() / 10], loud = sorted[sorted.size() * 95 / 100];
-  const double threshold = std::max(floor + options.above_floor_db, floor + 0.25 * (loud - floor));
+  const double threshold = std::max({floor + options.above_floor_db, floor + 0.25 * (loud - floor),
+                                     loud - options.below_loud_db});
   const size_t min_frames = static_cast<size_t>(std::ceil(options.min_seconds * 100.0));
   for (size_t f = 0; f < frames;) {
     if (db[f] >= threshold) {

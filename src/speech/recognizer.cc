@@ -9,6 +9,9 @@
 #include <pocketsphinx.h>
 #include <sphinxbase/ckd_alloc.h>
 #include <sphinxbase/err.h>
+#include <sphinxbase/fsg_model.h>
+#include <sphinxbase/ngram_model.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -21,7 +24,9 @@
 #include <sstream>
 #include <utility>
 
+#include "dialog_lm.h"
 #include "facies/core/error.h"
+#include "facies/core/limits.h"
 #include "facies/speech/audio.h"
 
 namespace facies {
@@ -31,6 +36,10 @@ constexpr int kRate = 16000;        // the acoustic model's sample rate
 constexpr int kFrameSamples = 160;  // 10 ms frames (PocketSphinx's default -frate 100)
 constexpr double kFrameSeconds = 0.01;
 constexpr double kMinSeconds = 0.1;
+// A frame's features describe the 25.6 ms window from its start, so a boundary the decoder puts
+// before frame f lies after f's start: 8 ms by the windows' centres, 15 ms by espeak-ng's
+// phoneme times (the lag that scored best, 0..22 ms, in tests/speech/lipsync_accuracy_test.cc).
+double FrameTime(int frame) { return frame * kFrameSeconds + 0.015; }
 const char* const kDefaultModelDir = "/usr/share/pocketsphinx/model/en-us";
 
 // ARPAbet (CMU dictionary, 39 phones) to IPA as espeak-ng writes it. A bare AH is the
@@ -146,6 +155,72 @@ std::vector<RecognizedSegment> Tile(std::vector<RecognizedSegment> segments, dou
   return out;
 }
 
+// A decoder configuration from "-name value" pairs (null when PocketSphinx refuses them).
+cmd_ln_t* ParseConfig(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  return cmd_ln_parse_r(nullptr, ps_args(), static_cast<int32>(argv.size()), argv.data(), TRUE);
+}
+
+// A file in the temporary folder holding `text`, removed with the object (sphinxbase reads
+// models and dictionaries from files only).
+class TempFile {
+ public:
+  TempFile(const std::string& prefix, const std::string& text) {
+    path_ = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    const int fd = mkstemp(path_.data());
+    if (fd < 0) throw Error("could not create a temporary file " + path_);
+    const bool written = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
+    close(fd);
+    if (!written) {
+      std::filesystem::remove(path_);
+      throw Error("could not write the temporary file " + path_);
+    }
+  }
+  ~TempFile() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+// The language model of the dialog mixed with the general one (weights as Rhubarb's: 0.9 the
+// dialog's) as the decoder's "dialog" search, made active. Returns the dialog's words the
+// dictionary lacks.
+std::vector<std::string> SearchWithDialog(ps_decoder_t* ps, ngram_model_t* general,
+                                          std::string_view dialog) {
+  std::vector<std::string> unknown;
+  const std::vector<std::string> words = DialogWords(
+      dialog,
+      [&](const std::string& word) {
+        char* pronunciation = ps_lookup_word(ps, word.c_str());
+        const bool found = pronunciation != nullptr;
+        ckd_free(pronunciation);
+        return found;
+      },
+      &unknown);
+  const TempFile arpa("facies-dialog", DialogArpa(words));
+  ngram_model_t* models[2] = {general, ngram_model_read(ps_get_config(ps), arpa.path().c_str(),
+                                                        NGRAM_ARPA, ps_get_logmath(ps))};
+  if (models[1] == nullptr) throw Error("PocketSphinx could not read the dialog's language model");
+  const char* names[2] = {"general", "dialog"};
+  const float32 weights[2] = {0.1f, 0.9f};
+  // The set takes a reference to each model, the search one to the set.
+  ngram_model_t* mixed =
+      ngram_model_set_init(ps_get_config(ps), models, const_cast<char**>(names), weights, 2);
+  ngram_model_free(models[1]);
+  if (mixed == nullptr) throw Error("PocketSphinx could not mix the dialog's language model");
+  const bool set = ps_set_lm(ps, "dialog", mixed) == 0 && ps_set_search(ps, "dialog") == 0;
+  ngram_model_free(mixed);
+  if (!set) throw Error("PocketSphinx could not search with the dialog's language model");
+  return unknown;
+}
+
 }  // namespace
 
 void RecognizerOptions::Check() const {
@@ -175,8 +250,65 @@ std::string ArpabetToIpa(std::string_view phone) {
 struct Recognizer::Impl {
   RecognizerOptions options;
   ps_decoder_t* ps = nullptr;
+  // Word mode: a second decoder that aligns a chunk's recognised words, phone by phone.
+  ps_decoder_t* aligner = nullptr;
+  std::string general_search;  // the word decoder's own search (its n-gram model)
   ~Impl() {
     if (ps != nullptr) ps_free(ps);
+    if (aligner != nullptr) ps_free(aligner);
+  }
+
+  // The phones of the words (dictionary entries as decoded: "the(2)") timed on the chunk by
+  // forced alignment: a grammar that is the phone sequence itself, each phone a one-phone
+  // "word", so that the decoder's segmentation is the phones' (silence may come between any
+  // two). Empty when the decoder finds no path through it.
+  std::vector<RecognizedSegment> AlignPhones(const int16_t* pcm, size_t samples, double offset,
+                                             const std::vector<RecognizedSegment>& words) {
+    std::vector<std::string> phones;
+    std::vector<double> confidence;
+    for (const RecognizedSegment& w : words) {
+      char* pronunciation = ps_lookup_word(ps, w.label.c_str());
+      if (pronunciation == nullptr) return {};
+      std::istringstream in(pronunciation);
+      for (std::string p; in >> p;) phones.push_back(p), confidence.push_back(w.confidence);
+      ckd_free(pronunciation);
+    }
+    if (phones.empty()) return {};
+    logmath_t* lmath = ps_get_logmath(aligner);
+    fsg_model_t* fsg = fsg_model_init("phones", lmath, 1.0f, static_cast<int32>(phones.size() + 1));
+    fsg->start_state = 0;
+    fsg->final_state = static_cast<int32>(phones.size());
+    for (size_t i = 0; i < phones.size(); ++i) {
+      const int32 wid = fsg_model_word_add(fsg, ("ph_" + phones[i]).c_str());
+      fsg_model_trans_add(fsg, static_cast<int32>(i), static_cast<int32>(i + 1), 0, wid);
+    }
+    const bool set =
+        ps_set_fsg(aligner, "phones", fsg) == 0 && ps_set_search(aligner, "phones") == 0;
+    fsg_model_free(fsg);  // the search keeps its own reference
+    if (!set) return {};
+    std::vector<RecognizedSegment> out;
+    ps_start_stream(aligner);
+    if (ps_start_utt(aligner) < 0 || ps_process_raw(aligner, pcm, samples, FALSE, TRUE) < 0 ||
+        ps_end_utt(aligner) < 0)
+      return {};
+    size_t k = 0;
+    for (ps_seg_t* seg = ps_seg_iter(aligner); seg != nullptr; seg = ps_seg_next(seg)) {
+      int sf = 0, ef = 0;
+      ps_seg_frames(seg, &sf, &ef);
+      const std::string label = ps_seg_word(seg);
+      RecognizedSegment s{"SIL", offset + FrameTime(sf), offset + FrameTime(ef + 1), 0.0};
+      if (label.rfind("ph_", 0) == 0) {
+        if (k >= phones.size() || label.substr(3) != phones[k]) {
+          ps_seg_free(seg);
+          return {};
+        }
+        s.label = phones[k], s.confidence = confidence[k];
+        ++k;
+      }
+      out.push_back(std::move(s));
+    }
+    if (k != phones.size()) return {};
+    return out;
   }
 
   // A word's span split among its pronunciation's phones by their typical durations.
@@ -219,38 +351,60 @@ Recognizer::Recognizer(const RecognizerOptions& options) : impl_(std::make_uniqu
   for (const char* file : {"means", "variances", "transition_matrices", "feat.params"})
     Require(dir / "en-us" / file);
   const std::string dict = Require(dir / "cmudict-en-us.dict").string();
-  cmd_ln_t* config = nullptr;
   // -remove_silence no: PocketSphinx's voice activity detector drops silent frames, which
   // would shift every later frame number off the recording's clock.
+  std::vector<std::string> args = {"-hmm", hmm,         "-dict", dict, "-remove_silence",
+                                   "no",   "-samprate", "16000"};
   if (options.mode == RecognizerMode::kWords) {
-    const std::string lm = Require(dir / "en-us.lm.bin").string();
-    config = cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(),
-                         "-lm", lm.c_str(), "-remove_silence", "no", "-samprate", "16000", nullptr);
+    // A language weight of 4 (PocketSphinx's default is 6.5): the acoustics count for more,
+    // which recognised synthetic and noisy speech better (bilabials in the lip-sync test 0.47 ->
+    // 0.58 without a dialog, 0.89 -> 0.94 with one; 2..5 tried).
+    args.insert(args.end(), {"-lm", Require(dir / "en-us.lm.bin").string(), "-lw", "4"});
   } else {
     // The phone-recognition settings CMU recommends: wide beams and a low language weight,
     // since a phone n-gram constrains far less than a word one.
-    const std::string lm = Require(dir / "en-us-phone.lm.bin").string();
-    config =
-        cmd_ln_init(nullptr, ps_args(), TRUE, "-hmm", hmm.c_str(), "-dict", dict.c_str(),
-                    "-allphone", lm.c_str(), "-allphone_ci", "yes", "-beam", "1e-20", "-pbeam",
-                    "1e-20", "-lw", "2.0", "-remove_silence", "no", "-samprate", "16000", nullptr);
+    args.insert(args.end(),
+                {"-allphone", Require(dir / "en-us-phone.lm.bin").string(), "-allphone_ci", "yes",
+                 "-beam", "1e-20", "-pbeam", "1e-20", "-lw", "2.0"});
   }
+  cmd_ln_t* config = ParseConfig(args);
   if (config == nullptr) throw Error("PocketSphinx refused its configuration (model " + hmm + ")");
   impl_->ps = ps_init(config);
   cmd_ln_free_r(config);  // the decoder keeps its own reference
   if (impl_->ps == nullptr)
     throw Error("PocketSphinx could not load its model from " + dir.string() +
                 " (is it the en-us model of pocketsphinx-en-us?)");
+  if (options.mode == RecognizerMode::kWords) {
+    impl_->general_search = ps_get_search(impl_->ps);
+    // The aligner: the same acoustic model, no language model (a grammar per chunk), and a
+    // dictionary of the phones as one-phone words "ph_AA" ... (in a decoder of their own:
+    // added to the word decoder, they would become words of its language model).
+    std::string phones;
+    for (const ArpabetEntry& e : kArpabet)
+      phones += "ph_" + std::string(e.arpabet) + " " + std::string(e.arpabet) + "\n";
+    const TempFile phone_dict("facies-phones", phones);
+    cmd_ln_t* align_config = ParseConfig(
+        {"-hmm", hmm, "-dict", phone_dict.path(), "-remove_silence", "no", "-samprate", "16000"});
+    if (align_config == nullptr) throw Error("PocketSphinx refused its alignment configuration");
+    impl_->aligner = ps_init(align_config);
+    cmd_ln_free_r(align_config);
+    if (impl_->aligner == nullptr) throw Error("PocketSphinx could not load its aligner");
+  }
 }
 
 Recognizer::~Recognizer() = default;
 
-Recognition Recognizer::Recognize(const Audio& recording) {
+Recognition Recognizer::Recognize(const Audio& recording, std::string_view dialog) {
   const auto started = std::chrono::steady_clock::now();
   if (recording.empty()) throw Error("the recording is empty: there is nothing to recognise");
   if (recording.sample_rate <= 0)
     throw Error("the recording's sample rate is " + std::to_string(recording.sample_rate) +
                 " Hz: expected a positive rate");
+  if (recording.Duration() > limits::kMaxDurationSeconds)
+    throw Error("the recording is " + FormatNumber(recording.Duration() / 60.0) +
+                " minutes long; facies recognises at most " +
+                FormatNumber(limits::kMaxDurationSeconds / 60.0) +
+                " minutes at once (split it, at a pause)");
   if (recording.Duration() < kMinSeconds)
     throw Error("the recording is too short to recognise (" + std::to_string(recording.Duration()) +
                 " s; at least 0.1 s)");
@@ -260,6 +414,17 @@ Recognition Recognizer::Recognize(const Audio& recording) {
   ps_decoder_t* ps = impl_->ps;
   logmath_t* lmath = ps_get_logmath(ps);
   const bool words_mode = impl_->options.mode == RecognizerMode::kWords;
+  if (dialog.empty()) dialog = impl_->options.dialog;
+  std::vector<std::string> unknown_dialog_words;
+  if (words_mode) {
+    if (dialog.empty()) {
+      if (ps_set_search(ps, impl_->general_search.c_str()) < 0)
+        throw Error("PocketSphinx could not return to its language model");
+    } else {
+      unknown_dialog_words =
+          SearchWithDialog(ps, ps_get_lm(ps, impl_->general_search.c_str()), dialog);
+    }
+  }
 
   std::vector<RecognizedSegment> words, phones;
   for (size_t c = 0; c + 1 < bounds.size(); ++c) {
@@ -275,30 +440,44 @@ Recognition Recognizer::Recognize(const Audio& recording) {
     if (ps_process_raw(ps, pcm.data() + bounds[c], bounds[c + 1] - bounds[c], FALSE, TRUE) < 0)
       throw Error("PocketSphinx failed on the recording at " + std::to_string(offset) + " s");
     if (ps_end_utt(ps) < 0) throw Error("PocketSphinx could not end an utterance");
+    // Word mode: the chunk's words as decoded ("the(2)": the dictionary's second
+    // pronunciation of "the") and its silences, to time their phones.
+    std::vector<RecognizedSegment> decoded;
     for (ps_seg_t* seg = ps_seg_iter(ps); seg != nullptr; seg = ps_seg_next(seg)) {
       int sf = 0, ef = 0;
       ps_seg_frames(seg, &sf, &ef);
       int32 ascr = 0, lscr = 0, lback = 0;
       const double confidence =
           std::clamp(logmath_exp(lmath, ps_seg_prob(seg, &ascr, &lscr, &lback)), 0.0, 1.0);
-      std::string label = ps_seg_word(seg);
-      RecognizedSegment s{"", offset + sf * kFrameSeconds, offset + (ef + 1) * kFrameSeconds,
-                          confidence};
-      if (IsSilence(label)) {
-        s.label = "SIL";
-        if (words_mode) words.push_back(s);
-        phones.push_back(std::move(s));
-        continue;
-      }
+      const std::string label = ps_seg_word(seg);
+      RecognizedSegment s{IsSilence(label) ? "SIL" : label, offset + FrameTime(sf),
+                          offset + FrameTime(ef + 1), confidence};
       if (words_mode) {
-        // "the(2)": the dictionary's second pronunciation of "the".
-        s.label = label.substr(0, label.find('('));
-        impl_->SpreadWord(label, s, &phones);
-        words.push_back(std::move(s));
+        decoded.push_back(std::move(s));
       } else {
-        s.label = label;
         phones.push_back(std::move(s));
       }
+    }
+    if (words_mode) {
+      std::vector<RecognizedSegment> spoken;
+      for (const RecognizedSegment& s : decoded) {
+        if (s.label != "SIL") spoken.push_back(s);
+      }
+      std::vector<RecognizedSegment> aligned =
+          impl_->AlignPhones(pcm.data() + bounds[c], bounds[c + 1] - bounds[c], offset, spoken);
+      for (RecognizedSegment& s : decoded) {
+        // Without an alignment (none found), each word's span is split among its phones.
+        if (aligned.empty()) {
+          if (s.label == "SIL") {
+            phones.push_back(s);
+          } else {
+            impl_->SpreadWord(s.label, s, &phones);
+          }
+        }
+        s.label = s.label.substr(0, s.label.find('('));
+        words.push_back(std::move(s));
+      }
+      phones.insert(phones.end(), aligned.begin(), aligned.end());
     }
     if (impl_->options.progress)
       impl_->options.progress(static_cast<double>(bounds[c + 1]) / kRate, duration);
@@ -306,6 +485,7 @@ Recognition Recognizer::Recognize(const Audio& recording) {
 
   Recognition out;
   out.duration = duration;
+  out.unknown_dialog_words = std::move(unknown_dialog_words);
   if (words_mode) out.words = Tile(std::move(words), duration);
   out.phones = Tile(std::move(phones), duration);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

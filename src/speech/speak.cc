@@ -1,5 +1,6 @@
 #include "facies/speech/speak.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 
@@ -35,6 +36,92 @@ SpokenAnimation SpeakUtterance(Utterance utterance, const Rig& rig, const SpeakO
   return out;
 }
 
+// The recognised speech as an utterance. In word mode the words are said as facies says text
+// (espeak-ng's pronunciation, so that a recording alone, its transcript and the text itself
+// give the same phonemes), each word's phonemes timed on the recogniser's aligned phones: one
+// for one where their numbers agree, else spread over the word's span by espeak-ng's own
+// durations. Phonetic mode (or words espeak-ng splits differently) keeps the recogniser's
+// phones.
+Utterance RecognizedUtterance(const Recognition& recognition, const Audio& recording,
+                              const SynthesisOptions& synthesis, double min_confidence) {
+  Utterance out;
+  out.audio = recording;
+  if (recognition.words.empty()) {  // phonetic mode: the recogniser's phones as they are
+    for (const RecognizedSegment& p : recognition.phones)
+      out.phonemes.push_back({ArpabetToIpa(p.label), p.start, p.end, -1});
+    return out;
+  }
+  std::vector<const RecognizedSegment*> words;
+  for (const RecognizedSegment& w : recognition.words) {
+    if (w.label != "SIL") words.push_back(&w);
+  }
+  for (const RecognizedSegment* w : words) out.words.push_back({w->label, w->start});
+  // The recogniser's phones of each word (by their centres), and the pauses between words.
+  std::vector<std::vector<const RecognizedSegment*>> heard(words.size());
+  size_t k = 0;
+  for (const RecognizedSegment& p : recognition.phones) {
+    if (p.label == "SIL") continue;
+    const double centre = 0.5 * (p.start + p.end);
+    while (k + 1 < words.size() && centre >= words[k]->end) ++k;
+    if (!words.empty()) heard[k].push_back(&p);
+  }
+  std::vector<std::vector<Phoneme>> said(words.size());
+  bool pronounced = false;
+  if (!words.empty()) {
+    std::string text;
+    for (const RecognizedSegment* w : words) text += (text.empty() ? "" : " ") + w->label;
+    Utterance synthetic;
+    try {
+      synthetic = Synthesize(text, synthesis);
+    } catch (const Error&) {  // nothing espeak-ng can say: the recogniser's phones stand
+    }
+    if (synthetic.words.size() == words.size()) {
+      pronounced = true;
+      for (const Phoneme& p : synthetic.phonemes) {
+        if (!p.IsPause() && p.word >= 0 && p.word < static_cast<int>(words.size()))
+          said[p.word].push_back(p);
+      }
+    }
+  }
+  auto pause = [&](double start, double end) {
+    if (end <= start) return;
+    if (!out.phonemes.empty() && out.phonemes.back().IsPause()) {
+      out.phonemes.back().end = end;
+    } else {
+      out.phonemes.push_back({"", start, end, -1});
+    }
+  };
+  double t = 0.0;
+  for (size_t i = 0; i < words.size(); ++i) {
+    const std::vector<const RecognizedSegment*>& phones = heard[i];
+    const double start = std::max(t, phones.empty() ? words[i]->start : phones.front()->start);
+    const double end = phones.empty() ? words[i]->end : phones.back()->end;
+    pause(t, start);
+    const int word = static_cast<int>(i);
+    if (words[i]->confidence < min_confidence) {
+      // A word the recogniser doubts: an open, neutral vowel over it (the coarticulation opens
+      // the jaw with its loudness) rather than consonants that may be wrong.
+      out.phonemes.push_back({"ə", start, end, word});
+    } else if (!pronounced || said[i].empty()) {
+      for (const RecognizedSegment* p : phones)
+        out.phonemes.push_back({ArpabetToIpa(p->label), p->start, p->end, word});
+    } else if (said[i].size() == phones.size()) {
+      for (size_t j = 0; j < phones.size(); ++j)
+        out.phonemes.push_back({said[i][j].ipa, phones[j]->start, phones[j]->end, word});
+    } else {
+      const double from = said[i].front().start, to = said[i].back().end;
+      const double scale = to > from ? (end - start) / (to - from) : 0.0;
+      for (const Phoneme& p : said[i]) {
+        out.phonemes.push_back(
+            {p.ipa, start + (p.start - from) * scale, start + (p.end - from) * scale, word});
+      }
+    }
+    t = std::max(t, out.phonemes.empty() ? start : out.phonemes.back().end);
+  }
+  pause(t, recording.Duration());
+  return out;
+}
+
 }  // namespace
 
 void SpeakOptions::Check() const {
@@ -58,8 +145,10 @@ Animation SpokenAnimation::ToAnimation(const std::filesystem::path& sound_file) 
   animation.timeline = timeline;
   animation.sound = utterance.audio;
   animation.sound_file = sound_file;
-  animation.speech = std::make_shared<SpeechTiming>(
-      SpeechTiming{utterance.phonemes, visemes, utterance.Duration()});
+  SpeechTiming speech{utterance.phonemes, visemes, utterance.Duration(), {}};
+  if (recognition)
+    speech.recognized = recognition->words.empty() ? recognition->phones : recognition->words;
+  animation.speech = std::make_shared<SpeechTiming>(std::move(speech));
   return animation;
 }
 
@@ -92,22 +181,18 @@ SpokenAnimation Speak(std::string_view text, const Audio& recording, const Rig& 
 
 SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions& options) {
   options.Check();
-  Recognition recognition = Recognize(recording, options.recognizer);
-  Utterance utterance;
-  utterance.audio = recording;
-  for (const RecognizedSegment& word : recognition.words) {
-    if (word.label != "SIL") utterance.words.push_back({word.label, word.start});
-  }
-  size_t word = 0;
-  for (const RecognizedSegment& phone : recognition.phones) {
-    Phoneme phoneme{ArpabetToIpa(phone.label), phone.start, phone.end, -1};
-    if (!phoneme.IsPause() && !utterance.words.empty()) {
-      while (word + 1 < utterance.words.size() && utterance.words[word + 1].start <= phone.start)
-        ++word;
-      if (utterance.words[word].start <= phone.start) phoneme.word = static_cast<int>(word);
-    }
-    utterance.phonemes.push_back(std::move(phoneme));
-  }
+  // Refuse a bad recording before the models take their second or two to load.
+  if (recording.empty()) throw Error("the recording is empty: there is nothing to recognise");
+  Recognizer recognizer(options.recognizer);
+  return Speak(recording, recognizer, rig, options);
+}
+
+SpokenAnimation Speak(const Audio& recording, Recognizer& recognizer, const Rig& rig,
+                      const SpeakOptions& options, std::string_view dialog) {
+  options.Check();
+  Recognition recognition = recognizer.Recognize(recording, dialog);
+  Utterance utterance =
+      RecognizedUtterance(recognition, recording, options.synthesis, options.min_word_confidence);
   CarvePauses(FindPauses(recording, options.pauses), &utterance);
   SpokenAnimation out = SpeakUtterance(std::move(utterance), rig, options);
   double confidence = 0.0;
@@ -117,8 +202,9 @@ SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions
     confidence += w.confidence;
     ++words;
   }
+  std::vector<std::string> notes;
   char line[200];
-  if (options.recognizer.mode == RecognizerMode::kWords) {
+  if (!recognition.words.empty()) {
     std::snprintf(line, sizeof line,
                   "recognised %d words (mean confidence %.2f) and %zu phones in the %.2f s "
                   "recording (%.0f ms)",
@@ -128,7 +214,15 @@ SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions
     std::snprintf(line, sizeof line, "recognised %zu phones in the %.2f s recording (%.0f ms)",
                   recognition.phones.size(), recognition.duration, recognition.seconds * 1000);
   }
-  out.notes.insert(out.notes.begin(), line);
+  notes.push_back(line);
+  if (!recognition.unknown_dialog_words.empty()) {
+    std::string list;
+    for (const std::string& w : recognition.unknown_dialog_words)
+      list += (list.empty() ? "" : ", ") + w;
+    notes.push_back("the dialog's words not in the recogniser's dictionary (left out of it): " +
+                    list);
+  }
+  out.notes.insert(out.notes.begin(), notes.begin(), notes.end());
   out.recognition = std::move(recognition);
   return out;
 }

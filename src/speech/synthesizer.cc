@@ -116,6 +116,18 @@ void SelectVoice(const std::string& voice) {  // call with the lock held
     }
   }
   if (espeak_SetVoiceByName(voice.c_str()) == EE_OK) return;
+  // A language espeak-ng's voice files are not named after ("en-gb" is the file gmw/en): the
+  // first voice that speaks it, by its file's name.
+  std::string base = voice.substr(0, plus);
+  std::transform(base.begin(), base.end(), base.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const VoiceInfo& info : ListVoicesLocked()) {
+    if (std::find(info.languages.begin(), info.languages.end(), base) == info.languages.end())
+      continue;
+    const std::string file = info.identifier.substr(info.identifier.rfind('/') + 1);
+    const std::string variant = plus == std::string::npos ? "" : voice.substr(plus);
+    if (espeak_SetVoiceByName((file + variant).c_str()) == EE_OK) return;
+  }
   if (plus != std::string::npos && espeak_SetVoiceByName(voice.substr(0, plus).c_str()) == EE_OK) {
     throw Error(
         UnknownNameMessage("voice variant", voice.substr(plus + 1), ListVoiceVariantsLocked()) +

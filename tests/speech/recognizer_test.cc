@@ -152,6 +152,22 @@ TEST_F(RecognizerTest, WordModeRecognisesWordsAndTimesPhones) {
   EXPECT_GT(accuracy, 0.50);                  // 0.64 measured
 }
 
+TEST_F(RecognizerTest, ADialogGuidesTheWordsAndNamesWhatTheDictionaryLacks) {
+  // The first sentence with a wrong word ("dinner") and one no dictionary has ("zorblax").
+  const Recognition r = words_->Recognize(
+      utterances_[0].audio, "I would like to book a table for two people for dinner, zorblax.");
+  EXPECT_EQ(r.unknown_dialog_words, std::vector<std::string>{"zorblax"});
+  const std::vector<std::string> heard = RecognizedWords(r);
+  const double wer = WordErrorRate(Words(kSentences[0]), heard);
+  std::printf("with a dialog: WER %.2f\n", wer);
+  EXPECT_LE(wer, 0.2);
+  // The next recording without one: the decoder's own language model again.
+  const Recognition plain = words_->Recognize(utterances_[0].audio);
+  EXPECT_TRUE(plain.unknown_dialog_words.empty());
+  EXPECT_THAT(test::ErrorOf([&] { words_->Recognize(utterances_[0].audio, "zzqx qqzx"); }),
+              HasSubstr("no word the recogniser's dictionary knows"));
+}
+
 TEST_F(RecognizerTest, PhoneticModeTimesPhones) {
   double accuracy = 0, audio = 0, taken = 0;
   for (const Utterance& u : utterances_) {
@@ -250,6 +266,12 @@ TEST(RecognizerErrors, RefusesEmptyAndShortRecordingsAndBadOptions) {
   RecognizerOptions bad;
   bad.chunk_seconds = 0.0;
   EXPECT_THAT(test::ErrorOf([&] { bad.Check(); }), HasSubstr("chunk_seconds"));
+  // Over an hour (a 2-hour file): refused before decoding, not after an hour's work.
+  Audio long_one;
+  long_one.sample_rate = 100;
+  long_one.samples.assign(100 * 7200, 0.0f);
+  EXPECT_THAT(test::ErrorOf([&] { Recognize(long_one, phonetic); }),
+              HasSubstr("120 minutes long; facies recognises at most 60"));
   RecognizerOptions missing;
   missing.model_dir = "/nonexistent/model";
   EXPECT_THAT(test::ErrorOf([&] { Recognizer{missing}; }),

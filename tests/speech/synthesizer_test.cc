@@ -88,5 +88,15 @@ TEST(SynthesizerTest, BadTextAndVoicesAreClearErrors) {
   EXPECT_FALSE(HasSpeakableText("…!? ✨"));
 }
 
+TEST(SynthesizerTest, ALanguageNamesAVoice) {
+  // "en-gb" is a language of the voice file gmw/en, not a file of its own.
+  SynthesisOptions british;
+  british.voice = "en-gb+f2";
+  const Utterance line = Synthesize("Hello there, how are you?", british);
+  EXPECT_FALSE(line.phonemes.empty());
+  british.voice = "en-gb";
+  EXPECT_FALSE(Synthesize("Hello there.", british).phonemes.empty());
+}
+
 }  // namespace
 }  // namespace facies

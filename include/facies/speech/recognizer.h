@@ -24,7 +24,9 @@ struct RecognizerOptions {
   // A folder holding en-us/ (the acoustic model), cmudict-en-us.dict, en-us.lm.bin and
   // en-us-phone.lm.bin; empty: the Debian package's, /usr/share/pocketsphinx/model/en-us.
   std::filesystem::path model_dir;
-  // An approximate transcript, which may be wrong. Not used yet (later: to bias the search).
+  // Word mode: an approximate transcript, which may be wrong or partial. Its words, in its
+  // order, are preferred (an n-gram model of the dialog mixed with the general one) but not
+  // imposed: words it lacks can still be recognised. Ignored in phonetic mode.
   std::string dialog;
   // Long recordings are decoded as utterances of about this length (cut at the quietest
   // 10 ms near each boundary), which bounds the decoder's memory. 1..600 s.
@@ -51,6 +53,8 @@ struct Recognition {
   std::vector<RecognizedSegment> phones;
   double duration = 0.0;  // of the recording, s
   double seconds = 0.0;   // time taken, s
+  // The dialog's words the recogniser's dictionary does not know (left out of its model).
+  std::vector<std::string> unknown_dialog_words;
 };
 
 // The decoder loaded once (the models take a second or two), for recognising many
@@ -63,9 +67,10 @@ class Recognizer {
   Recognizer(const Recognizer&) = delete;
   Recognizer& operator=(const Recognizer&) = delete;
 
-  // Any sample rate (resampled to the model's 16 kHz). Throws facies::Error when the
-  // recording is empty or shorter than 0.1 s. Silence gives only "SIL".
-  Recognition Recognize(const Audio& recording);
+  // Any sample rate (resampled to the model's 16 kHz). `dialog`, when given, replaces the
+  // options' for this recording. Throws facies::Error when the recording is empty or shorter
+  // than 0.1 s, or when a dialog has no word the dictionary knows. Silence gives only "SIL".
+  Recognition Recognize(const Audio& recording, std::string_view dialog = {});
 
  private:
   struct Impl;

@@ -35,6 +35,10 @@ struct SpeakOptions {
   std::vector<std::pair<std::string, float>> emotions;
   LifeOptions life;   // blinks, saccades, head sway; LifeOptions::Still() for none
   double fps = 30.0;  // the timeline's frame rate
+  // A recording alone, word mode: a word recognised with less confidence (its posterior
+  // probability) is said as an open neutral vowel driven by the recording's loudness, not as
+  // its phonemes, which are likely wrong. 0 keeps every word.
+  double min_word_confidence = 0.0;
   // Throws facies::Error naming the field (an unknown emotion lists the known ones).
   void Check() const;
 };
@@ -44,6 +48,9 @@ struct SpeechTiming {
   std::vector<Phoneme> phonemes;
   VisemeSequence visemes;
   double duration = 0.0;  // s
+  // A recording alone: what the recogniser heard (its words, or its phones in phonetic mode),
+  // each with its confidence; written into the JSON timeline's "speech" member.
+  std::vector<RecognizedSegment> recognized;
 };
 
 struct SpokenAnimation {
@@ -72,5 +79,9 @@ SpokenAnimation Speak(std::string_view text, const Audio& recording, const Rig& 
 // A recording alone: its phones recognised (recognizer.h, options.recognizer), the recording
 // the sound. Throws facies::Error as Recognize does.
 SpokenAnimation Speak(const Audio& recording, const Rig& rig, const SpeakOptions& options = {});
+// The same with a recogniser already loaded (for many recordings: the models load once);
+// `dialog` is the recording's approximate transcript, if any. options.recognizer is not used.
+SpokenAnimation Speak(const Audio& recording, Recognizer& recognizer, const Rig& rig,
+                      const SpeakOptions& options = {}, std::string_view dialog = {});
 
 }  // namespace facies
