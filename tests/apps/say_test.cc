@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "facies/speech/audio.h"
 #include "facies/speech/synthesizer.h"
@@ -113,6 +114,147 @@ TEST(SayTest, ARecordingAloneIsRecognised) {
     EXPECT_THAT(cues, HasSubstr("\tX\n")) << mode;  // the silence before and after
     EXPECT_GT(std::count(cues.begin(), cues.end(), '\n'), 4) << mode << cues;
   }
+}
+
+TEST(SayTest, ADialogHintAndTheRecognisersConfidence) {
+  test::TempDir dir;
+  ASSERT_EQ(Facies("say 'My brother bought a new car last month.' --voice en-us+f2 --rate 150 "
+                   "-o rec.wav",
+                   dir)
+                .code,
+            0);
+  // The dialog is approximate ("week" is wrong): it guides the recogniser, it is not timed.
+  auto run = Facies(
+      "say --audio rec.wav --dialog 'My brother bought a new car last week.' "
+      "-o hint.json",
+      dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("recognised"));
+  const nlohmann::json json = nlohmann::json::parse(test::ReadBytes(dir / "hint.json"));
+  const nlohmann::json& heard = json.at("speech").at("recognized");
+  ASSERT_GT(heard.size(), 4u);
+  std::string words;
+  for (const nlohmann::json& w : heard) {
+    EXPECT_GE(w.at("confidence").get<double>(), 0.0);
+    EXPECT_LE(w.at("confidence").get<double>(), 1.0);
+    if (w.at("label") != "SIL") words += w.at("label").get<std::string>() + " ";
+  }
+  EXPECT_THAT(words, HasSubstr("brother bought a new car")) << words;
+  EXPECT_FALSE(json.at("speech").at("phonemes").empty());
+  // The timeline reads back (its "speech" member is the reader's to ignore).
+  EXPECT_EQ(Facies("animate hint.json -o hint.pc2", dir).code, 0);
+  // Doubtful words move the jaw only: fewer cues than with every word's phonemes.
+  run = Facies("say --audio rec.wav -o all.tsv", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  run = Facies("say --audio rec.wav --min-confidence 0.99 -o doubtful.tsv", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  const std::string all = test::ReadBytes(dir / "all.tsv");
+  const std::string doubtful = test::ReadBytes(dir / "doubtful.tsv");
+  EXPECT_LT(std::count(doubtful.begin(), doubtful.end(), '\n'),
+            std::count(all.begin(), all.end(), '\n'));
+  EXPECT_EQ(doubtful.find("\tA\n"), std::string::npos) << doubtful;  // no closure guessed
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"say hi --dialog 'hi' -o x.tsv", "--dialog: an approximate transcript of --audio"},
+           {"say --audio rec.wav --text hi --dialog hi -o x.tsv", "in place of --text"},
+           {"say --audio rec.wav --recognizer phonetic --dialog hi -o x.tsv", "phonetic"},
+           {"say --audio rec.wav --dialog 'zzqx qqzx' -o x.tsv", "no word the recogniser"},
+           {"say --audio rec.wav --min-confidence 2 -o x.tsv", "--min-confidence"},
+       }) {
+    run = Facies(args, dir);
+    EXPECT_NE(run.code, 0) << args;  // 1, or 2 for a usage error
+    EXPECT_THAT(run.err, HasSubstr(message)) << args;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.tsv"));
+}
+
+// A 16-bit stereo WAV of the sound, the right channel at half the left's level.
+void WriteStereoWav(const Audio& audio, const std::filesystem::path& path) {
+  std::string bytes = "RIFF----WAVEfmt ";
+  auto put = [&](uint32_t value, int size) {
+    for (int i = 0; i < size; ++i) bytes += static_cast<char>((value >> (8 * i)) & 0xFF);
+  };
+  put(16, 4), put(1, 2), put(2, 2), put(audio.sample_rate, 4), put(audio.sample_rate * 4, 4);
+  put(4, 2), put(16, 2);
+  bytes += "data";
+  put(static_cast<uint32_t>(audio.samples.size() * 4), 4);
+  for (float s : audio.samples) {
+    put(static_cast<uint16_t>(static_cast<int16_t>(std::lround(s * 32000.0f))), 2);
+    put(static_cast<uint16_t>(static_cast<int16_t>(std::lround(s * 16000.0f))), 2);
+  }
+  const uint32_t riff = static_cast<uint32_t>(bytes.size() - 8);
+  for (int i = 0; i < 4; ++i) bytes[4 + i] = static_cast<char>((riff >> (8 * i)) & 0xFF);
+  test::WriteText(path, bytes);
+}
+
+TEST(SayTest, RecordingsOfEveryKindAloneAreLipSyncedOrClearlyRefused) {
+  test::TempDir dir;
+  ASSERT_EQ(
+      Facies("say 'Good morning, everyone.' --voice en-us+f2 --rate 150 -o rec.wav", dir).code, 0);
+  const Audio voice = ReadAudio(dir / "rec.wav");
+  // Telephone audio and a stereo 48 kHz studio file: recognised as the original.
+  WriteWav(Resample(voice, 8000), dir / "telephone.wav");
+  WriteStereoWav(Resample(voice, 48000), dir / "studio.wav");
+  Audio silence;
+  silence.sample_rate = 16000;
+  silence.samples.assign(3 * 16000, 0.0f);
+  WriteWav(silence, dir / "silence.wav");
+  for (const char* file : {"telephone.wav", "studio.wav"}) {
+    const auto run = Facies(std::string("say --audio ") + file + " -o cues.tsv", dir);
+    ASSERT_EQ(run.code, 0) << file << run.err;
+    const std::string cues = test::ReadBytes(dir / "cues.tsv");
+    EXPECT_THAT(cues, HasSubstr("\tA\n")) << file << cues;  // the m of "morning"
+  }
+  // Silence only: the mouth at rest throughout.
+  auto run = Facies("say --audio silence.wav -o cues.tsv", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_EQ(test::ReadBytes(dir / "cues.tsv"), "0.00\tX\n3.00\tX\n");
+  // A 0-byte file and a WAV without samples.
+  test::WriteText(dir / "empty.wav", "");
+  Audio none;
+  none.sample_rate = 16000;
+  WriteWav(none, dir / "none.wav");
+  for (const auto& [file, message] : {std::pair{"empty.wav", "empty.wav: not an audio file"},
+                                      std::pair{"none.wav", "none.wav: the audio file is empty"}}) {
+    run = Facies(std::string("say --audio ") + file + " -o x.tsv", dir);
+    EXPECT_EQ(run.code, 1) << file;
+    EXPECT_THAT(run.err, HasSubstr(message)) << file;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.tsv"));
+}
+
+TEST(SayTest, BatchLinesWithRecordingsAndWithout) {
+  test::TempDir dir;
+  std::filesystem::create_directory(dir / "takes");
+  ASSERT_EQ(
+      Facies("say 'Please call me back.' --voice en-us+f2 --rate 150 -o takes/call.wav", dir).code,
+      0);
+  ASSERT_EQ(Facies("say 'Good morning.' --voice en-us+f3 --rate 150 -o takes/hello.wav", dir).code,
+            0);
+  test::WriteText(dir / "takes" / "lines.tsv",
+                  "# id\ttext\trecording\nsynthetic\tHello there.\n"
+                  "hello\tGood morning.\thello.wav\ncall\t\tcall.wav\n");
+  std::filesystem::create_directory(dir / "out");
+  auto run = Facies("say --batch takes/lines.tsv --format json -o out", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("wrote 3 of 3 lines"));
+  const auto speech = [&](const char* id) {
+    return nlohmann::json::parse(test::ReadBytes(dir / "out" / (std::string(id) + ".json")))
+        .at("speech");
+  };
+  EXPECT_FALSE(speech("synthetic").contains("recognized"));
+  EXPECT_FALSE(speech("hello").contains("recognized"));  // timed by its transcript
+  EXPECT_TRUE(speech("call").contains("recognized"));
+  // A batch never writes over the recordings it reads (the lines' sounds into their folder).
+  const std::string before = test::ReadBytes(dir / "takes" / "hello.wav");
+  run = Facies("say --batch takes/lines.tsv --format wav -o takes", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("a recording the table names"));
+  EXPECT_EQ(test::ReadBytes(dir / "takes" / "hello.wav"), before);
+  EXPECT_FALSE(std::filesystem::exists(dir / "takes" / "synthetic.wav"));
+  test::WriteText(dir / "bad.tsv", "a\t\n");
+  run = Facies("say --batch bad.tsv --format tsv -o out", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.err, HasSubstr("bad.tsv:1: no text"));
 }
 
 TEST(SayTest, BatchDoesEveryLineOnceAndSkipsWhatIsDone) {

@@ -3,9 +3,11 @@
 // muscle motion -> video with the voice, GLB (ARKit morph targets) + WAV, JSON timeline, ARKit
 // CSV or Rhubarb mouth cues.
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "commands/animation_output.h"
@@ -36,6 +38,9 @@ struct SayOptions {
   bool quantize = false;
   int jobs = 0;
   std::string recognizer = "words";
+  std::string dialog;
+  double min_confidence = 0.0;
+  bool hints = false;
   PhysicsFlags physics;
 };
 
@@ -50,6 +55,7 @@ SpeakOptions SpeakOptionsOf(const SayOptions& o) {
   options.fps = o.fps;
   options.recognizer.mode =
       o.recognizer == "phonetic" ? RecognizerMode::kPhonetic : RecognizerMode::kWords;
+  options.min_word_confidence = o.min_confidence;
   return options;
 }
 
@@ -72,18 +78,42 @@ AnimationWriteOptions WriteOptionsOf(const SayOptions& o, const std::string& for
   return options;
 }
 
-// The text said (with the recording, when there is one) as an animation.
-Animation Said(const SayOptions& o, const std::string& text, const Rig& rig, bool notes) {
+// The text said, or the recording timed by its transcript (or dialog hint) or recognised, as
+// an animation. `recognizer` is loaded on first use (the models take a second or two).
+Animation Said(const SayOptions& o, const std::string& text, const std::string& recording,
+               bool text_is_hint, std::unique_ptr<Recognizer>* recognizer, const Rig& rig,
+               bool notes) {
   const SpeakOptions options = SpeakOptionsOf(o);
-  const SpokenAnimation spoken = o.audio.empty() ? Speak(text, rig, options)
-                                 : text.empty()  ? Speak(ReadAudio(o.audio), rig, options)
-                                                 : Speak(text, ReadAudio(o.audio), rig, options);
+  SpokenAnimation spoken;
+  if (recording.empty()) {
+    spoken = Speak(text, rig, options);
+  } else if (!text.empty() && !text_is_hint) {
+    spoken = Speak(text, ReadAudio(recording), rig, options);
+  } else {
+    const Audio audio = ReadAudio(recording);
+    if (!*recognizer) {
+      RecognizerOptions recognizer_options = options.recognizer;
+      // A long recording (a minute or more) shows its progress; a batch shows its lines'.
+      if (notes && audio.Duration() >= 60.0) {
+        auto progress = std::make_shared<Progress>(
+            "recognise", static_cast<int>(std::ceil(audio.Duration())), "s");
+        recognizer_options.progress = [progress](double done, double) {
+          progress->Update(static_cast<int>(std::ceil(done)));
+        };
+      }
+      *recognizer = std::make_unique<Recognizer>(recognizer_options);
+    }
+    spoken = Speak(audio, **recognizer, rig, options, text);
+  }
   if (notes) PrintNotes(spoken.notes);
-  return spoken.ToAnimation(o.audio);
+  return spoken.ToAnimation(recording);
 }
 
 void RunBatch(const SayOptions& o, const Rig& rig) {
-  if (!o.audio.empty()) throw Error("--batch: takes text only, not --audio");
+  if (!o.audio.empty())
+    throw Error(
+        "--batch: the recordings are named in the table (id<TAB>text<TAB>recording), "
+        "not by --audio");
   const std::vector<DialogueLine> lines = ReadDialogueTable(o.batch);
   const AnimationFormats formats = CliAnimationFormats();
   const AnimationFormat& format = formats.Named(o.format.empty() ? "mp4" : o.format);
@@ -99,6 +129,19 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   if (!std::filesystem::is_directory(status)) {
     throw Error("--batch: -o '" + Excerpt(o.output) + "' is not a folder (expected the folder " +
                 "the lines are written into)");
+  }
+  // No line's output may be a recording the table names (a wav batch into the recordings'
+  // folder would overwrite them).
+  std::set<std::filesystem::path> recordings;
+  for (const DialogueLine& line : lines) {
+    if (!line.recording.empty())
+      recordings.insert(std::filesystem::weakly_canonical(line.recording, error));
+  }
+  for (const DialogueLine& line : lines) {
+    const std::filesystem::path out = std::filesystem::path(o.output) / (line.id + extension);
+    if (recordings.count(std::filesystem::weakly_canonical(out, error)) != 0)
+      throw Error("--batch: line '" + line.id + "' would write " + out.string() +
+                  ", a recording the table names (write into another folder)");
   }
   std::vector<size_t> todo;
   for (size_t i = 0; i < lines.size(); ++i) {
@@ -124,13 +167,15 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   auto work = [&] {
     // Each thread its own renderer (one GL context per thread) and so its own table.
     std::unique_ptr<Renderer> renderer;
+    std::unique_ptr<Recognizer> recognizer;
     AnimationFormats mine;
     for (size_t k = next++; k < todo.size(); k = next++) {
       const DialogueLine& line = lines[todo[k]];
       try {
         if (!renderer && format.name() == "mp4") renderer = std::make_unique<Renderer>();
         if (mine.all().empty()) mine = CliAnimationFormats(render, renderer.get());
-        const Animation said = Said(o, line.text, rig, false);
+        const Animation said =
+            Said(o, line.text, line.recording.string(), o.hints, &recognizer, rig, false);
         WriteAnimation(said, rig, std::filesystem::path(o.output) / (line.id + extension),
                        WriteOptionsOf(o, format.name()), mine);
       } catch (const std::exception& e) {
@@ -165,6 +210,12 @@ void RunSay(const SayOptions& o) {
   }
   if (text.empty() && o.audio.empty())
     throw Error("nothing to say: give the text (facies say \"Hello.\" -o hello.mp4)");
+  if (!o.dialog.empty() && (o.audio.empty() || !text.empty()))
+    throw Error(
+        "--dialog: an approximate transcript of --audio, in place of --text (which "
+        "is taken as exact)");
+  if (!o.dialog.empty() && o.recognizer == "phonetic")
+    throw Error("--dialog: guides the word recogniser; --recognizer phonetic takes none");
   // Fail early on what does not need the speech: the format, the output's folder, the render
   // options.
   const AnimationWriteOptions write = WriteOptionsOf(o, o.format);
@@ -175,7 +226,9 @@ void RunSay(const SayOptions& o) {
   const Rig rig = LoadRig(o.mesh, o.rig, o.physics);
   std::unique_ptr<Renderer> renderer;
   if (video) renderer = std::make_unique<Renderer>();  // before any output: no EGL, no file
-  const Animation said = Said(o, text, rig, true);
+  std::unique_ptr<Recognizer> recognizer;
+  const Animation said = Said(o, o.dialog.empty() ? text : o.dialog, o.audio, !o.dialog.empty(),
+                              &recognizer, rig, true);
   WriteAnimationFile(said, rig, o.output, write, CliAnimationFormats(render, renderer.get()),
                      {o.audio, o.mesh, o.rig, o.physics.config}, true);
 }
@@ -197,8 +250,21 @@ void AddSayCommand(CLI::App& app) {
                    "(phones directly, for any voice)")
       ->check(CLI::IsMember({"words", "phonetic"}))
       ->capture_default_str();
+  command->add_option("--dialog", o->dialog,
+                      "With --audio: an approximate transcript (it may be wrong or partial) that "
+                      "guides the recogniser instead of being timed as exact");
+  command
+      ->add_option("--min-confidence", o->min_confidence,
+                   "With --audio alone: words recognised with less confidence (0-1) move the "
+                   "jaw with the voice's loudness instead of showing their phonemes")
+      ->check(FiniteNumber(0.0, 1.0))
+      ->capture_default_str();
   command->add_option("--batch", o->batch,
-                      "A dialogue table: one 'id<TAB>text' per line; -o names the folder");
+                      "A dialogue table: one 'id<TAB>text[<TAB>recording]' per line; -o names "
+                      "the folder");
+  command->add_flag("--hints", o->hints,
+                    "Batch: the texts of lines with recordings are approximate (as --dialog), "
+                    "not exact transcripts");
   command->add_option("--voice", o->voice, "espeak-ng voice (see 'facies voices')")
       ->capture_default_str();
   command->add_option("--rate", o->rate, "Words per minute (80-450)")
