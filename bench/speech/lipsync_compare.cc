@@ -53,14 +53,13 @@ constexpr const char* kSentences[] = {
 
 struct Voice {
   const char* name;    // as printed
-  const char* espeak;  // as espeak-ng selects it: "en" is its British English (gmw/en), which
-                       // facies' Synthesize does not find as "en-gb"
+  const char* espeak;  // as given to espeak-ng
   int rate;
 };
 constexpr Voice kVoices[] = {{"en-us+f2", "en-us+f2", 150},
                              {"en-us+f3", "en-us+f3", 160},
                              {"en-us+f4", "en-us+f4", 165},
-                             {"en-gb+f2", "en+f2", 150}};
+                             {"en-gb+f2", "en-gb+f2", 150}};
 
 struct Condition {
   const char* name;
@@ -261,9 +260,7 @@ int Main(int argc, char** argv) {
       "  facies' bilabials/open vowels are by the rig's inner lips (ScoreAnimation); the "
       "'(cues)' columns score everyone's mouth cues the same way (ScoreCues; for Rhubarb the "
       "two are the same). Wall seconds include loading models per recording for both tools "
-      "(one Speak() call / one rhubarb process each).\n"
-      "  Voice en-gb+f2 is espeak-ng's en+f2 (gmw/en, English (Great Britain)): facies' "
-      "Synthesize rejects \"en-gb+f2\".\n");
+      "(one Speak() call / one rhubarb process each).\n");
 
   SpeakOptions options;
   options.life = LifeOptions::Still();
