@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -68,6 +69,18 @@ void BM_Coarticulate1000Words(benchmark::State& state) {
 }
 BENCHMARK(BM_Coarticulate1000Words)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// Runs the shell command once per iteration; its mean wall time, s.
+double TimeCommand(benchmark::State& state, const std::string& command, const char* failure) {
+  double seconds = 0.0;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const int status = std::system(command.c_str());
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) state.SkipWithError(failure);
+  }
+  return seconds / static_cast<double>(std::max<int64_t>(state.iterations(), 1));
+}
+
 // The whole command as a user runs it; counters: the speech's length and the ratio of the
 // command's time to it (below 1 is faster than real time).
 void BM_Say10Seconds720p(benchmark::State& state) {
@@ -78,16 +91,10 @@ void BM_Say10Seconds720p(benchmark::State& state) {
   const std::filesystem::path out = std::filesystem::temp_directory_path() / "facies_bench_say.mp4";
   const std::string command = std::string("'") + FACIES_CLI_PATH + "' say '" + sentence +
                               "' --size 1280x720 -o '" + out.string() + "' >/dev/null 2>&1";
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const auto start = std::chrono::steady_clock::now();
-    const int status = std::system(command.c_str());
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) state.SkipWithError("facies say failed");
-  }
+  const double seconds = TimeCommand(state, command, "facies say failed");
   std::filesystem::remove(out);
   state.counters["audio_s"] = audio;
-  state.counters["x_realtime"] = seconds / state.iterations() / audio;
+  state.counters["x_realtime"] = seconds / audio;
 }
 BENCHMARK(BM_Say10Seconds720p)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
@@ -166,15 +173,9 @@ void BM_RhubarbMinute(benchmark::State& state) {
   WriteWav(MinuteRecording(), wav);
   const std::string command = std::string("'") + rhubarb + "' -q --threads 1 -f tsv '" +
                               wav.string() + "' -o /dev/null >/dev/null 2>&1";
-  double seconds = 0.0;
-  for (auto _ : state) {
-    const auto start = std::chrono::steady_clock::now();
-    const int status = std::system(command.c_str());
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) state.SkipWithError("rhubarb failed");
-  }
+  const double seconds = TimeCommand(state, command, "rhubarb failed");
   std::filesystem::remove(wav);
-  state.counters["x_realtime"] = seconds / state.iterations() / 60.0;
+  state.counters["x_realtime"] = seconds / 60.0;
 }
 BENCHMARK(BM_RhubarbMinute)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 

@@ -978,7 +978,7 @@ class Speech():
     def to_animation(self: Speech, sound_file: str = '') -> Animation:
         """An Animation for write_animation(): the timeline, the sound and the speech timing (`sound_file`: the recording the sound came from, '' for synthetic speech)."""
 
-def speak_with(rig: Rig, text: Any = None, recording: Any = None, voice: str = 'en-us', rate: int = 175, pitch: int = 50, ssml: bool = False, emotions: Dict[str, float] = ..., life: bool = True, fps: float = 30.0, recognizer: str = 'words', progress: Any = None) -> Speech:
+def speak_with(rig: Rig, text: Any = None, recording: Any = None, voice: str = 'en-us', rate: int = 175, pitch: int = 50, ssml: bool = False, emotions: Dict[str, float] = ..., life: bool = True, fps: float = 30.0, recognizer: str = 'words', dialog: str = '', min_word_confidence: float = 0.0, progress: Any = None) -> Speech:
     """The speech pipeline as one call (speech::Speak) -> Speech.
 
     text alone: synthesised by espeak-ng (voice 'en-us', 'de', 'en-us+f3'; rate 80..450 words per
@@ -986,7 +986,9 @@ def speak_with(rig: Rig, text: Any = None, recording: Any = None, voice: str = '
     text and recording (an Audio): the transcript's synthetic phonemes aligned to the recording
       (DTW on MFCCs); the recording is the sound.
     recording alone: its phones recognised (PocketSphinx, US English; recognizer 'words' or
-      'phonetic'; progress(seconds done, seconds in all)).
+      'phonetic'; progress(seconds done, seconds in all)); dialog: an approximate transcript that
+      guides the word recogniser (it may be wrong); min_word_confidence 0..1: doubtful words move
+      the jaw with the loudness instead of showing their phonemes.
     emotions: {'happiness': 0.5} held under the speech; life: blinks, saccades, sway; fps: the
     timeline's rate. Raises facies.Error for an unknown voice or emotion, text with nothing to
     say. Releases the GIL. facies.speak() is the same with the default rig.

@@ -143,7 +143,8 @@ void BindSpeech(py::module_& m) {
       [](const Rig& rig, const py::object& text, const py::object& recording,
          const std::string& voice, int rate, int pitch, bool ssml,
          const std::map<std::string, float>& emotions, bool life, double fps,
-         const std::string& recognizer, const py::object& progress) {
+         const std::string& recognizer, const std::string& dialog, double min_word_confidence,
+         const py::object& progress) {
         SpeakOptions options;
         options.synthesis.voice = voice;
         options.synthesis.rate = rate;
@@ -153,12 +154,18 @@ void BindSpeech(py::module_& m) {
         if (!life) options.life = LifeOptions::Still();
         options.fps = fps;
         options.recognizer.mode = ModeFromString(recognizer);
+        options.recognizer.dialog = dialog;
+        options.min_word_confidence = min_word_confidence;
         options.recognizer.progress = Callback<double, double>(progress);
         const bool has_text = !text.is_none();
         const std::string words = has_text ? text.cast<std::string>() : std::string();
         const bool has_recording = !recording.is_none();
         const Audio sound = has_recording ? recording.cast<Audio>() : Audio{};
         if (!has_text && !has_recording) throw Error("speak: give a text, a recording or both");
+        if (!dialog.empty() && (has_text || !has_recording))
+          throw Error(
+              "speak: dialog is an approximate transcript of a recording, in place of "
+              "text (which is taken as exact)");
         py::gil_scoped_release release;
         if (!has_recording) return Speak(words, rig, options);
         if (!has_text) return Speak(sound, rig, options);
@@ -168,6 +175,7 @@ void BindSpeech(py::module_& m) {
       py::arg("voice") = "en-us", py::arg("rate") = 175, py::arg("pitch") = 50,
       py::arg("ssml") = false, py::arg("emotions") = std::map<std::string, float>{},
       py::arg("life") = true, py::arg("fps") = 30.0, py::arg("recognizer") = "words",
+      py::arg("dialog") = "", py::arg("min_word_confidence") = 0.0,
       py::arg("progress") = py::none(),
       R"(The speech pipeline as one call (speech::Speak) -> Speech.
 
@@ -176,7 +184,9 @@ text alone: synthesised by espeak-ng (voice 'en-us', 'de', 'en-us+f3'; rate 80..
 text and recording (an Audio): the transcript's synthetic phonemes aligned to the recording
   (DTW on MFCCs); the recording is the sound.
 recording alone: its phones recognised (PocketSphinx, US English; recognizer 'words' or
-  'phonetic'; progress(seconds done, seconds in all)).
+  'phonetic'; progress(seconds done, seconds in all)); dialog: an approximate transcript that
+  guides the word recogniser (it may be wrong); min_word_confidence 0..1: doubtful words move
+  the jaw with the loudness instead of showing their phonemes.
 emotions: {'happiness': 0.5} held under the speech; life: blinks, saccades, sway; fps: the
 timeline's rate. Raises facies.Error for an unknown voice or emotion, text with nothing to
 say. Releases the GIL. facies.speak() is the same with the default rig.)");

@@ -58,6 +58,12 @@ def test_from_a_recording_with_and_without_transcript(hello, tmp_path):
     recognised = facies.speak(recording=hello.samples, sample_rate=hello.sample_rate)
     assert recognised.recognition is not None and recognised.recognition["phones"]
     assert recognised.timeline.duration == pytest.approx(hello.duration, abs=0.05)
+    # A dialog guides the words; it is for a recording alone.
+    hinted = facies.speak(recording=hello.audio, dialog="Hello there.")
+    words = [w[0] for w in hinted.recognition["words"] if w[0] != "SIL"]
+    assert "there" in words  # espeak-ng's default voice: "hello" is heard as "oh"
+    with pytest.raises(facies.Error, match="dialog"):
+        facies.speak("Hello there.", recording=hello.audio, dialog="Hello.")
 
 
 def test_animation_with_speech_writes_mouth_cues(rig, hello, tmp_path):
