@@ -54,10 +54,16 @@ add_custom_command(OUTPUT ${package_dir}/_facies.pyi
 add_custom_target(facies_python_package ALL DEPENDS ${copied} ${package_dir}/_facies.pyi)
 
 # cmake --install: into the interpreter's site-packages (its platlib), or FACIES_PYTHON_INSTALL_DIR
-# (relative: under the install prefix).
+# (relative: under the install prefix). A platlib under the prefix (Debian's
+# /usr/local/lib/python3.11/dist-packages for /usr/local) is kept relative to it, so that
+# `cmake --install --prefix DIR` stays in DIR.
 if(NOT DEFINED FACIES_PYTHON_INSTALL_DIR)
   execute_process(COMMAND ${Python3_EXECUTABLE} -c "import sysconfig; print(sysconfig.get_path('platlib'))"
     OUTPUT_VARIABLE _facies_platlib OUTPUT_STRIP_TRAILING_WHITESPACE)
+  string(FIND "${_facies_platlib}/" "${CMAKE_INSTALL_PREFIX}/" _facies_at)
+  if(_facies_at EQUAL 0)
+    file(RELATIVE_PATH _facies_platlib "${CMAKE_INSTALL_PREFIX}" "${_facies_platlib}")
+  endif()
   set(FACIES_PYTHON_INSTALL_DIR "${_facies_platlib}" CACHE PATH
     "Where cmake --install puts the facies Python package (relative: under the prefix)")
 endif()

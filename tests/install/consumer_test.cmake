@@ -39,4 +39,23 @@ if(NOT installed_headers STREQUAL expected OR NOT installed_libraries STREQUAL e
   message(FATAL_ERROR "the install has the headers of '${installed_headers}' and the libraries "
     "of '${installed_libraries}', expected those of the built modules, '${expected}'")
 endif()
+# The Python package, when built, goes under the prefix too (never into the system's
+# site-packages from a --prefix install), and imports from there.
+load_cache("${BUILD_DIR}" READ_WITH_PREFIX build_ FACIES_PYTHON Python3_EXECUTABLE)
+if(build_FACIES_PYTHON)
+  file(GLOB_RECURSE package "${WORK_DIR}/prefix/lib/__init__.py")
+  list(FILTER package INCLUDE REGEX "/facies/__init__\\.py$")
+  if(NOT package)
+    message(FATAL_ERROR "the install lacks the Python package under ${WORK_DIR}/prefix/lib")
+  endif()
+  get_filename_component(site "${package}" DIRECTORY)
+  get_filename_component(site "${site}" DIRECTORY)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env "PYTHONPATH=${site}"
+    "FACIES_DATA_DIR=${WORK_DIR}/prefix/share/facies" "${build_Python3_EXECUTABLE}" -c
+    "import facies; print(facies.default_rig().deform({}).shape)"
+    RESULT_VARIABLE result OUTPUT_VARIABLE output ERROR_VARIABLE errors)
+  if(result OR NOT output MATCHES "26719, 3")
+    message(FATAL_ERROR "the installed Python package does not import: ${output}${errors}")
+  endif()
+endif()
 file(REMOVE_RECURSE "${WORK_DIR}")
