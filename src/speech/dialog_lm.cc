@@ -33,24 +33,47 @@ std::vector<std::string> DialogWords(std::string_view dialog,
     while (!word.empty() && word.back() == '\'') word.pop_back();
     while (!word.empty() && word.front() == '\'') word.erase(word.begin());
     if (word.empty()) return;
-    if (known(word)) {
+    if (word.find_first_of("0123456789") == std::string::npos && known(word)) {
       out.push_back(word);
     } else if (unknown != nullptr) {
       unknown->push_back(word);
     }
     word.clear();
   };
-  for (char c : dialog) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    if (std::isalpha(u) || c == '\'' || (u >= 0x80)) {
-      word += static_cast<char>(std::tolower(u));
+  auto sentence_end = [&] {
+    if (!out.empty() && out.back() != "</s>") out.push_back("</s>");
+  };
+  for (size_t i = 0; i < dialog.size();) {
+    const unsigned char u = static_cast<unsigned char>(dialog[i]);
+    if (u < 0x80) {
+      ++i;
+      if (std::isalnum(u) || u == '\'') {  // a word with digits is named as unknown
+        word += static_cast<char>(std::tolower(u));
+        continue;
+      }
+      flush();
+      word.clear();
+      if (u == '.' || u == '!' || u == '?' || u == ';' || u == '\n') sentence_end();
       continue;
     }
-    flush();
-    word.clear();
-    if ((c == '.' || c == '!' || c == '?' || c == ';' || c == '\n') && !out.empty() &&
-        out.back() != "</s>")
-      out.push_back("</s>");
+    // A UTF-8 sequence: typographic apostrophes are apostrophes; quotes, dashes, ellipses,
+    // spaces and other punctuation separate words; anything else is a letter of a word.
+    const size_t length = u >= 0xF0 ? 4 : u >= 0xE0 ? 3 : u >= 0xC0 ? 2 : 1;
+    char32_t code = length == 4 ? u & 0x07 : length == 3 ? u & 0x0F : length == 2 ? u & 0x1F : u;
+    for (size_t k = 1; k < length && i + k < dialog.size(); ++k)
+      code = (code << 6) | (static_cast<unsigned char>(dialog[i + k]) & 0x3F);
+    const std::string_view bytes = dialog.substr(i, length);
+    i += length;
+    if (code == 0x2018 || code == 0x2019 || code == 0x02BC) {
+      word += '\'';
+    } else if ((code >= 0x00A0 && code <= 0x00BF) || (code >= 0x2000 && code <= 0x206F) ||
+               (code >= 0x3000 && code <= 0x303F)) {
+      flush();
+      word.clear();
+      if (code == 0x2026 || code == 0x3002) sentence_end();
+    } else {
+      word += bytes;
+    }
   }
   flush();
   if (!out.empty() && out.back() != "</s>") out.push_back("</s>");

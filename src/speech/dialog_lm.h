@@ -10,8 +10,9 @@
 
 namespace facies {
 
-// The dialog's words, lower case, with apostrophes kept ("don't"); sentence ends (. ! ? ; and
-// line breaks) as "</s>". Words `known` refuses (not in the dictionary) are left out and
+// The dialog's words (UTF-8), lower case, with apostrophes kept ("don't", "don’t"); sentence
+// ends (. ! ? ; … and line breaks) as "</s>"; quotes, dashes and other punctuation separate
+// words. Words `known` refuses (not in the dictionary) and words with digits are left out and
 // listed in *unknown.
 std::vector<std::string> DialogWords(std::string_view dialog,
                                      const std::function<bool(const std::string&)>& known,

@@ -33,7 +33,8 @@ std::vector<DialogueLine> ParseDialogueTable(std::string_view content,
         throw Error(where + ": expected id<TAB>text<TAB>recording (one recording file)");
       entry.recording = recording;
     }
-    if (entry.text.find_first_not_of(" ") == std::string::npos && entry.recording.empty())
+    if (entry.text.find_first_not_of(" ") == std::string::npos) entry.text.clear();
+    if (entry.text.empty() && entry.recording.empty())
       throw Error(where + ": no text (expected id<TAB>text, or id<TAB><TAB>recording)");
     if (entry.id.empty() ||
         entry.id.find_first_not_of(

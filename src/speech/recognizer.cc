@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -167,7 +168,14 @@ cmd_ln_t* ParseConfig(const std::vector<std::string>& args) {
 class TempFile {
  public:
   TempFile(const std::string& prefix, const std::string& text) {
-    path_ = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    std::error_code ec;
+    const std::filesystem::path folder = std::filesystem::temp_directory_path(ec);
+    if (ec) {
+      throw Error("no temporary folder for the recogniser's models (TMPDIR='" +
+                  std::string(std::getenv("TMPDIR") != nullptr ? std::getenv("TMPDIR") : "") +
+                  "'): " + ec.message());
+    }
+    path_ = (folder / (prefix + "-XXXXXX")).string();
     const int fd = mkstemp(path_.data());
     if (fd < 0) throw Error("could not create a temporary file " + path_);
     const bool written = write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size());
@@ -204,6 +212,12 @@ std::vector<std::string> SearchWithDialog(ps_decoder_t* ps, ngram_model_t* gener
         return found;
       },
       &unknown);
+  if (std::all_of(words.begin(), words.end(), [](const std::string& w) { return w == "</s>"; })) {
+    std::string list;
+    for (size_t i = 0; i < unknown.size() && i < 8; ++i) list += (i ? ", " : "") + unknown[i];
+    throw Error("the dialog has no word the recogniser's dictionary knows" +
+                (list.empty() ? std::string(" (it has no words)") : " (" + list + ")"));
+  }
   const TempFile arpa("facies-dialog", DialogArpa(words));
   ngram_model_t* models[2] = {general, ngram_model_read(ps_get_config(ps), arpa.path().c_str(),
                                                         NGRAM_ARPA, ps_get_logmath(ps))};
@@ -415,6 +429,11 @@ Recognition Recognizer::Recognize(const Audio& recording, std::string_view dialo
   logmath_t* lmath = ps_get_logmath(ps);
   const bool words_mode = impl_->options.mode == RecognizerMode::kWords;
   if (dialog.empty()) dialog = impl_->options.dialog;
+  if (dialog.size() > limits::kMaxSpeechTextBytes) {
+    throw Error("the dialog is " + std::to_string(dialog.size()) + " bytes, more than the " +
+                std::to_string(limits::kMaxSpeechTextBytes) +
+                " facies takes for one recording (split the recording and its dialog)");
+  }
   std::vector<std::string> unknown_dialog_words;
   if (words_mode) {
     if (dialog.empty()) {

@@ -36,19 +36,48 @@ SpokenAnimation SpeakUtterance(Utterance utterance, const Rig& rig, const SpeakO
   return out;
 }
 
-// The recognised speech as an utterance. In word mode the words are said as facies says text
-// (espeak-ng's pronunciation, so that a recording alone, its transcript and the text itself
-// give the same phonemes), each word's phonemes timed on the recogniser's aligned phones: one
-// for one where their numbers agree, else spread over the word's span by espeak-ng's own
-// durations. Phonetic mode (or words espeak-ng splits differently) keeps the recogniser's
-// phones.
+// The recognised speech as an utterance. In word mode the words are said as facies says US
+// English text (espeak-ng's pronunciation, so that a recording alone, its transcript and the
+// text itself give the same phonemes), each word's phonemes timed on the recogniser's aligned
+// phones within the word: one for one where their numbers agree, else spread over them by
+// espeak-ng's own durations. Words espeak-ng counts differently keep the recogniser's phones.
+// Phonetic mode keeps the recogniser's phones. The phonemes tile the recording.
 Utterance RecognizedUtterance(const Recognition& recognition, const Audio& recording,
-                              const SynthesisOptions& synthesis, double min_confidence) {
+                              double min_confidence) {
   Utterance out;
   out.audio = recording;
+  const double duration = recording.Duration();
+  double t = 0.0;  // where the next phoneme starts
+  auto pause = [&](double end) {
+    end = std::min(end, duration);
+    if (end <= t) return;
+    if (!out.phonemes.empty() && out.phonemes.back().IsPause()) {
+      out.phonemes.back().end = end;
+    } else {
+      out.phonemes.push_back({"", t, end, -1});
+    }
+    t = end;
+  };
+  // A phoneme from `start` (a gap before it: a pause between words, the word's last phoneme
+  // held within one) to `end`, clipped to what is left of the recording.
+  auto add = [&](const std::string& ipa, double start, double end, int word) {
+    start = std::max(start, t), end = std::min(end, duration);
+    if (end <= start) return;
+    if (start > t) {
+      if (!out.phonemes.empty() && word >= 0 && out.phonemes.back().word == word) {
+        out.phonemes.back().end = start;
+        t = start;
+      } else {
+        pause(start);
+      }
+    }
+    out.phonemes.push_back({ipa, start, end, word});
+    t = end;
+  };
   if (recognition.words.empty()) {  // phonetic mode: the recogniser's phones as they are
     for (const RecognizedSegment& p : recognition.phones)
-      out.phonemes.push_back({ArpabetToIpa(p.label), p.start, p.end, -1});
+      add(ArpabetToIpa(p.label), p.start, p.end, -1);
+    pause(duration);
     return out;
   }
   std::vector<const RecognizedSegment*> words;
@@ -56,69 +85,63 @@ Utterance RecognizedUtterance(const Recognition& recognition, const Audio& recor
     if (w.label != "SIL") words.push_back(&w);
   }
   for (const RecognizedSegment* w : words) out.words.push_back({w->label, w->start});
-  // The recogniser's phones of each word (by their centres), and the pauses between words.
+  // Each word's aligned phones, by their centres.
   std::vector<std::vector<const RecognizedSegment*>> heard(words.size());
   size_t k = 0;
   for (const RecognizedSegment& p : recognition.phones) {
-    if (p.label == "SIL") continue;
+    if (p.label == "SIL" || words.empty()) continue;
     const double centre = 0.5 * (p.start + p.end);
     while (k + 1 < words.size() && centre >= words[k]->end) ++k;
-    if (!words.empty()) heard[k].push_back(&p);
+    heard[k].push_back(&p);
   }
+  // espeak-ng's phonemes of each word, a phrase (the words between two silences, at most 200)
+  // at a time, so that a word it counts differently costs only its phrase.
   std::vector<std::vector<Phoneme>> said(words.size());
-  bool pronounced = false;
-  if (!words.empty()) {
+  for (size_t first = 0; first < words.size();) {
+    size_t last = first + 1;
+    while (last < words.size() && last - first < 200 &&
+           words[last]->start <= words[last - 1]->end + 0.05)
+      ++last;
     std::string text;
-    for (const RecognizedSegment* w : words) text += (text.empty() ? "" : " ") + w->label;
-    Utterance synthetic;
+    for (size_t i = first; i < last; ++i) text += (text.empty() ? "" : " ") + words[i]->label;
+    Utterance phrase;
     try {
-      synthetic = Synthesize(text, synthesis);
-    } catch (const Error&) {  // nothing espeak-ng can say: the recogniser's phones stand
+      phrase = Synthesize(text);  // the recogniser's language, US English
+    } catch (const Error&) {      // nothing espeak-ng can say: the recogniser's phones stand
     }
-    if (synthetic.words.size() == words.size()) {
-      pronounced = true;
-      for (const Phoneme& p : synthetic.phonemes) {
-        if (!p.IsPause() && p.word >= 0 && p.word < static_cast<int>(words.size()))
-          said[p.word].push_back(p);
+    if (phrase.words.size() == last - first) {
+      for (const Phoneme& p : phrase.phonemes) {
+        if (!p.IsPause() && p.word >= 0) said[first + p.word].push_back(p);
       }
     }
+    first = last;
   }
-  auto pause = [&](double start, double end) {
-    if (end <= start) return;
-    if (!out.phonemes.empty() && out.phonemes.back().IsPause()) {
-      out.phonemes.back().end = end;
-    } else {
-      out.phonemes.push_back({"", start, end, -1});
-    }
-  };
-  double t = 0.0;
   for (size_t i = 0; i < words.size(); ++i) {
     const std::vector<const RecognizedSegment*>& phones = heard[i];
-    const double start = std::max(t, phones.empty() ? words[i]->start : phones.front()->start);
+    // The word's span: its aligned phones' (the forced alignment places them more exactly
+    // than the word search: frames 0.77 -> 0.79 with a dialog in the test).
+    const double start = phones.empty() ? words[i]->start : phones.front()->start;
     const double end = phones.empty() ? words[i]->end : phones.back()->end;
-    pause(t, start);
+    if (end <= std::max(start, t)) continue;  // nothing left of it
     const int word = static_cast<int>(i);
     if (words[i]->confidence < min_confidence) {
       // A word the recogniser doubts: an open, neutral vowel over it (the coarticulation opens
       // the jaw with its loudness) rather than consonants that may be wrong.
-      out.phonemes.push_back({"ə", start, end, word});
-    } else if (!pronounced || said[i].empty()) {
-      for (const RecognizedSegment* p : phones)
-        out.phonemes.push_back({ArpabetToIpa(p->label), p->start, p->end, word});
+      add("ə", start, end, word);
+    } else if (said[i].empty()) {
+      for (const RecognizedSegment* p : phones) add(ArpabetToIpa(p->label), p->start, p->end, word);
+      if (phones.empty()) add("ə", start, end, word);
     } else if (said[i].size() == phones.size()) {
       for (size_t j = 0; j < phones.size(); ++j)
-        out.phonemes.push_back({said[i][j].ipa, phones[j]->start, phones[j]->end, word});
+        add(said[i][j].ipa, phones[j]->start, phones[j]->end, word);
     } else {
       const double from = said[i].front().start, to = said[i].back().end;
       const double scale = to > from ? (end - start) / (to - from) : 0.0;
-      for (const Phoneme& p : said[i]) {
-        out.phonemes.push_back(
-            {p.ipa, start + (p.start - from) * scale, start + (p.end - from) * scale, word});
-      }
+      for (const Phoneme& p : said[i])
+        add(p.ipa, start + (p.start - from) * scale, start + (p.end - from) * scale, word);
     }
-    t = std::max(t, out.phonemes.empty() ? start : out.phonemes.back().end);
   }
-  pause(t, recording.Duration());
+  pause(duration);
   return out;
 }
 
@@ -130,6 +153,8 @@ void SpeakOptions::Check() const {
   coarticulation.Check();
   pauses.Check();
   recognizer.Check();
+  if (!(min_word_confidence >= 0.0 && min_word_confidence <= 1.0))
+    throw Error("min_word_confidence: " + FormatNumber(min_word_confidence) + " is outside 0..1");
   for (const auto& [name, value] : emotions) {
     EmotionFromString(name);  // a clear error for a wrong name
     if (!(value >= 0.0f && value <= 1.0f)) {
@@ -191,8 +216,7 @@ SpokenAnimation Speak(const Audio& recording, Recognizer& recognizer, const Rig&
                       const SpeakOptions& options, std::string_view dialog) {
   options.Check();
   Recognition recognition = recognizer.Recognize(recording, dialog);
-  Utterance utterance =
-      RecognizedUtterance(recognition, recording, options.synthesis, options.min_word_confidence);
+  Utterance utterance = RecognizedUtterance(recognition, recording, options.min_word_confidence);
   CarvePauses(FindPauses(recording, options.pauses), &utterance);
   SpokenAnimation out = SpeakUtterance(std::move(utterance), rig, options);
   double confidence = 0.0;

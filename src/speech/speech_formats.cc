@@ -68,6 +68,7 @@ std::string WriteSpokenTimeline(const Animation& animation, const Rig& rig, cons
                                 const AnimationWriteOptions& options,
                                 const AnimationFormat::Writer& plain) {
   if (!animation.speech) return plain(animation, rig, path, options);
+  animation.timeline.Validate(path.string());
   nlohmann::ordered_json json = nlohmann::ordered_json::parse(TimelineToJson(animation.timeline));
   // Times to 0.1 ms, confidences to 4 digits: what they mean, without binary noise.
   auto rounded = [](double x) { return std::round(x * 1e4) / 1e4; };

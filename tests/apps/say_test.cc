@@ -18,6 +18,7 @@ namespace {
 
 using test::Facies;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using ::testing::StartsWith;
 
 TEST(SayTest, WritesEveryFormat) {
@@ -141,6 +142,13 @@ TEST(SayTest, ADialogHintAndTheRecognisersConfidence) {
   }
   EXPECT_THAT(words, HasSubstr("brother bought a new car")) << words;
   EXPECT_FALSE(json.at("speech").at("phonemes").empty());
+  // Typographic punctuation separates words; a typographic apostrophe is an apostrophe.
+  run = Facies(
+      "say --audio rec.wav --dialog '“My brother—he bought a new car… last month.”' "
+      "-o curly.tsv",
+      dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.err, Not(HasSubstr("not in the recogniser's dictionary"))) << run.err;
   // The timeline reads back (its "speech" member is the reader's to ignore).
   EXPECT_EQ(Facies("animate hint.json -o hint.pc2", dir).code, 0);
   // Doubtful words move the jaw only: fewer cues than with every word's phonemes.
@@ -157,7 +165,8 @@ TEST(SayTest, ADialogHintAndTheRecognisersConfidence) {
            {"say hi --dialog 'hi' -o x.tsv", "--dialog: an approximate transcript of --audio"},
            {"say --audio rec.wav --text hi --dialog hi -o x.tsv", "in place of --text"},
            {"say --audio rec.wav --recognizer phonetic --dialog hi -o x.tsv", "phonetic"},
-           {"say --audio rec.wav --dialog 'zzqx qqzx' -o x.tsv", "no word the recogniser"},
+           {"say --audio rec.wav --dialog 'zzqx qqzx' -o x.tsv", "knows (zzqx, qqzx)"},
+           {"say --hints --audio rec.wav -o x.tsv", "--hints: takes a --batch table"},
            {"say --audio rec.wav --min-confidence 2 -o x.tsv", "--min-confidence"},
        }) {
     run = Facies(args, dir);

@@ -66,8 +66,18 @@ const Scores& EnglishScores() {
     }
     for (const test::TimedRecording& r : recordings) {
       auto heard = [&](Recognizer& recognizer, const std::string& dialog) {
-        return test::ScoreAnimation(Speak(r.audio, recognizer, DefaultRig(), options, dialog),
-                                    r.truth, DefaultRig());
+        const SpokenAnimation spoken = Speak(r.audio, recognizer, DefaultRig(), options, dialog);
+        // The phonemes tile the recording, in order.
+        const std::vector<Phoneme>& p = spoken.utterance.phonemes;
+        EXPECT_DOUBLE_EQ(p.front().start, 0.0);
+        EXPECT_DOUBLE_EQ(p.back().end, r.audio.Duration());
+        for (size_t i = 0; i < p.size(); ++i) {
+          EXPECT_LT(p[i].start, p[i].end) << r.text << ": phoneme " << i;
+          if (i > 0) {
+            EXPECT_DOUBLE_EQ(p[i].start, p[i - 1].end) << r.text << ": phoneme " << i;
+          }
+        }
+        return test::ScoreAnimation(spoken, r.truth, DefaultRig());
       };
       s.transcript.Add(test::ScoreAnimation(Speak(r.text, r.audio, DefaultRig(), options), r.truth,
                                             DefaultRig()));

@@ -138,10 +138,13 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
       recordings.insert(std::filesystem::weakly_canonical(line.recording, error));
   }
   for (const DialogueLine& line : lines) {
-    const std::filesystem::path out = std::filesystem::path(o.output) / (line.id + extension);
-    if (recordings.count(std::filesystem::weakly_canonical(out, error)) != 0)
-      throw Error("--batch: line '" + line.id + "' would write " + out.string() +
-                  ", a recording the table names (write into another folder)");
+    // The line's file, and the synthetic voice written beside it (hello.glb and hello.wav).
+    for (const std::string& name : {line.id + extension, line.id + ".wav"}) {
+      const std::filesystem::path out = std::filesystem::path(o.output) / name;
+      if (recordings.count(std::filesystem::weakly_canonical(out, error)) != 0)
+        throw Error("--batch: line '" + line.id + "' would write " + out.string() +
+                    ", a recording the table names (write into another folder)");
+    }
   }
   std::vector<size_t> todo;
   for (size_t i = 0; i < lines.size(); ++i) {
@@ -202,8 +205,16 @@ void RunSay(const SayOptions& o) {
   if (!o.text.empty() && !o.text_argument.empty())
     throw Error("give the text once: as the argument or as --text, not both");
   const std::string text = o.text.empty() ? o.text_argument : o.text;
+  if (o.hints && o.batch.empty())
+    throw Error("--hints: takes a --batch table (its lines' texts become dialog hints)");
   if (!o.batch.empty()) {
     if (!text.empty()) throw Error("--batch: the lines come from the file; give no text");
+    if (!o.dialog.empty())
+      throw Error("--batch: a line's dialog is its text (with --hints), not --dialog");
+    if (o.hints && o.recognizer == "phonetic")
+      throw Error(
+          "--hints: the dialogs guide the word recogniser; --recognizer phonetic takes "
+          "none");
     CheckNotAnInput(o.output, {o.batch, o.mesh, o.rig, o.physics.config});
     RunBatch(o, LoadRig(o.mesh, o.rig, o.physics));
     return;

@@ -16,10 +16,10 @@ struct PauseOptions {
   // sealed lips).
   double min_seconds = 0.25;
   // The threshold: this many dB above the recording's noise floor (its 10th-percentile frame
-  // energy), at least a quarter of the way from the floor to its loud frames (95th), and at
-  // least `below_loud_db` under the loud frames: in a clean recording the floor is digital
-  // silence, far below a phrase's fading tail, which is not speech (the lip-sync test's
-  // silences at rest 0.88 -> 0.98 with transcripts).
+  // energy), at least a quarter of the way from the floor to its loud frames (95th), and no
+  // lower than `below_loud_db` under the loud frames (quieter frames are silence): in a clean
+  // recording the floor is digital silence, far below a phrase's fading tail, which is not
+  // speech (the lip-sync test's silences at rest 0.88 -> 0.98 with transcripts).
   double above_floor_db = 8.0;
   double below_loud_db = 35.0;
   // Kept as speech at each end of a pause (a soft onset, a trailing breath).
