@@ -82,15 +82,16 @@ target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_C
 endif()
 
 if(FACIES_WITH_SPEECH)
+# Recordings with known timing, and lip-sync scored against it (support/lipsync_eval.h).
+add_library(facies_lipsync_test_support STATIC support/lipsync_eval.cc)
+target_link_libraries(facies_lipsync_test_support PUBLIC facies_test_support facies::speech
+  facies::mocap PRIVATE facies_flags)
 facies_add_test(NAME speech
   SOURCES speech/synthesizer_test.cc speech/visemes_test.cc speech/coarticulation_test.cc
     speech/alignment_test.cc speech/pauses_test.cc speech/spoken_scene_test.cc speech/ssml_test.cc speech/speak_test.cc
     speech/recognizer_test.cc
-  DEPS facies_rig_test_support facies::speech facies::model PkgConfig::ESPEAK)
-# Lip-sync from a recording scored against its known timing (support/lipsync_eval.h).
-add_library(facies_lipsync_test_support STATIC support/lipsync_eval.cc)
-target_link_libraries(facies_lipsync_test_support PUBLIC facies_test_support facies::speech
-  facies::mocap PRIVATE facies_flags)
+  DEPS facies_rig_test_support facies_lipsync_test_support facies::speech facies::model
+    PkgConfig::ESPEAK)
 facies_add_test(NAME lipsync
   SOURCES speech/lipsync_accuracy_test.cc
   DEPS facies_rig_test_support facies_lipsync_test_support)

@@ -5,11 +5,11 @@
 
 #include <algorithm>
 #include <cstring>
-#include <random>
 
 #include "facies/core/error.h"
 #include "facies/speech/audio.h"
 #include "facies/speech/synthesizer.h"
+#include "support/lipsync_eval.h"
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -42,23 +42,8 @@ Recording Record(const SynthesisOptions& voice, double offset, double stretch, f
   out.audio.samples.assign(lead, 0.0f);
   out.audio.samples.insert(out.audio.samples.end(), audio.samples.begin(), audio.samples.end());
   out.audio.samples.resize(out.audio.samples.size() + audio.sample_rate / 4, 0.0f);
-  if (echo) {  // early reflections and an exponential tail (~0.3 s reverberation)
-    std::vector<float> wet = out.audio.samples;
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> sign(-1.0f, 1.0f);
-    for (int r = 1; r <= 12; ++r) {
-      const size_t delay = static_cast<size_t>(0.011 * r * audio.sample_rate);
-      const float gain = 0.5f * std::exp(-0.25f * r) * sign(rng);
-      for (size_t i = delay; i < wet.size(); ++i) wet[i] += gain * out.audio.samples[i - delay];
-    }
-    out.audio.samples = wet;
-  }
-  double power = 0.0;
-  for (float s : out.audio.samples) power += s * s;
-  power /= out.audio.samples.size();
-  std::mt19937 rng(seed + 1);
-  std::normal_distribution<float> noise(0.0f, std::sqrt(power / std::pow(10.0f, snr_db / 10)));
-  for (float& s : out.audio.samples) s += noise(rng);
+  if (echo) test::AddEcho(&out.audio.samples, audio.sample_rate, seed);
+  test::AddNoise(&out.audio.samples, snr_db, seed + 1);
   for (const Phoneme& p : u.phonemes) {
     if (!p.IsPause()) out.starts.push_back(offset + p.start * stretch);
   }

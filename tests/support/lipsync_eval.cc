@@ -19,28 +19,6 @@ constexpr double kWindow = 0.04;        // s: a bilabial is sealed within this o
 constexpr double kShortestPause = 0.2;  // s: a pause scored as silence
 constexpr double kPauseEdge = 0.05;     // s: left out at each end of a pause (onsets, breaths)
 
-void AddEcho(std::vector<float>* samples, int sample_rate, uint64_t seed) {
-  // Early reflections and an exponential tail (~0.3 s reverberation).
-  std::vector<float> wet = *samples;
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> sign(-1.0f, 1.0f);
-  for (int r = 1; r <= 12; ++r) {
-    const size_t delay = static_cast<size_t>(0.011 * r * sample_rate);
-    const float gain = 0.5f * std::exp(-0.25f * r) * sign(rng);
-    for (size_t i = delay; i < wet.size(); ++i) wet[i] += gain * (*samples)[i - delay];
-  }
-  *samples = std::move(wet);
-}
-
-void AddNoise(std::vector<float>* samples, float snr_db, uint64_t seed) {
-  double power = 0.0;
-  for (float s : *samples) power += double(s) * s;
-  power /= std::max<size_t>(samples->size(), 1);
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> noise(0.0f, std::sqrt(power / std::pow(10.0f, snr_db / 10)));
-  for (float& s : *samples) s += noise(rng);
-}
-
 char ShapeAt(const std::vector<MouthCue>& cues, double t) {
   for (const MouthCue& c : cues) {
     if (t >= c.start && t < c.end) return c.shape;
@@ -95,6 +73,27 @@ LipSyncScore ScoreFrames(const std::vector<MouthCue>& cues, const std::vector<Ph
 }
 
 }  // namespace
+
+void AddEcho(std::vector<float>* samples, int sample_rate, uint64_t seed) {
+  std::vector<float> wet = *samples;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> sign(-1.0f, 1.0f);
+  for (int r = 1; r <= 12; ++r) {
+    const size_t delay = static_cast<size_t>(0.011 * r * sample_rate);
+    const float gain = 0.5f * std::exp(-0.25f * r) * sign(rng);
+    for (size_t i = delay; i < wet.size(); ++i) wet[i] += gain * (*samples)[i - delay];
+  }
+  *samples = std::move(wet);
+}
+
+void AddNoise(std::vector<float>* samples, float snr_db, uint64_t seed) {
+  double power = 0.0;
+  for (float s : *samples) power += double(s) * s;
+  power /= std::max<size_t>(samples->size(), 1);
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> noise(0.0f, std::sqrt(power / std::pow(10.0f, snr_db / 10)));
+  for (float& s : *samples) s += noise(rng);
+}
 
 TimedRecording MakeRecording(const std::string& text, const SynthesisOptions& voice,
                              const RecordingConditions& conditions, uint64_t seed) {

@@ -27,6 +27,11 @@ struct TimedRecording {
   std::vector<Phoneme> truth;  // tiling the recording; pauses where it is silent
 };
 
+// A room's echo (12 early reflections of random sign and an exponential tail, ~0.3 s), and
+// white noise at `snr_db` below the signal's power, in place; seeded.
+void AddEcho(std::vector<float>* samples, int sample_rate, uint64_t seed);
+void AddNoise(std::vector<float>* samples, float snr_db, uint64_t seed);
+
 TimedRecording MakeRecording(const std::string& text, const SynthesisOptions& voice,
                              const RecordingConditions& conditions = {}, uint64_t seed = 1);
 
