@@ -104,27 +104,6 @@ struct Tally {
   }
 };
 
-// Every fifth word replaced by another plausible one (its punctuation kept): a dialog 20% wrong.
-std::string TwentyPercentWrong(const std::string& text) {
-  static constexpr const char* kOthers[] = {"table",  "garden", "window", "seven", "paper",
-                                            "friend", "music",  "little", "water", "doctor"};
-  std::istringstream in(text);
-  std::string word, out;
-  int n = 0, next = 0;
-  while (in >> word) {
-    ++n;
-    if (n % 5 == 0) {
-      size_t end = word.size();
-      while (end > 0 && std::ispunct(static_cast<unsigned char>(word[end - 1]))) --end;
-      std::string other = kOthers[next++ % std::size(kOthers)];
-      if (other == word.substr(0, end)) other = kOthers[next++ % std::size(kOthers)];
-      word = other + word.substr(end);
-    }
-    out += (out.empty() ? "" : " ") + word;
-  }
-  return out;
-}
-
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream s;
@@ -284,7 +263,7 @@ int Main(int argc, char** argv) {
         // k = 2 each condition has all eight and each voice six different ones.
         const int sentence = (sentences * int((&v - kVoices) + (&c - kConditions)) + i) % kAll;
         const std::string text = kSentences[sentence];
-        const std::string wrong = TwentyPercentWrong(text);
+        const std::string wrong = test::TwentyPercentWrong(text);
         SynthesisOptions voice;
         voice.voice = v.espeak, voice.rate = v.rate;
         const uint64_t seed = 1000 * (&v - kVoices) + 100 * (&c - kConditions) + sentence + 1;
@@ -390,7 +369,8 @@ int Main(int argc, char** argv) {
       "on %d of them (20%% wrong: %d)%s.\n",
       recordings, audio_total, dialog_changed, dialog_wrong_changed,
       dialog_changed == 0 ? " -- RecognizerOptions::dialog appears unused so far" : "");
-  std::printf("20%% wrong dialog example: \"%s\"\n", TwentyPercentWrong(kSentences[0]).c_str());
+  std::printf("20%% wrong dialog example: \"%s\"\n",
+              test::TwentyPercentWrong(kSentences[0]).c_str());
   for (const Voice& v : kVoices) {
     const std::string name = std::string(v.name) + " rate " + std::to_string(v.rate);
     const std::vector<Tally>& t = by_voice[name];

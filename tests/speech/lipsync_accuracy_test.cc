@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
-#include <sstream>
 
 #include "facies/speech/speak.h"
 #include "support/default_rig.h"
@@ -30,16 +29,6 @@ struct Voice {
   int rate;
 };
 constexpr Voice kVoices[] = {{"en-us+f2", 150}, {"en-us+f4", 165}};
-
-// The text with every fifth word replaced by another: a dialog 20% wrong.
-std::string Mislead(const std::string& text) {
-  constexpr const char* kOthers[] = {"garden", "yellow", "quickly", "doctor", "window", "river"};
-  std::istringstream in(text);
-  std::string out, word;
-  for (int i = 1; in >> word; ++i)
-    out += (out.empty() ? "" : " ") + (i % 5 == 0 ? std::string(kOthers[(i / 5) % 6]) : word);
-  return out;
-}
 
 struct Scores {
   LipSyncScore transcript, words, dialog, misled, phonetic;
@@ -83,7 +72,7 @@ const Scores& EnglishScores() {
                                             DefaultRig()));
       s.words.Add(heard(words_recognizer, ""));
       s.dialog.Add(heard(words_recognizer, r.text));
-      s.misled.Add(heard(words_recognizer, Mislead(r.text)));
+      s.misled.Add(heard(words_recognizer, test::TwentyPercentWrong(r.text)));
       s.phonetic.Add(heard(phones_recognizer, ""));
     }
     std::printf(

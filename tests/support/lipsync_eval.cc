@@ -1,8 +1,10 @@
 #include "support/lipsync_eval.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <random>
 #include <sstream>
 
@@ -125,6 +127,27 @@ TimedRecording MakeRecording(const std::string& text, const SynthesisOptions& vo
   for (const Phoneme& p : u.phonemes) add({p.ipa, p.start + offset, p.end + offset, p.word});
   add({"", out.truth.empty() ? 0.0 : out.truth.back().end, duration, -1});
   out.truth.back().end = duration;
+  return out;
+}
+
+// Every fifth word replaced by another plausible one (its punctuation kept): a dialog 20% wrong.
+std::string TwentyPercentWrong(const std::string& text) {
+  static constexpr const char* kOthers[] = {"table",  "garden", "window", "seven", "paper",
+                                            "friend", "music",  "little", "water", "doctor"};
+  std::istringstream in(text);
+  std::string word, out;
+  int n = 0, next = 0;
+  while (in >> word) {
+    ++n;
+    if (n % 5 == 0) {
+      size_t end = word.size();
+      while (end > 0 && std::ispunct(static_cast<unsigned char>(word[end - 1]))) --end;
+      std::string other = kOthers[next++ % std::size(kOthers)];
+      if (other == word.substr(0, end)) other = kOthers[next++ % std::size(kOthers)];
+      word = other + word.substr(end);
+    }
+    out += (out.empty() ? "" : " ") + word;
+  }
   return out;
 }
 

@@ -35,6 +35,10 @@ void AddNoise(std::vector<float>* samples, float snr_db, uint64_t seed);
 TimedRecording MakeRecording(const std::string& text, const SynthesisOptions& voice,
                              const RecordingConditions& conditions = {}, uint64_t seed = 1);
 
+// The text with every fifth word replaced by another plausible one (its punctuation kept): a
+// dialog 20% wrong.
+std::string TwentyPercentWrong(const std::string& text);
+
 struct LipSyncScore {
   int frames = 0, frames_right = 0;           // 10 ms frames with the true Rhubarb shape class
   int bilabials = 0, bilabials_sealed = 0;    // p, b, m: lips sealed within 40 ms of the centre
