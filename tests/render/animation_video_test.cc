@@ -14,8 +14,9 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
+using test::FakeFfmpeg;
 using test::StreamDuration;
+using ::testing::HasSubstr;
 
 TEST(AnimationVideoTest, TheMp4FormatRendersTheMotionWithItsSoundInMemory) {
   ASSERT_FALSE(FindFfmpeg().empty()) << "ffmpeg is needed (scripts/deps installs it)";
@@ -43,6 +44,33 @@ TEST(AnimationVideoTest, TheMp4FormatRendersTheMotionWithItsSoundInMemory) {
   EXPECT_NEAR(StreamDuration(dir / "jaw.mp4", "v:0"), 0.6, 0.11);  // 6 frames at 10 fps
   EXPECT_NEAR(StreamDuration(dir / "jaw.mp4", "a:0"), 0.6, 0.15);  // padded to the picture
   EXPECT_EQ(dir.CountEntries(), 1);  // the video; no temporary sound, no WAV beside
+}
+
+TEST(AnimationVideoTest, AnEncoderDyingMidStreamLeavesNothing) {
+  Animation animation;
+  animation.timeline.duration = 4.0;
+  animation.timeline.fps = 30.0;
+  animation.timeline.layers.push_back({"keys",
+                                       LayerMode::kAdditive,
+                                       1.0f,
+                                       {},
+                                       {{"jaw_open", {MakeKey(0.0, 0.0f), MakeKey(4.0, 1.0f)}}},
+                                       {}});
+  RenderOptions options;
+  options.width = 64;
+  options.height = 64;
+  Renderer renderer;
+  test::TempDir bin, dir;
+  const FakeFfmpeg fake(bin.path(), 100000, "x264 [error]: malloc failed", true);
+  int last = 0;
+  const std::string error = test::ErrorOf([&] {
+    RenderAnimationVideo(animation, test::DefaultRig(), options, 30.0, dir / "jaw.mp4", &renderer,
+                         [&](int done, int) { last = done; });
+  });
+  EXPECT_THAT(error, HasSubstr("ffmpeg could not write"));
+  EXPECT_THAT(error, HasSubstr("x264 [error]: malloc failed"));
+  EXPECT_LT(last, 121) << "stopped at the failure, not after rendering every frame";
+  EXPECT_EQ(dir.CountEntries(), 0);
 }
 
 }  // namespace

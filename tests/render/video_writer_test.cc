@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 
@@ -13,8 +14,9 @@
 namespace facies {
 namespace {
 
-using ::testing::HasSubstr;
+using test::FakeFfmpeg;
 using test::StreamDuration;
+using ::testing::HasSubstr;
 
 // A mono 16-bit WAV of a sine tone.
 void WriteWav(const std::filesystem::path& path, double seconds, int rate = 22050) {
@@ -76,6 +78,83 @@ TEST(VideoWriterTest, FailuresLeaveNoFile) {
   options = {};
   options.fps = 0.5;
   EXPECT_THAT(test::ErrorOf([&] { options.Check(); }), HasSubstr("fps 0.500000 is outside 1..240"));
+}
+
+TEST(VideoWriterTest, FfmpegDyingMidStreamIsAnErrorAndLeavesNoFile) {
+  for (const int queue : {3, 0}) {  // on the writer thread and on the caller's
+    for (const bool killed : {true, false}) {
+      SCOPED_TRACE("queue " + std::to_string(queue) + (killed ? ", killed" : ", exit 1"));
+      test::TempDir bin, dir;
+      const FakeFfmpeg fake(bin.path(), 200000, "encoder: out of memory", killed);
+      VideoOptions options;
+      options.queue = queue;
+      VideoWriter writer(dir / "out.mp4", 64, 64, options);
+      // 64x64 RGB is 12 KB a frame: the pipe's buffer fills soon after ffmpeg is gone.
+      const std::string error = test::ErrorOf([&] {
+        for (int f = 0; f < 2000; ++f) writer.Write(Frame(64, 64, static_cast<uint8_t>(f)));
+        writer.Finish();
+      });
+      EXPECT_THAT(error, HasSubstr("ffmpeg could not write " + (dir / "out.mp4").string()));
+      EXPECT_THAT(error, HasSubstr("encoder: out of memory"));
+      EXPECT_LT(writer.frames(), 2000) << "the failure is seen while writing, not at the end";
+      EXPECT_FALSE(std::filesystem::exists(dir / "out.mp4"));
+      EXPECT_EQ(dir.CountEntries(), 0) << "no temporary file, log or sound left";
+      EXPECT_THAT(test::ErrorOf([&] { writer.Write(Frame(64, 64, 0)); }),
+                  HasSubstr("it is finished"));
+    }
+  }
+}
+
+TEST(VideoWriterTest, FfmpegFailingAtTheEndIsAnErrorFromFinish) {
+  test::TempDir bin, dir;
+  const FakeFfmpeg fake(bin.path(), 1L << 40, "moov atom not written", false);  // reads all, fails
+  VideoWriter writer(dir / "out.mp4", 64, 64, {});
+  for (int f = 0; f < 30; ++f) writer.Write(Frame(64, 64, static_cast<uint8_t>(f)));
+  EXPECT_THAT(test::ErrorOf([&] { writer.Finish(); }), HasSubstr(": moov atom not written"));
+  EXPECT_EQ(dir.CountEntries(), 0);
+}
+
+TEST(VideoWriterTest, QueuedFramesAreTheSerialOnesAndAbandoningIsPrompt) {
+  ASSERT_FALSE(FindFfmpeg().empty()) << "ffmpeg is needed (scripts/deps installs it)";
+  test::TempDir dir;
+  for (const int queue : {0, 1, 3}) {
+    VideoOptions options;
+    options.queue = queue;
+    options.encoder_threads = 1;  // x264's output does not depend on the writer; fix its threads
+    VideoWriter writer(dir / ("q" + std::to_string(queue) + ".mp4"), 96, 64, options);
+    for (int f = 0; f < 40; ++f) {
+      Image frame = Frame(96, 64, static_cast<uint8_t>(5 * f));
+      for (int x = 0; x < 96; ++x) frame.rgb[3 * (32 * 96 + x)] = static_cast<uint8_t>(x + f);
+      if (f % 2 == 0) {
+        writer.Write(frame);  // copied into the queue's buffers
+      } else {
+        writer.Write(std::move(frame));  // its pixels taken
+      }
+    }
+    writer.Finish();
+    EXPECT_EQ(writer.frames(), 40);
+  }
+  EXPECT_EQ(test::ReadBytes(dir / "q1.mp4"), test::ReadBytes(dir / "q0.mp4"));
+  EXPECT_EQ(test::ReadBytes(dir / "q3.mp4"), test::ReadBytes(dir / "q0.mp4"));
+  EXPECT_EQ(StreamDuration(dir / "q3.mp4", "v:0"), StreamDuration(dir / "q0.mp4", "v:0"));
+  // Abandoned with frames queued and ffmpeg busy: ffmpeg is stopped, nothing is left.
+  const auto start = std::chrono::steady_clock::now();
+  {
+    VideoOptions options;
+    options.queue = 8;
+    options.preset = "veryslow";
+    VideoWriter writer(dir / "abandoned.mp4", 1280, 720, options);
+    for (int f = 0; f < 24; ++f) writer.Write(Frame(1280, 720, static_cast<uint8_t>(10 * f)));
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  EXPECT_FALSE(std::filesystem::exists(dir / "abandoned.mp4"));
+  EXPECT_EQ(dir.CountEntries(), 3);  // q0, q1 and q3
+  VideoOptions bad;
+  bad.queue = -1;
+  EXPECT_THAT(test::ErrorOf([&] { bad.Check(); }), HasSubstr("queue -1 is outside 0..64"));
+  bad = {};
+  bad.preset = "fast; rm";
+  EXPECT_THAT(test::ErrorOf([&] { bad.Check(); }), HasSubstr("is not an x264 preset name"));
 }
 
 TEST(ContactSheetTest, TilesAndLabels) {

@@ -1,6 +1,10 @@
 #include "support/ffprobe.h"
 
+#include <sys/stat.h>
+
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <string>
 
 namespace facies::test {
@@ -16,5 +20,19 @@ double StreamDuration(const std::filesystem::path& path, const char* stream) {
   }
   return duration;
 }
+
+FakeFfmpeg::FakeFfmpeg(const std::filesystem::path& folder, long bytes, const std::string& message,
+                       bool killed) {
+  const std::filesystem::path script = folder / "ffmpeg";
+  std::ofstream(script) << "#!/bin/sh\nhead -c " << bytes << " > /dev/null\necho '" << message
+                        << "' >&2\n"
+                        << (killed ? "kill -KILL $$\n" : "exit 1\n");
+  ::chmod(script.c_str(), 0755);
+  const char* path = std::getenv("PATH");
+  saved_path_ = path ? path : "/usr/bin:/bin";
+  ::setenv("PATH", (folder.string() + ":" + saved_path_).c_str(), 1);
+}
+
+FakeFfmpeg::~FakeFfmpeg() { ::setenv("PATH", saved_path_.c_str(), 1); }
 
 }  // namespace facies::test
