@@ -75,7 +75,7 @@ facies_add_test(NAME mocap
 
 if(FACIES_WITH_RENDER)
 facies_add_test(NAME render
-  SOURCES render/renderer_test.cc render/video_writer_test.cc render/animation_video_test.cc
+  SOURCES render/renderer_test.cc render/cpu_rasterizer_test.cc render/video_writer_test.cc render/animation_video_test.cc
     render/pose_sheet_test.cc render/appearance_test.cc
   DEPS facies_rig_test_support facies::render)
 target_compile_definitions(render_test PRIVATE FACIES_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -116,6 +116,14 @@ facies_add_test(NAME reconstruct
   SOURCES capture/reconstruct_test.cc
   DEPS facies_capture_test_support facies_cli_test_support facies::render nlohmann_json::nlohmann_json)
 add_dependencies(reconstruct_test facies)
+endif()
+
+# The Debian package: cpack -G DEB, its fields and files, apt's check of its Depends, and its
+# facies unpacked alone (the source tree hidden) saying hello (cmake/FaciesPackage.cmake).
+if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER AND NOT FACIES_SANITIZE)  # say, and a plain binary
+add_test(NAME package.Deb
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.Deb PROPERTIES LABELS package)
 endif()
 
 # The Khronos glTF validator on every kind of glTF/GLB the CLI writes (scripts/test installs it).

@@ -1,8 +1,12 @@
-// Frames per second at 1280x720 of the built-in head: rendering alone, rendering + encoding,
-// and encoding alone (the baseline), in one binary.
+// Frames per second at 1280x720 (4x multisampling) of the built-in head, the CPU rasterizer
+// side by side with OpenGL in the same run (Mesa's llvmpipe where there is no GPU, with as many
+// threads: LP_NUM_THREADS), then rendering + encoding and encoding alone (the baseline).
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <memory>
 
 #include "facies/model/ict_head.h"
 #include "facies/render/renderer.h"
@@ -13,8 +17,6 @@ namespace {
 using namespace facies;
 const std::filesystem::path kData = FACIES_TEST_DATA_DIR;
 
-// 1280x720, 4x multisampling; the benchmarks' argument is the shading (0 flat, 1 Gouraud,
-// 2 Phong).
 RenderOptions Hd(int64_t shading) {
   RenderOptions options;
   options.width = 1280;
@@ -23,39 +25,66 @@ RenderOptions Hd(int64_t shading) {
   return options;
 }
 
-struct Shared {
-  Shared() : head(LoadBuiltinHead(kData)) {}
-  Mesh head;
-  Renderer renderer;
-};
-
-Shared& Get() {
-  static Shared shared;
-  return shared;
+const Mesh& Head() {
+  static const Mesh head = LoadBuiltinHead(kData);
+  return head;
 }
 
+// One renderer per backend and thread count, made on first use.
+Renderer& RendererFor(RenderBackend backend, int threads) {
+  static std::map<std::pair<int, int>, std::unique_ptr<Renderer>> renderers;
+  auto& r = renderers[{static_cast<int>(backend), threads}];
+  if (!r) {
+    if (backend == RenderBackend::kGl) setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+    r = std::make_unique<Renderer>(backend, threads);
+  }
+  return *r;
+}
+
+// Arguments: backend (1 gl, 2 cpu), threads, shading (0 flat, 1 Gouraud, 2 Phong).
 void BM_Render720p(benchmark::State& state) {
-  Shared& s = Get();
-  const RenderOptions options = Hd(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(s.renderer.Render(s.head, options));
+  const auto backend = static_cast<RenderBackend>(state.range(0));
+  Renderer* renderer = nullptr;
+  try {
+    renderer = &RendererFor(backend, static_cast<int>(state.range(1)));
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  const RenderOptions options = Hd(state.range(2));
+  for (auto _ : state) benchmark::DoNotOptimize(renderer->Render(Head(), options));
+  state.SetLabel(renderer->Description());
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_Render720p)->Arg(2)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Render720p)
+    ->ArgNames({"backend", "threads", "shading"})
+    ->Args({2, 1, 2})
+    ->Args({1, 1, 2})
+    ->Args({2, 2, 2})
+    ->Args({1, 2, 2})
+    ->Args({2, 1, 1})
+    ->Args({2, 1, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
-// The same at 320x180: what does not scale with pixels (vertex work, uploads, read-back).
+// The same at 320x180: what does not scale with pixels (vertex work, binning, uploads).
 void BM_RenderSmall(benchmark::State& state) {
-  Shared& s = Get();
+  Renderer& renderer = RendererFor(static_cast<RenderBackend>(state.range(0)), 1);
   RenderOptions options = Hd(2);
   options.width = 320;
   options.height = 180;
-  for (auto _ : state) benchmark::DoNotOptimize(s.renderer.Render(s.head, options));
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.Render(Head(), options));
 }
-BENCHMARK(BM_RenderSmall)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RenderSmall)
+    ->ArgNames({"backend"})
+    ->Arg(2)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_Encode720p(benchmark::State& state) {
-  Shared& s = Get();
-  const Image frame = s.renderer.Render(s.head, Hd(2));
+  const Image frame = RendererFor(RenderBackend::kCpu, 2).Render(Head(), Hd(2));
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "facies_bench_encode.mp4";
   VideoWriter writer(path, frame.width, frame.height, VideoOptions{});
@@ -67,19 +96,21 @@ void BM_Encode720p(benchmark::State& state) {
 }
 BENCHMARK(BM_Encode720p)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
+// Arguments: backend (1 gl, 2 cpu), with 2 threads.
 void BM_RenderAndEncode720p(benchmark::State& state) {
-  Shared& s = Get();
-  const RenderOptions options = Hd(state.range(0));
+  Renderer& renderer = RendererFor(static_cast<RenderBackend>(state.range(0)), 2);
+  const RenderOptions options = Hd(2);
   const std::filesystem::path path =
       std::filesystem::temp_directory_path() / "facies_bench_both.mp4";
   VideoWriter writer(path, options.width, options.height, VideoOptions{});
-  for (auto _ : state) writer.Write(s.renderer.Render(s.head, options));
+  for (auto _ : state) writer.Write(renderer.Render(Head(), options));
   writer.Finish();
   std::filesystem::remove(path);
   state.counters["fps"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RenderAndEncode720p)
+    ->ArgNames({"backend"})
     ->Arg(2)
     ->Arg(1)
     ->Unit(benchmark::kMillisecond)

@@ -15,10 +15,17 @@ using ::testing::HasSubstr;
 const std::filesystem::path kGolden =
     std::filesystem::path(FACIES_TEST_SOURCE_DIR) / "data" / "golden";
 
-Renderer& SharedRenderer() {
-  static Renderer renderer;
-  return renderer;
+// One renderer per backend for the whole test program (a GL context is slow to make).
+Renderer& SharedRenderer(RenderBackend backend) {
+  static Renderer gl(RenderBackend::kGl), cpu(RenderBackend::kCpu);
+  return backend == RenderBackend::kGl ? gl : cpu;
 }
+
+// The tests that draw run on both backends: the same goldens and expectations for each.
+class BackendTest : public ::testing::TestWithParam<RenderBackend> {
+ protected:
+  Renderer& SharedRenderer() { return facies::SharedRenderer(GetParam()); }
+};
 
 RenderOptions Small(CameraPreset camera = CameraPreset::kFront, Shading shading = Shading::kPhong) {
   RenderOptions options;
@@ -50,7 +57,7 @@ void ExpectSimilar(const Image& image, const std::filesystem::path& golden_path)
   EXPECT_LT(static_cast<double>(far) / image.rgb.size(), 0.02) << golden_path;
 }
 
-TEST(RendererTest, GoldenImagesOfTheBuiltInHead) {
+TEST_P(BackendTest, GoldenImagesOfTheBuiltInHead) {
   const Mesh& head = test::BuiltinHead();
   ExpectSimilar(SharedRenderer().Render(head, Small()), kGolden / "front_phong.png");
   ExpectSimilar(
@@ -67,7 +74,7 @@ TEST(RendererTest, GoldenImagesOfTheBuiltInHead) {
                 kGolden / "mouth_open.png");
 }
 
-TEST(RendererTest, EveryPartShowsWhereItProjects) {
+TEST_P(BackendTest, EveryPartShowsWhereItProjects) {
   const Mesh& head = test::BuiltinHead();
   const RenderOptions options = Small();
   const Image image = SharedRenderer().Render(head, options);
@@ -132,7 +139,7 @@ Vec2f DrawnCentre(const Image& image) {
   return sum / std::max(n, 1);
 }
 
-TEST(RendererTest, TheCameraProjectsWhereTheRendererDraws) {
+TEST_P(BackendTest, TheCameraProjectsWhereTheRendererDraws) {
   // A preset's camera, off-centre (x right and y down in the image: the subject's left is on
   // the right from the front, world up is image up).
   const Mesh square = SmallSquare(Vec3f(0.4f, 0.3f, 0.0f), 0.03f);
@@ -160,7 +167,7 @@ TEST(RendererTest, TheCameraProjectsWhereTheRendererDraws) {
   EXPECT_THAT(test::ErrorOf([&] { options.Check(); }), HasSubstr("pinhole: the renderer draws"));
 }
 
-TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
+TEST_P(BackendTest, MuscleOverlayDrawsOverTheFace) {
   const Rig& rig = test::DefaultRig();
   RenderOptions options = Small();
   for (size_t m = 0; m < rig.spec().muscles.size(); ++m) {
@@ -192,7 +199,7 @@ TEST(RendererTest, MuscleOverlayDrawsOverTheFace) {
   EXPECT_GT(right, mouth.x());
 }
 
-TEST(RendererTest, LooksComeFromRolesNotNames) {
+TEST_P(BackendTest, LooksComeFromRolesNotNames) {
   // The built-in head with every part and material renamed, roles and looks kept, renders
   // exactly as the head does (a pinhole camera, since the presets frame the face by name).
   const Mesh& head = test::BuiltinHead();
@@ -214,7 +221,7 @@ TEST(RendererTest, LooksComeFromRolesNotNames) {
   EXPECT_NE(grey.rgb, expected.rgb);
 }
 
-TEST(RendererTest, AMeshWithLooksGetsTheirColours) {
+TEST_P(BackendTest, AMeshWithLooksGetsTheirColours) {
   // The test cube (materials "red" and "blue") seen from the front, as itself and with looks.
   RenderOptions options = Small();
   auto centre = [&](const Mesh& mesh) {
@@ -249,8 +256,18 @@ TEST(RendererTest, OptionsAndNamesAreChecked) {
   EXPECT_THAT(test::ErrorOf([] { ShadingFromString("toon"); }),
               HasSubstr("unknown shading 'toon'"));
   EXPECT_EQ(CameraPresetFromString("three-quarter"), CameraPreset::kThreeQuarterLeft);
-  EXPECT_THAT(SharedRenderer().Description(), HasSubstr("OpenGL"));
+  EXPECT_THAT(SharedRenderer(RenderBackend::kGl).Description(), HasSubstr("OpenGL"));
+  EXPECT_THAT(SharedRenderer(RenderBackend::kCpu).Description(), HasSubstr("CPU rasterizer"));
+  EXPECT_EQ(RenderBackendFromString("cpu"), RenderBackend::kCpu);
+  EXPECT_THAT(test::ErrorOf([] { RenderBackendFromString("vulkan"); }),
+              HasSubstr("unknown render backend 'vulkan' (expected auto, gl or cpu)"));
+  EXPECT_THAT(test::ErrorOf([] { Renderer(RenderBackend::kCpu, -1); }),
+              HasSubstr("threads -1 are outside 0..256"));
 }
+
+INSTANTIATE_TEST_SUITE_P(Backends, BackendTest,
+                         ::testing::Values(RenderBackend::kGl, RenderBackend::kCpu),
+                         [](const auto& info) { return std::string(ToString(info.param)); });
 
 TEST(ImageTest, PngRoundTripAndErrors) {
   test::TempDir dir;

@@ -22,6 +22,7 @@ struct AnimateOptions {
   bool baked = false;
   bool quantize = false;
   PhysicsFlags physics;
+  std::string backend = "auto";
   std::string output;
 };
 
@@ -38,7 +39,8 @@ void RunAnimate(const AnimateOptions& options) {
   const Rig rig = LoadRig(options.mesh, options.rig, options.physics);
 #if FACIES_WITH_RENDER
   std::unique_ptr<Renderer> renderer;
-  if (video) renderer = std::make_unique<Renderer>();  // before any output: no EGL, no file
+  // Before any output: no EGL, no file.
+  if (video) renderer = std::make_unique<Renderer>(RenderBackendFromString(options.backend));
   const AnimationFormats formats = CliAnimationFormats({}, renderer.get());
 #else
   const AnimationFormats formats = CliAnimationFormats();
@@ -74,6 +76,9 @@ void AddAnimateCommand(CLI::App& app) {
                     "glTF with one exact morph target per frame (large; docs/formats.md; "
                     "always with --physics)");
   AddPhysicsOptions(command, &options->physics);
+#if FACIES_WITH_RENDER
+  AddBackendOption(command, &options->backend);
+#endif
   command
       ->add_option("-o,--output", options->output,
                    "Output (.glb, .gltf, .json, .csv, .pc2, .obj for an OBJ sequence, .mp4; "

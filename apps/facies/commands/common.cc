@@ -87,4 +87,13 @@ CLI::Validator UnsignedWholeNumber() {
       "INTEGER >= 0");
 }
 
+void AddBackendOption(CLI::App* command, std::string* backend) {
+  command
+      ->add_option("--backend", *backend,
+                   "auto (a GPU through EGL when there is one, else the CPU rasterizer), gl "
+                   "(OpenGL whatever the driver, llvmpipe without a GPU) or cpu")
+      ->check(CLI::IsMember({"auto", "gl", "cpu"}))
+      ->capture_default_str();
+}
+
 }  // namespace facies::cli

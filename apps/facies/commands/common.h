@@ -45,4 +45,7 @@ CLI::Validator WholeNumber(int64_t min, int64_t max);
 // A whole number in [0, 2^64 - 1].
 CLI::Validator UnsignedWholeNumber();
 
+// --backend auto|gl|cpu, on every verb that renders (facies::RenderBackendFromString reads it).
+void AddBackendOption(CLI::App* command, std::string* backend);
+
 }  // namespace facies::cli

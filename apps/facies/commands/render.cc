@@ -21,6 +21,7 @@ struct RenderCommandOptions {
   bool clamp = false;
   std::string camera = "portrait";
   std::string shading = "phong";
+  std::string backend = "auto";
   std::string size = "512x512";
   float yaw = 0.0f, pitch = 0.0f;
   bool wireframe = false;
@@ -44,7 +45,7 @@ RenderOptions ParseOptions(const RenderCommandOptions& o) {
 // an MP4, with the sound track when given.
 void RenderVideo(const RenderCommandOptions& o, const RenderOptions& options) {
   const Rig rig = LoadRig(o.mesh, o.rig, o.physics);
-  Renderer renderer;  // before ffmpeg starts: no EGL, no partial video
+  Renderer renderer(RenderBackendFromString(o.backend));  // before ffmpeg: no partial video
   const AnimationFormats formats = CliAnimationFormats(options, &renderer);
   Animation animation = ReadAnimation(o.input, rig, formats);
   if (!o.audio.empty()) animation.sound_file = o.audio;  // the given sound instead of the lines'
@@ -92,7 +93,7 @@ void RunRender(const RenderCommandOptions& o) {
     const Rig rig = LoadRig(mesh_path, o.rig, o.physics);
     mesh = rig.Pose(BuildExpression(rig, o.aus, o.emotions, o.arkit, o.muscles, o.clamp));
   }
-  Renderer renderer;
+  Renderer renderer(RenderBackendFromString(o.backend));
   WritePng(renderer.Render(mesh, with_overlay), o.output);
   std::printf("wrote %s (%dx%d, %s, %s camera; %s)\n", o.output.c_str(), options.width,
               options.height, ToString(options.shading), ToString(options.camera),
@@ -126,6 +127,7 @@ void AddRenderCommand(CLI::App& app) {
                    "profile[-left|-right], mouth or face")
       ->capture_default_str();
   command->add_option("--shading", o->shading, "flat, gouraud or phong")->capture_default_str();
+  AddBackendOption(command, &o->backend);
   command->add_option("--size", o->size, "WIDTHxHEIGHT, up to 3840x2160")->capture_default_str();
   command->add_option("--yaw", o->yaw, "Orbit the camera, degrees toward the subject's left")
       ->check(FiniteNumber(-360.0, 360.0));

@@ -24,6 +24,7 @@ struct SheetCommandOptions {
   std::string mesh, rig;
   std::string aus, emotions, arkit, visemes, params, examples;
   std::string camera = "face";
+  std::string backend = "auto";
   int size = 256;
   int columns = 6;
   PhysicsFlags physics;
@@ -71,7 +72,7 @@ void RunSheet(const SheetCommandOptions& o) {
     else
       progress->Update(done);
   };
-  Renderer renderer;
+  Renderer renderer(RenderBackendFromString(o.backend));
   Image sheet;
   size_t renders = 0;
   if (!o.examples.empty()) {
@@ -157,6 +158,7 @@ void AddSheetCommand(CLI::App& app) {
   command->add_option("--columns", o->columns, "Renders per row")
       ->check(WholeNumber(1, 20))
       ->capture_default_str();
+  AddBackendOption(command, &o->backend);
   command->add_option("-o,--output", o->output, "PNG to write")->required();
   command->callback([o] { RunSheet(*o); });
 }

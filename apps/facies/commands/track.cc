@@ -45,6 +45,7 @@ struct TrackOptions {
   bool no_head = false;
   bool no_identity = false;
   std::string report;
+  std::string backend = "auto";
   std::string output;
 };
 
@@ -187,7 +188,7 @@ void RunTrack(const TrackOptions& options) {
   }
 #if FACIES_WITH_RENDER
   std::unique_ptr<Renderer> renderer;
-  if (video) renderer = std::make_unique<Renderer>();
+  if (video) renderer = std::make_unique<Renderer>(RenderBackendFromString(options.backend));
   const AnimationFormats formats = CliAnimationFormats({}, renderer.get());
 #else
   const AnimationFormats formats = CliAnimationFormats();
@@ -287,6 +288,9 @@ void AddTrackCommand(CLI::App& app) {
                     "Fit the actor's head by a smooth correction only, not the morphable identity");
   command->add_option("--report", options->report,
                       "Per-frame report (TSV: RMS, worst marker, head pose, markers used)");
+#if FACIES_WITH_RENDER
+  AddBackendOption(command, &options->backend);
+#endif
   command
       ->add_option("-o,--output", options->output,
                    "Output (.glb, .gltf, .json, .csv for ARKit curves, .pc2, .obj, .mp4)")

@@ -1,6 +1,7 @@
-// The offscreen renderer: OpenGL 3.3 core through EGL (libepoxy as the loader), on a GPU where
-// there is one and Mesa's llvmpipe where there is not. It draws meshes; it knows nothing of
-// rigs or timelines.
+// The offscreen renderer, with two backends that draw the same picture: OpenGL 3.3 core through
+// EGL (libepoxy as the loader) for GPUs, and facies' own tiled CPU rasterizer (SIMD, 4x
+// multisampling, bit-identical frames on every CPU for a given build) where there is no GPU.
+// It draws meshes; it knows nothing of rigs or timelines.
 #pragma once
 
 #include <memory>
@@ -65,25 +66,41 @@ struct RenderOptions {
   void Check() const;
 };
 
+enum class RenderBackend {
+  kAuto,  // a hardware GPU through EGL when there is one, else the CPU rasterizer
+  kGl,    // OpenGL through EGL, whatever the driver (Mesa's llvmpipe without a GPU)
+  kCpu,   // the CPU rasterizer
+};
+const char* ToString(RenderBackend backend);  // "auto", "gl", "cpu"
+// Throws facies::Error listing the names.
+RenderBackend RenderBackendFromString(const std::string& name);
+
+namespace internal {
+class Backend;
+}
+
 class Renderer {
  public:
-  // Creates the EGL context (surfaceless). Throws facies::Error when there is no EGL display
-  // or no OpenGL 3.3 core context.
-  Renderer();
+  // `threads`: the CPU rasterizer's threads (the caller's included); 0 takes min(2, cores).
+  // kGl creates the EGL context (surfaceless) and throws facies::Error when there is no EGL
+  // display or no OpenGL 3.3 core context; kAuto then falls back to the CPU.
+  explicit Renderer(RenderBackend backend = RenderBackend::kAuto, int threads = 0);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
-  // "OpenGL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)".
+  // kGl or kCpu: the backend kAuto chose.
+  RenderBackend backend() const { return backend_kind_; }
+  // "OpenGL 4.5 (Core Profile) Mesa 22.3.6, llvmpipe (...)", "facies CPU rasterizer (AVX2,
+  // 2 threads)".
   std::string Description() const;
   // Renders the mesh framed by the camera preset. The GPU buffers of the last topology are
   // kept, so rendering frames of one animated mesh only uploads positions and normals.
   Image Render(const Mesh& mesh, const RenderOptions& options);
 
-  struct Impl;
-
  private:
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<internal::Backend> backend_;
+  RenderBackend backend_kind_ = RenderBackend::kCpu;
 };
 
 // The camera a Render call draws through: the pinhole when set, else the preset (and orbit)
