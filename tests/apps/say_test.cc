@@ -11,6 +11,7 @@
 #include "facies/speech/synthesizer.h"
 #include "facies/speech/visemes.h"
 #include "support/cli.h"
+#include "support/ffprobe.h"
 #include "support/test_meshes.h"
 
 namespace facies {
@@ -291,6 +292,32 @@ TEST(SayTest, BatchDoesEveryLineOnceAndSkipsWhatIsDone) {
   run = Facies("say --batch bad.tsv --format tsv -o out2", dir);
   EXPECT_EQ(run.code, 1);
   EXPECT_THAT(run.err, HasSubstr("bad.tsv:2: expected id<TAB>text"));
+}
+
+TEST(SayTest, BatchVideosRunConcurrentlyWithErrorsInTableOrder) {
+  test::TempDir dir;
+  // Two good lines and two whose recordings are missing, at once on two workers.
+  test::WriteText(dir / "lines.tsv",
+                  "one\tHello there.\nlost_b\t\tmissing_b.wav\ntwo\tGood morning.\n"
+                  "lost_d\t\tmissing_d.wav\n");
+  std::filesystem::create_directory(dir / "out");
+  const auto run = Facies("say --batch lines.tsv --size 96x64 -j 2 -o out", dir);
+  EXPECT_EQ(run.code, 1);
+  EXPECT_THAT(run.out,
+              HasSubstr("wrote 2 of 4 lines into out (0 already there, 2 failed; 2 jobs)"));
+  const size_t b = run.err.find("error: lost_b: "), d = run.err.find("error: lost_d: ");
+  ASSERT_NE(b, std::string::npos) << run.err;
+  ASSERT_NE(d, std::string::npos) << run.err;
+  EXPECT_LT(b, d) << "the failures in the table's order, however the workers finished";
+  EXPECT_THAT(run.err, HasSubstr("missing_b.wav"));
+  for (const char* id : {"one", "two"}) {
+    const std::filesystem::path video = dir / "out" / (std::string(id) + ".mp4");
+    EXPECT_GT(test::StreamDuration(video, "v:0"), 0.5) << id;
+    EXPECT_GT(test::StreamDuration(video, "a:0"), 0.5) << id;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "out"))
+    EXPECT_EQ(entry.path().extension(), ".mp4") << "no temporary file left: " << entry.path();
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir / "out"), {}), 2);
 }
 
 TEST(SayTest, ScenesSpeakTheirLines) {

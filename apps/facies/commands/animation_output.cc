@@ -20,7 +20,8 @@
 namespace facies::cli {
 
 #if FACIES_WITH_RENDER
-AnimationFormats CliAnimationFormats(const RenderOptions& video, Renderer* renderer) {
+AnimationFormats CliAnimationFormats(const RenderOptions& video, Renderer* renderer,
+                                     const VideoOptions& encoder) {
 #else
 AnimationFormats CliAnimationFormats() {
 #endif
@@ -29,7 +30,7 @@ AnimationFormats CliAnimationFormats() {
   AddSpeechFormats(&formats);
 #endif
 #if FACIES_WITH_RENDER
-  AddVideoFormat(&formats, video, renderer);
+  AddVideoFormat(&formats, video, renderer, encoder);
 #endif
   return formats;
 }

@@ -9,15 +9,17 @@
 #include "facies/anim/animation_io.h"
 #if FACIES_WITH_RENDER
 #include "facies/render/renderer.h"
+#include "facies/render/video_writer.h"
 #endif
 
 namespace facies::cli {
 
 // Every animation format of this build: anim's, speech's (FACIES_WITH_SPEECH) and the video
-// (FACIES_WITH_RENDER: rendered with `video` on `renderer`, which must outlive the table's use;
-// null: listed but not written).
+// (FACIES_WITH_RENDER: rendered with `video` on `renderer`, which must outlive the table's use,
+// and encoded with `encoder`; null: listed but not written).
 #if FACIES_WITH_RENDER
-AnimationFormats CliAnimationFormats(const RenderOptions& video = {}, Renderer* renderer = nullptr);
+AnimationFormats CliAnimationFormats(const RenderOptions& video = {}, Renderer* renderer = nullptr,
+                                     const VideoOptions& encoder = {});
 #else
 AnimationFormats CliAnimationFormats();
 #endif

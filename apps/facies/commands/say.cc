@@ -2,6 +2,7 @@
 // -o dir/: text (or a recording, with its transcript or recognised) -> phonemes -> visemes ->
 // muscle motion -> video with the voice, GLB (ARKit morph targets) + WAV, JSON timeline, ARKit
 // CSV or Rhubarb mouth cues.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -16,6 +17,7 @@
 #include "commands/progress.h"
 #include "commands/rig_common.h"
 #include "facies/core/error.h"
+#include "facies/render/video_writer.h"
 #include "facies/speech/audio.h"
 #include "facies/speech/dialogue_table.h"
 #include "facies/speech/speak.h"
@@ -109,6 +111,34 @@ Animation Said(const SayOptions& o, const std::string& text, const std::string& 
   return spoken.ToAnimation(recording);
 }
 
+// How a batch shares the cores: `jobs` lines at once, each rendered with `render_threads` and
+// encoded by x264 with `encoder_threads`. A line's synthesis, posing and encoding are serial
+// work beside its rendering, so two lines at once keep the cores busy where one leaves them
+// idle; more would only oversubscribe them (docs/performance.md, "Video encoding": measured on
+// 2 cores).
+struct BatchPool {
+  int jobs = 1;
+  int render_threads = 1;
+  int encoder_threads = 1;
+};
+
+BatchPool BatchPoolFor(int requested_jobs, int lines, bool simulated) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  BatchPool pool;
+  pool.jobs = simulated ? 1 : requested_jobs > 0 ? requested_jobs : cores;
+  pool.jobs = std::max(1, std::min(pool.jobs, lines));
+  // The cores left to each line's renderer and encoder once the lines share them.
+  const int share = std::max(1, cores / pool.jobs);
+  pool.render_threads = share;
+  pool.encoder_threads = std::max(1, std::min(share, 4));
+  return pool;
+}
+
+std::unique_ptr<Renderer> MakeBatchRenderer(const BatchPool& pool) {
+  (void)pool;  // render_threads: for the renderer once it takes a thread count
+  return std::make_unique<Renderer>();
+}
+
 void RunBatch(const SayOptions& o, const Rig& rig) {
   if (!o.audio.empty())
     throw Error(
@@ -155,18 +185,15 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   const size_t skipped = lines.size() - todo.size();
   // One tissue simulation steps one sequence at a time (physics/tissue_stage.h).
   const bool simulated = !rig.skin_stages().empty();
-  const int jobs =
-      simulated
-          ? 1
-          : std::max(
-                1, std::min<int>(
-                       o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()),
-                       static_cast<int>(todo.size())));
+  const BatchPool pool = BatchPoolFor(o.jobs, static_cast<int>(todo.size()), simulated);
   std::atomic<size_t> next{0};
   std::mutex mutex;
-  std::vector<std::string> failures;
+  std::vector<std::pair<size_t, std::string>> failures;  // (line, message)
   int done = 0;
   Progress progress("say", static_cast<int>(todo.size()), "lines");
+  // Each worker encodes with few x264 threads: the lines' encoders run beside each other.
+  VideoOptions video;
+  video.encoder_threads = pool.encoder_threads;
   auto work = [&] {
     // Each thread its own renderer (one GL context per thread) and so its own table.
     std::unique_ptr<Renderer> renderer;
@@ -175,28 +202,29 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
     for (size_t k = next++; k < todo.size(); k = next++) {
       const DialogueLine& line = lines[todo[k]];
       try {
-        if (!renderer && format.name() == "mp4") renderer = std::make_unique<Renderer>();
-        if (mine.all().empty()) mine = CliAnimationFormats(render, renderer.get());
+        if (!renderer && format.name() == "mp4") renderer = MakeBatchRenderer(pool);
+        if (mine.all().empty()) mine = CliAnimationFormats(render, renderer.get(), video);
         const Animation said =
             Said(o, line.text, line.recording.string(), o.hints, &recognizer, rig, false);
         WriteAnimation(said, rig, std::filesystem::path(o.output) / (line.id + extension),
                        WriteOptionsOf(o, format.name()), mine);
       } catch (const std::exception& e) {
         const std::lock_guard<std::mutex> lock(mutex);
-        failures.push_back(line.id + ": " + e.what());
+        failures.emplace_back(todo[k], line.id + ": " + e.what());
       }
       const std::lock_guard<std::mutex> lock(mutex);
       progress.Update(++done);
     }
   };
   std::vector<std::thread> threads;
-  for (int t = 1; t < jobs; ++t) threads.emplace_back(work);
+  for (int t = 1; t < pool.jobs; ++t) threads.emplace_back(work);
   work();
   for (std::thread& thread : threads) thread.join();
+  std::sort(failures.begin(), failures.end());  // in the table's order, however they finished
   std::printf("wrote %zu of %zu lines into %s (%zu already there, %zu failed; %d jobs)\n",
               todo.size() - failures.size(), lines.size(), o.output.c_str(), skipped,
-              failures.size(), jobs);
-  for (const std::string& failure : failures)
+              failures.size(), pool.jobs);
+  for (const auto& [line, failure] : failures)
     std::fprintf(stderr, "facies: error: %s\n", failure.c_str());
   if (!failures.empty()) throw Error(std::to_string(failures.size()) + " of the lines failed");
 }
