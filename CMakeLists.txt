@@ -16,6 +16,15 @@ option(FACIES_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(FACIES_BUILD_EXAMPLES "Build the example programs" ON)
 option(FACIES_BUILD_FUZZERS "Build libFuzzer targets for the readers (needs clang)" OFF)
 option(FACIES_WERROR "Treat compiler warnings as errors (CI turns it on: .ci/run)" OFF)
+option(FACIES_CCACHE "Compile through ccache where it is installed" ON)
+# ccache where installed and no launcher was chosen: a new build folder, or a build after a
+# branch switch, compiles only what the cache has not seen.
+if(FACIES_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(FACIES_CCACHE_PROGRAM ccache)
+  if(FACIES_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER "${FACIES_CCACHE_PROGRAM}")
+  endif()
+endif()
 # The optional modules, each with the dependencies only it needs: turn one off to build without
 # them (docs/architecture.md, "Optional modules"). core, model, rig, anim, physics and mocap
 # are always built.

@@ -36,6 +36,14 @@ if(FACIES_WITH_CAPTURE)
     commands/capture.cc)
 endif()
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The verbs compile as three unity files: each of the 18 sources instantiates much the same of
+# CLI11, nlohmann-json and Eigen, 5-6 CPU-seconds of GCC at -O3 apiece (about 100 of the ~350
+# of the demo's first build); the three batches take 27-30 (15 as one file, which would leave a
+# core idle). A verb file's file-local names must not clash with another's (anonymous
+# namespaces do not separate them in one unity file); FACIES_CLI_UNITY_BUILD=OFF compiles them
+# one by one.
+option(FACIES_CLI_UNITY_BUILD "Compile the CLI's sources as a few unity files" ON)
+set_target_properties(facies PROPERTIES UNITY_BUILD ${FACIES_CLI_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 6)
 target_link_libraries(facies PRIVATE facies::facies CLI11::CLI11 nlohmann_json::nlohmann_json facies_flags)
 # facies::facies leaves speech out (GPL-3.0 through espeak-ng): the CLI links it by name.
 if(FACIES_WITH_SPEECH)
