@@ -111,11 +111,11 @@ Animation Said(const SayOptions& o, const std::string& text, const std::string& 
   return spoken.ToAnimation(recording);
 }
 
-// How a batch shares the cores: `jobs` lines at once, each rendered with `render_threads` and
-// encoded by x264 with `encoder_threads`. A line's synthesis, posing and encoding are serial
-// work beside its rendering, so two lines at once keep the cores busy where one leaves them
-// idle; more would only oversubscribe them (docs/performance.md, "Video encoding": measured on
-// 2 cores).
+// How a batch shares the cores: `jobs` lines at once (default: one per core), each rendered
+// with `render_threads` (the CPU rasterizer's; cores / jobs) and encoded by x264 with
+// `encoder_threads`. A line's synthesis and posing are serial work beside its rendering, so a
+// line per core with one thread each beats fewer lines with more threads, and neither
+// oversubscribes the cores (docs/performance.md, "Video encoding": measured on 2 cores).
 struct BatchPool {
   int jobs = 1;
   int render_threads = 1;
@@ -135,8 +135,7 @@ BatchPool BatchPoolFor(int requested_jobs, int lines, bool simulated) {
 }
 
 std::unique_ptr<Renderer> MakeBatchRenderer(const BatchPool& pool) {
-  (void)pool;  // render_threads: for the renderer once it takes a thread count
-  return std::make_unique<Renderer>();
+  return std::make_unique<Renderer>(RenderBackend::kAuto, pool.render_threads);
 }
 
 void RunBatch(const SayOptions& o, const Rig& rig) {
