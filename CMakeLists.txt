@@ -109,3 +109,4 @@ if(FACIES_PYTHON)
 endif()
 
 include(FaciesInstall)
+include(FaciesPackage)

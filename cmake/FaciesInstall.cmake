@@ -2,8 +2,9 @@
 # project can find_package(facies) and link facies::facies. Only the built modules' libraries
 # and headers are installed (facies_add_library installs each).
 include(CMakePackageConfigHelpers)
-install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/facies)
-install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/facies)
+# The data and the licence go with the CLI into the Debian package (component cli).
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/facies COMPONENT cli)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/facies COMPONENT cli)
 install(EXPORT faciesTargets NAMESPACE facies:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/facies)
 configure_package_config_file(cmake/faciesConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/faciesConfig.cmake

@@ -54,4 +54,5 @@ target_compile_definitions(facies PRIVATE FACIES_VERSION="${PROJECT_VERSION}"
   FACIES_WITH_RENDER=$<BOOL:${FACIES_WITH_RENDER}>
   FACIES_WITH_CAPTURE=$<BOOL:${FACIES_WITH_CAPTURE}>
   FACIES_WITH_CALIBRATE=$<BOOL:${FACIES_WITH_CALIBRATE}>)
-install(TARGETS facies)
+# Component cli: the Debian package (cmake/FaciesPackage.cmake) holds it and its data.
+install(TARGETS facies COMPONENT cli)

@@ -34,6 +34,10 @@ facies_add_library(NAME core
   PUBLIC_DEPS Eigen3::Eigen Threads::Threads
   PRIVATE_DEPS $<BUILD_INTERFACE:facies_internal> nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF tinyobjloader::tinyobjloader
     nanoflann::nanoflann PkgConfig::STB)
+# The installed data relative to the installed programs (../share/facies): an installed facies
+# looks there first, so that a moved prefix (a Debian package, dpkg -x) finds its own data.
+file(RELATIVE_PATH facies_data_dir_from_bin "${CMAKE_INSTALL_FULL_BINDIR}" "${FACIES_INSTALL_DATA_DIR}")
 target_compile_definitions(facies_core PRIVATE
   FACIES_SOURCE_DATA_DIR="${FACIES_SOURCE_DATA_DIR}"
-  FACIES_INSTALL_DATA_DIR="${FACIES_INSTALL_DATA_DIR}")
+  FACIES_INSTALL_DATA_DIR="${FACIES_INSTALL_DATA_DIR}"
+  FACIES_DATA_DIR_FROM_BIN="${facies_data_dir_from_bin}")
