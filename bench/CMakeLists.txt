@@ -5,6 +5,11 @@ facies_add_benchmark(NAME mocap SOURCES mocap/solve_bench.cc DEPS facies::mocap 
 facies_add_benchmark(NAME physics SOURCES physics/tissue_bench.cc DEPS facies::physics facies::model)
 if(FACIES_WITH_RENDER)
 facies_add_benchmark(NAME render SOURCES render/render_bench.cc DEPS facies::render facies::model)
+facies_add_benchmark(NAME video SOURCES render/video_bench.cc DEPS facies::render facies::model)
+if(FACIES_WITH_SPEECH)  # it also times `facies say` end to end
+  target_compile_definitions(video_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
+  add_dependencies(video_bench facies)
+endif()
 endif()
 if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)  # it also times `facies say`
 facies_add_benchmark(NAME speech SOURCES speech/speech_bench.cc DEPS facies::speech facies::model)

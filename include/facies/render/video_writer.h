@@ -19,6 +19,9 @@ struct VideoOptions {
   int crf = 20;                 // x264 quality: 0 lossless .. 51 worst; 18-23 look clean
   std::filesystem::path audio;  // a WAV (or anything ffmpeg reads) to mux, or empty
   Audio sound;  // samples to mux when `audio` is empty (handed to ffmpeg as raw float PCM)
+  // x264's preset. veryfast: at crf 20 the smallest talking-head file of the fast presets at
+  // the same SSIM (superfast needs crf 27 and 1.6x the bytes, ultrafast crf 26 and 4.2x), and
+  // end to end as fast within the noise (docs/performance.md, "Video encoding").
   std::string preset = "veryfast";
   // Frames waiting for the writer thread that feeds ffmpeg (1..64): Write returns once its
   // frame is queued, and blocks only while this many wait. 0 writes on the caller's thread,
