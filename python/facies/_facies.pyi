@@ -1016,12 +1016,15 @@ def phoneme_visemes(ipa: str) -> Tuple[List[Tuple[str, float]], bool]:
     """([(viseme, fraction of the phoneme's time)], known) of one IPA phoneme."""
 
 class Renderer():
-    """The offscreen renderer: OpenGL 3.3 core through EGL, on the GPU or Mesa's llvmpipe. It keeps its GL context and the last topology's buffers; calls are serialised. Use it from the thread that made it."""
-    def __init__(self: Renderer) -> None:
-        """Raises facies.Error when there is no EGL display or OpenGL 3.3 context."""
+    """The offscreen renderer: OpenGL 3.3 core through EGL on a GPU, or facies' CPU rasterizer (the same picture). It keeps the last topology; calls are serialised. Use it from the thread that made it."""
+    def __init__(self: Renderer, backend: str = 'auto', threads: int = 0) -> None:
+        """backend: 'auto' (a hardware GPU through EGL when there is one, else the CPU rasterizer), 'gl' (OpenGL whatever the driver, llvmpipe without a GPU) or 'cpu'. threads: the CPU rasterizer's (0: up to 2). Raises facies.Error for 'gl' when there is no EGL display or OpenGL 3.3 context."""
+    @property
+    def backend(self) -> str:
+        """'gl' or 'cpu': the backend drawing."""
     @property
     def description(self) -> str:
-        """'OpenGL 4.5 (Core Profile) Mesa ..., llvmpipe (...)'."""
+        """'OpenGL 4.5 (Core Profile) Mesa ..., llvmpipe (...)', 'facies CPU rasterizer (AVX2, 2 threads)'."""
     def render(self: Renderer, mesh: Mesh, vertices: Any = None, width: int = 512, height: int = 512, shading: str = 'phong', camera: str = 'portrait', orbit_yaw: float = 0.0, orbit_pitch: float = 0.0, wireframe: bool = False, samples: int = 4, pinhole: Any = None) -> numpy.typing.NDArray[numpy.uint8]:
         """The mesh drawn into an (H, W, 3) uint8 RGB array (row 0 at the top; it owns the
         renderer's pixels: no copy).

@@ -1,5 +1,5 @@
-// render: the offscreen renderer (EGL, OpenGL 3.3) drawing meshes into (H, W, 3) uint8 arrays;
-// pose sheets; videos of animations.
+// render: the offscreen renderer (OpenGL through EGL, or the CPU rasterizer) drawing meshes into
+// (H, W, 3) uint8 arrays; pose sheets; videos of animations.
 #include <pybind11/eigen.h>
 
 #include <filesystem>
@@ -20,6 +20,7 @@ namespace {
 
 // A renderer (one GL context) with the lock that keeps it to one thread at a time.
 struct PyRenderer {
+  PyRenderer(RenderBackend backend, int threads) : renderer(backend, threads) {}
   Renderer renderer;
   std::mutex mutex;
 };
@@ -58,17 +59,27 @@ std::optional<Mesh> Posed(const Mesh& mesh, const py::object& vertices) {
 void BindRender(py::module_& m) {
   py::class_<PyRenderer>(
       m, "Renderer",
-      "The offscreen renderer: OpenGL 3.3 core through EGL, on the GPU or Mesa's llvmpipe. It "
-      "keeps its GL context and the last topology's buffers; calls are serialised. Use it from "
-      "the thread that made it.")
-      .def(py::init([] {
+      "The offscreen renderer: OpenGL 3.3 core through EGL on a GPU, or facies' CPU rasterizer "
+      "(the same picture). It keeps the last topology; calls are serialised. Use it from the "
+      "thread that made it.")
+      .def(py::init([](const std::string& backend, int threads) {
+             const RenderBackend kind = RenderBackendFromString(backend);
              py::gil_scoped_release release;
-             return std::make_unique<PyRenderer>();
+             return std::make_unique<PyRenderer>(kind, threads);
            }),
-           "Raises facies.Error when there is no EGL display or OpenGL 3.3 context.")
+           py::arg("backend") = "auto", py::arg("threads") = 0,
+           "backend: 'auto' (a hardware GPU through EGL when there is one, else the CPU "
+           "rasterizer), 'gl' (OpenGL whatever the driver, llvmpipe without a GPU) or 'cpu'. "
+           "threads: the CPU rasterizer's (0: up to 2). Raises facies.Error for 'gl' when there is "
+           "no EGL display or OpenGL 3.3 context.")
+      .def_property_readonly(
+          "backend",
+          [](const PyRenderer& r) { return std::string(ToString(r.renderer.backend())); },
+          "'gl' or 'cpu': the backend drawing.")
       .def_property_readonly(
           "description", [](const PyRenderer& r) { return r.renderer.Description(); },
-          "'OpenGL 4.5 (Core Profile) Mesa ..., llvmpipe (...)'.")
+          "'OpenGL 4.5 (Core Profile) Mesa ..., llvmpipe (...)', 'facies CPU rasterizer (AVX2, 2 "
+          "threads)'.")
       .def(
           "render",
           [](PyRenderer& r, const Mesh& mesh, const py::object& vertices, int width, int height,

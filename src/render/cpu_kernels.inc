@@ -217,38 +217,68 @@ bool SetupEdges(const Triangle& t, const TileContext& tc, Edges* e) {
   return true;
 }
 
+// The tile's rows are cleared when a triangle first reaches them: rows no triangle reaches
+// (above and below the head) are the background without touching the buffers.
+template <int N>
+void ClearRows(int y0, int y1, TileScratch* s) {
+  for (int y = y0; y <= y1; ++y) {
+    if (s->cleared[y]) continue;
+    s->cleared[y] = 1;
+    float* depth = &s->depth[static_cast<size_t>(y) * (kTileSize * N)];
+    uint32_t* id = &s->id[static_cast<size_t>(y) * (kTileSize * N)];
+    for (int i = 0; i < (kTileSize * N); i += kLanes) {
+      Store(depth + i, Splat(1.0f));
+      StoreI(id + i, SplatI(static_cast<int32_t>(kNoTriangle)));
+    }
+  }
+}
+
 // Calls visit(slot, group x pixel, row, phase, inside mask, depth) for each group of slots of
 // the triangle's bounding box in the tile that has a sample inside.
-template <typename Visit>
-void ForEachGroup(const Triangle& t, const TileContext& tc, Visit&& visit) {
+template <int N, typename Visit>
+void ForEachGroup(const Triangle& t, const TileContext& tc, TileScratch* s, Visit&& visit) {
   Edges e;
   if (!SetupEdges(t, tc, &e)) return;
   const int x0 = std::max(t.minx - tc.px, 0), x1 = std::min(t.maxx - tc.px, tc.w - 1);
   const int y0 = std::max(t.miny - tc.py, 0), y1 = std::min(t.maxy - tc.py, tc.h - 1);
   if (x0 > x1 || y0 > y1) return;
-  const int s = tc.samples;
+  ClearRows<N>(y0, y1, s);
+  constexpr int n = N;
   vi d[2][3];
-  for (int ph = 0; ph < tc.phases; ++ph) {
+  for (int ph = 0; ph < (N > kLanes ? N / kLanes : 1); ++ph) {
     for (int k = 0; k < 3; ++k) d[ph][k] = e.a[k] * tc.ox[ph] + e.b[k] * tc.oy[ph];
   }
-  const int g0 = x0 * s / kLanes, g1 = ((x1 + 1) * s - 1) / kLanes;
+  const int g0 = x0 * n / kLanes, g1 = ((x1 + 1) * n - 1) / kLanes;
+  const int log_n = __builtin_ctz(n), phase_mask = (N > kLanes ? N / kLanes : 1) - 1;
+  // Up to 8 samples a group, every group has the same offsets: the edge values step by a
+  // constant from group to group; at 16 samples the two phases alternate.
+  const int32_t step = (n <= kLanes ? kLanes / n : 0) * kSubpixel;
+  const vi step0 = SplatI(e.a[0] * step), step1 = SplatI(e.a[1] * step),
+           step2 = SplatI(e.a[2] * step);
   for (int y = y0; y <= y1; ++y) {
-    int32_t row[3];
-    for (int k = 0; k < 3; ++k) row[k] = e.c[k] + e.b[k] * (y * kSubpixel);
+    const int32_t qy = y * kSubpixel;
+    const int32_t qx0 = ((g0 * kLanes) >> log_n) * kSubpixel;
+    const int ph0 = g0 & phase_mask;
+    vi e0 = (e.c[0] + e.b[0] * qy + e.a[0] * qx0) + d[ph0][0];
+    vi e1 = (e.c[1] + e.b[1] * qy + e.a[1] * qx0) + d[ph0][1];
+    vi e2 = (e.c[2] + e.b[2] * qy + e.a[2] * qx0) + d[ph0][2];
+    const vf zy = t.z[2] * (static_cast<float>(tc.py + y) + tc.fy[0]);
     for (int g = g0; g <= g1; ++g) {
-      const int gx = g * kLanes / s, ph = g % tc.phases;
-      vi inside = SplatI(0);
-      {
+      const int gx = (g * kLanes) >> log_n, ph = g & phase_mask;
+      if (n > kLanes && g != g0) {
         const int32_t qx = gx * kSubpixel;
-        const vi e0 = (row[0] + e.a[0] * qx) + d[ph][0];
-        const vi e1 = (row[1] + e.a[1] * qx) + d[ph][1];
-        const vi e2 = (row[2] + e.a[2] * qx) + d[ph][2];
-        inside = (e0 | e1 | e2) >= 0;
+        e0 = (e.c[0] + e.b[0] * qy + e.a[0] * qx) + d[ph][0];
+        e1 = (e.c[1] + e.b[1] * qy + e.a[1] * qx) + d[ph][1];
+        e2 = (e.c[2] + e.b[2] * qy + e.a[2] * qx) + d[ph][2];
       }
+      const vi inside = (e0 | e1 | e2) >= 0;
+      e0 += step0;
+      e1 += step1;
+      e2 += step2;
       if (!Any(inside)) continue;
       const vf z = t.z[0] + t.z[1] * (static_cast<float>(tc.px + gx) + tc.fx[ph]) +
-                   t.z[2] * (static_cast<float>(tc.py + y) + tc.fy[ph]);
-      visit(y * tc.row_slots + g * kLanes, gx, y, ph, inside, z);
+                   (ph == 0 ? zy : t.z[2] * (static_cast<float>(tc.py + y) + tc.fy[ph]));
+      visit(y * (kTileSize * N) + g * kLanes, gx, y, ph, inside, z);
     }
   }
 }
@@ -266,10 +296,11 @@ vi Uncut(const FrameData& f, const Triangle& t, const TileContext& tc, int gx, i
   return coverage >= 0.5f;
 }
 
+template <int N>
 void RasterOpaque(const FrameData& f, uint32_t index, const TileContext& tc, TileScratch* s) {
   const Triangle& t = f.triangles[index];
   const bool cut = t.flags & kAlphaTest;
-  ForEachGroup(t, tc, [&](int slot, int gx, int y, int ph, vi inside, vf z) {
+  ForEachGroup<N>(t, tc, s, [&](int slot, int gx, int y, int ph, vi inside, vf z) {
     const vf depth = Load(&s->depth[slot]);
     vi pass = inside & (z < depth);
     if (cut && Any(pass)) pass &= Uncut(f, t, tc, gx, y, ph);
@@ -395,11 +426,12 @@ uint32_t BackgroundOf(const FrameData& f, int y) {
 // The opaque visibility shaded: one fragment per pixel and triangle seen in it. With `direct`
 // (nothing is drawn over it in this tile) the samples' colours are summed per pixel and the
 // tile resolved into the image at once, the same sums as Resolve's.
+template <int N>
 void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileScratch* s) {
-  const int n = tc.samples;
+  constexpr int n = N;
   const uint32_t all = (1u << n) - 1u;
   s->fragments.clear();
-  if (direct) s->sums.assign(3 * kTileSize * kTileSize, 0u);
+  if (direct) s->sums.resize(3 * kTileSize * kTileSize);
   auto background_samples = [&](size_t base, int x, int y, uint32_t mask, uint32_t background) {
     if (direct) {
       const uint32_t count = static_cast<uint32_t>(__builtin_popcount(mask));
@@ -413,11 +445,33 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
   };
   for (int y = 0; y < tc.h; ++y) {
     const uint32_t background = BackgroundOf(f, tc.py + y);
+    if (!s->cleared[y]) {  // no triangle here: the background
+      if (direct) {
+        uint8_t* out = f.image + 3 * (static_cast<size_t>(tc.py + y) * f.width + tc.px);
+        for (int x = 0; x < tc.w; ++x) {
+          for (int ch = 0; ch < 3; ++ch)
+            out[3 * x + ch] = static_cast<uint8_t>(background >> (8 * ch));
+        }
+      } else {
+        std::fill_n(&s->color[static_cast<size_t>(y) * (kTileSize * N)], (kTileSize * N),
+                    background);
+      }
+      continue;
+    }
+    if (direct) std::fill_n(&s->sums[3 * static_cast<size_t>(y) * kTileSize], 3 * kTileSize, 0u);
     for (int x = 0; x < tc.w; ++x) {
-      const size_t base = static_cast<size_t>(y) * tc.row_slots + static_cast<size_t>(x) * n;
+      const size_t base = static_cast<size_t>(y) * (kTileSize * N) + static_cast<size_t>(x) * n;
       const uint32_t* ids = &s->id[base];
-      bool same = true;
-      for (int k = 1; k < n; ++k) same &= ids[k] == ids[0];
+      bool same;
+      if (n == 4) {  // the usual case: two 64-bit compares
+        uint64_t a, b;
+        std::memcpy(&a, ids, sizeof a);
+        std::memcpy(&b, ids + 2, sizeof b);
+        same = a == b && static_cast<uint32_t>(a) == static_cast<uint32_t>(a >> 32);
+      } else {
+        same = true;
+        for (int k = 1; k < n; ++k) same &= ids[k] == ids[0];
+      }
       if (same) {
         if (ids[0] == kNoTriangle) {
           background_samples(base, x, y, all, background);
@@ -452,7 +506,7 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
       continue;
     }
     const uint32_t rgba = Pack(q[0], q[1], q[2]);
-    const size_t base = static_cast<size_t>(fr.y) * tc.row_slots + static_cast<size_t>(fr.x) * n;
+    const size_t base = static_cast<size_t>(fr.y) * (kTileSize * N) + static_cast<size_t>(fr.x) * n;
     for (int k = 0; k < n; ++k) {
       if (fr.mask >> k & 1u) s->color[base + k] = rgba;
     }
@@ -461,6 +515,7 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
   const uint32_t half = static_cast<uint32_t>(n / 2),
                  shift = static_cast<uint32_t>(__builtin_ctz(n));
   for (int y = 0; y < tc.h; ++y) {
+    if (!s->cleared[y]) continue;
     uint8_t* out = f.image + 3 * (static_cast<size_t>(tc.py + y) * f.width + tc.px);
     const uint32_t* sum = &s->sums[3 * static_cast<size_t>(y) * kTileSize];
     for (int i = 0; i < 3 * tc.w; ++i) out[i] = static_cast<uint8_t>((sum[i] + half) >> shift);
@@ -468,10 +523,11 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
 }
 
 // A see-through triangle: shaded where it is in front, blended over (no depth writes).
+template <int N>
 void DrawBlended(const FrameData& f, uint32_t index, const TileContext& tc, TileScratch* s) {
   const Triangle& t = f.triangles[index];
   const bool cut = t.flags & kAlphaTest;
-  const int n = tc.samples;
+  constexpr int n = N;
   s->fragments.clear();
   // The passing samples of each pixel, gathered row by row.
   uint32_t masks[kTileSize];
@@ -482,7 +538,7 @@ void DrawBlended(const FrameData& f, uint32_t index, const TileContext& tc, Tile
       if (masks[x] != 0) s->fragments.push_back({x, current_row, index, masks[x]});
     }
   };
-  ForEachGroup(t, tc, [&](int slot, int gx, int y, int ph, vi inside, vf z) {
+  ForEachGroup<N>(t, tc, s, [&](int slot, int gx, int y, int ph, vi inside, vf z) {
     vi pass = inside & (z < Load(&s->depth[slot]));
     if (cut && Any(pass)) pass &= Uncut(f, t, tc, gx, y, ph);
     if (!Any(pass)) return;
@@ -503,7 +559,7 @@ void DrawBlended(const FrameData& f, uint32_t index, const TileContext& tc, Tile
   for (size_t i = 0; i < s->fragments.size(); ++i) {
     const TileScratch::Fragment& fr = s->fragments[i];
     const float* c = &s->shaded[3 * i];
-    const size_t base = static_cast<size_t>(fr.y) * tc.row_slots + static_cast<size_t>(fr.x) * n;
+    const size_t base = static_cast<size_t>(fr.y) * (kTileSize * N) + static_cast<size_t>(fr.x) * n;
     for (int k = 0; k < n; ++k) {
       if (!(fr.mask >> k & 1u)) continue;
       uint32_t& dst = s->color[base + k];
@@ -519,13 +575,14 @@ void DrawBlended(const FrameData& f, uint32_t index, const TileContext& tc, Tile
 
 // The wireframe: the opaque triangles' edges, one pixel wide, where they are not behind the
 // surface (the GL backend's polygon offset: the surface's depth slope plus a little).
+template <int N>
 void DrawWires(const FrameData& f, const TileContext& tc, TileScratch* s, uint32_t rgba) {
-  const int n = tc.samples;
+  constexpr int n = N;
   auto plot = [&](int x, int y, float z) {
     x -= tc.px;
     y -= tc.py;
-    if (x < 0 || y < 0 || x >= tc.w || y >= tc.h) return;
-    const size_t base = static_cast<size_t>(y) * tc.row_slots + static_cast<size_t>(x) * n;
+    if (x < 0 || y < 0 || x >= tc.w || y >= tc.h || !s->cleared[y]) return;
+    const size_t base = static_cast<size_t>(y) * (kTileSize * N) + static_cast<size_t>(x) * n;
     for (int k = 0; k < n; ++k) {
       const uint32_t id = s->id[base + k];
       const float offset = id == kNoTriangle ? 0.0f : f.triangles[id].z_slope + 1e-6f;
@@ -574,12 +631,13 @@ void DrawWires(const FrameData& f, const TileContext& tc, TileScratch* s, uint32
   }
 }
 
+template <int N>
 void Resolve(const FrameData& f, const TileContext& tc, const TileScratch& s) {
-  const int n = tc.samples;  // a power of two
+  constexpr int n = N;  // a power of two
   const uint32_t shift = static_cast<uint32_t>(__builtin_ctz(n));
   for (int y = 0; y < tc.h; ++y) {
     uint8_t* out = f.image + 3 * (static_cast<size_t>(tc.py + y) * f.width + tc.px);
-    const uint32_t* c = &s.color[static_cast<size_t>(y) * tc.row_slots];
+    const uint32_t* c = &s.color[static_cast<size_t>(y) * (kTileSize * N)];
     for (int x = 0; x < tc.w; ++x, c += n) {
       uint32_t r = 0, g = 0, b = 0;
       for (int k = 0; k < n; ++k) {
@@ -594,7 +652,8 @@ void Resolve(const FrameData& f, const TileContext& tc, const TileScratch& s) {
   }
 }
 
-void RenderTile(const FrameData& f, int tile, TileScratch* s) {
+template <int N>
+void DrawTile(const FrameData& f, int tile, TileScratch* s) {
   const TileContext tc = MakeContext(f, tile);
   const size_t tiles = static_cast<size_t>(f.tiles_x) * f.tiles_y;
   auto opaque = [&](int set) -> const std::vector<uint32_t>& { return f.bins[set * tiles + tile]; };
@@ -618,26 +677,42 @@ void RenderTile(const FrameData& f, int tile, TileScratch* s) {
     }
     return;
   }
-  const size_t slots = static_cast<size_t>(kTileSize) * tc.row_slots;
-  s->depth.assign(slots, 1.0f);
-  s->id.assign(slots, kNoTriangle);
+  const size_t slots = static_cast<size_t>(kTileSize) * (kTileSize * N);
+  s->depth.resize(slots);
+  s->id.resize(slots);
+  std::fill_n(s->cleared, kTileSize, uint8_t{0});
   for (int set = 0; set < f.bin_sets; ++set) {
-    for (uint32_t index : opaque(set)) RasterOpaque(f, index, tc, s);
+    for (uint32_t index : opaque(set)) RasterOpaque<N>(f, index, tc, s);
   }
   const bool direct = blends == 0 && !f.wireframe;
   if (!direct) s->color.resize(slots);
-  ShadeVisible(f, tc, direct, s);
+  ShadeVisible<N>(f, tc, direct, s);
   if (direct) return;
   for (int set = 0; set < f.bin_sets; ++set) {
-    for (uint32_t index : blended(set)) DrawBlended(f, index, tc, s);
+    for (uint32_t index : blended(set)) DrawBlended<N>(f, index, tc, s);
   }
   if (f.wireframe) {
     alignas(32) float wire[3] = {0.05f, 0.05f, 0.08f};
     uint32_t c[3];
     for (int k = 0; k < 3; ++k) c[k] = Quantize(Display(Splat(wire[k]))[0]);
-    DrawWires(f, tc, s, Pack(c[0], c[1], c[2]));
+    DrawWires<N>(f, tc, s, Pack(c[0], c[1], c[2]));
   }
-  Resolve(f, tc, *s);
+  Resolve<N>(f, tc, *s);
+}
+
+void RenderTile(const FrameData& f, int tile, TileScratch* s) {
+  switch (f.samples) {  // one build per sample count: its loops unrolled and folded
+    case 1:
+      return DrawTile<1>(f, tile, s);
+    case 2:
+      return DrawTile<2>(f, tile, s);
+    case 4:
+      return DrawTile<4>(f, tile, s);
+    case 8:
+      return DrawTile<8>(f, tile, s);
+    default:
+      return DrawTile<16>(f, tile, s);
+  }
 }
 
 // Per-vertex lighting (Gouraud) in batches of 8 vertices: c becomes the lit colour.

@@ -74,6 +74,7 @@ struct TileScratch {
   std::vector<float> depth;
   std::vector<uint32_t> id;
   std::vector<uint32_t> color;  // RGBA8 per sample
+  uint8_t cleared[kTileSize];   // whether a row's depth and triangles are cleared
   struct Fragment {
     int x, y;  // in the tile
     uint32_t triangle;

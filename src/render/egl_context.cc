@@ -2,10 +2,38 @@
 
 #include <epoxy/egl.h>
 
+#include <map>
+#include <mutex>
+
 #include "facies/core/error.h"
 
 namespace facies::internal {
 namespace {
+
+// eglInitialize and eglTerminate are not reference counted (EGL 1.5): the display is one per
+// process, so terminating it for one context would break every other (a renderer made and
+// dropped while another lives: kAuto probing the driver does exactly that). Count them here.
+std::mutex display_mutex;
+std::map<EGLDisplay, int> display_users;
+
+bool InitializeDisplay(EGLDisplay display) {
+  std::lock_guard lock(display_mutex);
+  EGLint major = 0, minor = 0;
+  if (display_users[display] == 0 && !eglInitialize(display, &major, &minor)) {
+    display_users.erase(display);
+    return false;
+  }
+  ++display_users[display];
+  return true;
+}
+
+void ReleaseDisplay(EGLDisplay display) {
+  std::lock_guard lock(display_mutex);
+  if (--display_users[display] == 0) {
+    eglTerminate(display);
+    display_users.erase(display);
+  }
+}
 
 std::string EglErrorText() {
   char buffer[16];
@@ -22,13 +50,15 @@ EglContext::EglContext() {
     display = eglGetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
   }
   if (display == EGL_NO_DISPLAY) display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-  EGLint major = 0, minor = 0;
-  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
+  if (display == EGL_NO_DISPLAY || !InitializeDisplay(display)) {
     throw Error("no EGL display for offscreen rendering (EGL error " + EglErrorText() +
                 "); install Mesa's EGL (libegl-mesa0, libgl1-mesa-dri) or a GPU driver");
   }
-  if (!eglBindAPI(EGL_OPENGL_API))
-    throw Error("EGL cannot bind the OpenGL API (error " + EglErrorText() + ")");
+  if (!eglBindAPI(EGL_OPENGL_API)) {
+    const std::string error = EglErrorText();
+    ReleaseDisplay(display);
+    throw Error("EGL cannot bind the OpenGL API (error " + error + ")");
+  }
   const EGLint config_attributes[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config = nullptr;
   EGLint count = 0;
@@ -43,7 +73,7 @@ EglContext::EglContext() {
   EGLContext context = eglCreateContext(display, count > 0 ? config : EGL_NO_CONFIG_KHR,
                                         EGL_NO_CONTEXT, context_attributes);
   if (context == EGL_NO_CONTEXT) {
-    eglTerminate(display);
+    ReleaseDisplay(display);
     throw Error("no OpenGL 3.3 core context (EGL error " + EglErrorText() + ")");
   }
   display_ = display;
@@ -54,7 +84,7 @@ EglContext::EglContext() {
 EglContext::~EglContext() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
+  ReleaseDisplay(display_);
 }
 
 void EglContext::MakeCurrent() const {

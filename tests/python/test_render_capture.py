@@ -41,6 +41,20 @@ def test_render_to_an_array(rig, renderer, tmp_path):
         renderer.render(head, camera="above")
 
 
+@render_only
+def test_both_backends_draw_the_same_head(rig):
+    cpu = facies.Renderer(backend="cpu", threads=1)
+    assert cpu.backend == "cpu" and "CPU rasterizer" in cpu.description
+    gl = facies.Renderer(backend="gl")
+    assert gl.backend == "gl"
+    a = cpu.render(rig.rest, width=96, height=80).astype(int)
+    b = gl.render(rig.rest, width=96, height=80).astype(int)
+    assert np.abs(a - b).mean() < 2.0
+    assert facies.Renderer().backend in ("gl", "cpu")
+    with pytest.raises(facies.Error, match="unknown render backend 'vulkan'"):
+        facies.Renderer(backend="vulkan")
+
+
 def cameras_around(centre, distance, yaws):
     cams = []
     for yaw in np.radians(yaws):

@@ -33,6 +33,7 @@ struct SayOptions {
   std::vector<std::string> emotions;
   std::string mesh, rig;
   std::string camera = "portrait", shading = "phong", size = "1280x720";
+  std::string backend = "auto";
   double fps = 30.0;
   bool still = false;
   bool basic_shapes = false;
@@ -134,8 +135,8 @@ BatchPool BatchPoolFor(int requested_jobs, int lines, bool simulated) {
   return pool;
 }
 
-std::unique_ptr<Renderer> MakeBatchRenderer(const BatchPool& pool) {
-  return std::make_unique<Renderer>(RenderBackend::kAuto, pool.render_threads);
+std::unique_ptr<Renderer> MakeBatchRenderer(const SayOptions& o, const BatchPool& pool) {
+  return std::make_unique<Renderer>(RenderBackendFromString(o.backend), pool.render_threads);
 }
 
 void RunBatch(const SayOptions& o, const Rig& rig) {
@@ -201,7 +202,7 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
     for (size_t k = next++; k < todo.size(); k = next++) {
       const DialogueLine& line = lines[todo[k]];
       try {
-        if (!renderer && format.name() == "mp4") renderer = MakeBatchRenderer(pool);
+        if (!renderer && format.name() == "mp4") renderer = MakeBatchRenderer(o, pool);
         if (mine.all().empty()) mine = CliAnimationFormats(render, renderer.get(), video);
         const Animation said =
             Said(o, line.text, line.recording.string(), o.hints, &recognizer, rig, false);
@@ -263,7 +264,8 @@ void RunSay(const SayOptions& o) {
   const RenderOptions render = video ? RenderOptionsOf(o) : RenderOptions{};
   const Rig rig = LoadRig(o.mesh, o.rig, o.physics);
   std::unique_ptr<Renderer> renderer;
-  if (video) renderer = std::make_unique<Renderer>();  // before any output: no EGL, no file
+  // Before any output: no EGL, no file.
+  if (video) renderer = std::make_unique<Renderer>(RenderBackendFromString(o.backend));
   std::unique_ptr<Recognizer> recognizer;
   const Animation said = Said(o, o.dialog.empty() ? text : o.dialog, o.audio, !o.dialog.empty(),
                               &recognizer, rig, true);
@@ -319,6 +321,7 @@ void AddSayCommand(CLI::App& app) {
   command->add_option("--rig", o->rig, "Rig file (default: the built-in head's rig)");
   command->add_option("--camera", o->camera, "Video camera preset")->capture_default_str();
   command->add_option("--shading", o->shading, "flat, gouraud or phong")->capture_default_str();
+  AddBackendOption(command, &o->backend);
   command->add_option("--size", o->size, "Video WIDTHxHEIGHT")->capture_default_str();
   command->add_option("--fps", o->fps, "Frames per second")
       ->check(FiniteNumber(1.0, 240.0))
