@@ -30,14 +30,24 @@ const Mesh& Head() {
   return head;
 }
 
-// One renderer per backend and thread count, made on first use.
+// One renderer per backend and thread count, made on first use. llvmpipe reads LP_NUM_THREADS
+// when its EGL display is initialised, so the GL renderer of another thread count replaces the
+// last one (the display is terminated with its last context and made again).
 Renderer& RendererFor(RenderBackend backend, int threads) {
-  static std::map<std::pair<int, int>, std::unique_ptr<Renderer>> renderers;
-  auto& r = renderers[{static_cast<int>(backend), threads}];
-  if (!r) {
-    if (backend == RenderBackend::kGl) setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
-    r = std::make_unique<Renderer>(backend, threads);
+  static std::map<int, std::unique_ptr<Renderer>> cpu;
+  static std::unique_ptr<Renderer> gl;
+  static int gl_threads = 0;
+  if (backend == RenderBackend::kGl) {
+    if (!gl || gl_threads != threads) {
+      gl.reset();
+      setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
+      gl = std::make_unique<Renderer>(RenderBackend::kGl);
+      gl_threads = threads;
+    }
+    return *gl;
   }
+  auto& r = cpu[threads];
+  if (!r) r = std::make_unique<Renderer>(RenderBackend::kCpu, threads);
   return *r;
 }
 

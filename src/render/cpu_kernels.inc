@@ -68,6 +68,26 @@ inline vf Sqrt(vf x) {
 }
 inline vf ToFloat(vi x) { return __builtin_convertvector(x, vf); }
 
+// rows[i][j] becomes rows[j][i]: the unpack / shuffle / 128-bit permute sequence (one
+// instruction each with AVX), element moves only.
+inline void Transpose(vf (&r)[kLanes]) {
+  vf t[kLanes], u[kLanes];
+  for (int i = 0; i < kLanes; i += 2) {
+    t[i] = __builtin_shuffle(r[i], r[i + 1], vi{0, 8, 1, 9, 4, 12, 5, 13});
+    t[i + 1] = __builtin_shuffle(r[i], r[i + 1], vi{2, 10, 3, 11, 6, 14, 7, 15});
+  }
+  for (int i = 0; i < kLanes; i += 4) {
+    u[i] = __builtin_shuffle(t[i], t[i + 2], vi{0, 1, 8, 9, 4, 5, 12, 13});
+    u[i + 1] = __builtin_shuffle(t[i], t[i + 2], vi{2, 3, 10, 11, 6, 7, 14, 15});
+    u[i + 2] = __builtin_shuffle(t[i + 1], t[i + 3], vi{0, 1, 8, 9, 4, 5, 12, 13});
+    u[i + 3] = __builtin_shuffle(t[i + 1], t[i + 3], vi{2, 3, 10, 11, 6, 7, 14, 15});
+  }
+  for (int i = 0; i < 4; ++i) {
+    r[i] = __builtin_shuffle(u[i], u[i + 4], vi{0, 1, 2, 3, 8, 9, 10, 11});
+    r[i + 4] = __builtin_shuffle(u[i], u[i + 4], vi{4, 5, 6, 7, 12, 13, 14, 15});
+  }
+}
+
 // log2 of x > 0 (0 gives -127): the exponent plus 2/ln2 atanh((m - 1)/(m + 1)) for the mantissa
 // m in [1, 2), whose series to s^9 is within 6e-6.
 inline vf Log2(vf x) {
@@ -235,7 +255,9 @@ void ClearRows(int y0, int y1, TileScratch* s) {
 
 // Calls visit(slot, group x pixel, row, phase, inside mask, depth) for each group of slots of
 // the triangle's bounding box in the tile that has a sample inside.
-template <int N, typename Visit>
+// With `all`, every group of the box is visited, empty or not: for the depth pass a masked
+// store costs less than the mispredicted branch that would skip it.
+template <int N, bool all = false, typename Visit>
 void ForEachGroup(const Triangle& t, const TileContext& tc, TileScratch* s, Visit&& visit) {
   Edges e;
   if (!SetupEdges(t, tc, &e)) return;
@@ -275,7 +297,7 @@ void ForEachGroup(const Triangle& t, const TileContext& tc, TileScratch* s, Visi
       e0 += step0;
       e1 += step1;
       e2 += step2;
-      if (!Any(inside)) continue;
+      if (!all && !Any(inside)) continue;
       const vf z = t.z[0] + t.z[1] * (static_cast<float>(tc.px + gx) + tc.fx[ph]) +
                    (ph == 0 ? zy : t.z[2] * (static_cast<float>(tc.py + y) + tc.fy[ph]));
       visit(y * (kTileSize * N) + g * kLanes, gx, y, ph, inside, z);
@@ -300,15 +322,19 @@ template <int N>
 void RasterOpaque(const FrameData& f, uint32_t index, const TileContext& tc, TileScratch* s) {
   const Triangle& t = f.triangles[index];
   const bool cut = t.flags & kAlphaTest;
-  ForEachGroup<N>(t, tc, s, [&](int slot, int gx, int y, int ph, vi inside, vf z) {
+  auto visit = [&](int slot, int gx, int y, int ph, vi inside, vf z) {
     const vf depth = Load(&s->depth[slot]);
     vi pass = inside & (z < depth);
     if (cut && Any(pass)) pass &= Uncut(f, t, tc, gx, y, ph);
-    if (!Any(pass)) return;
     Store(&s->depth[slot], pass ? z : depth);
     const vi id = LoadI(&s->id[slot]);
     StoreI(&s->id[slot], pass ? SplatI(static_cast<int32_t>(index)) : id);
-  });
+  };
+  if (cut) {
+    ForEachGroup<N>(t, tc, s, visit);
+  } else {
+    ForEachGroup<N, true>(t, tc, s, visit);
+  }
 }
 
 // The display curve (Display) as a table over sqrt(c), where c^(1 / 2.2) = s^(2 / 2.2) has a
@@ -344,41 +370,46 @@ inline vi DisplayIndex(vf c) {
 void ShadeBatch(const FrameData& f, const TileContext& tc, const TileScratch::Fragment* fragments,
                 int count, float* out) {
   alignas(32) float px[kLanes], py[kLanes], ks[kLanes], shine[kLanes], wrap[kLanes];
-  alignas(32) float plane[6][kLanes], inv_w[3][kLanes], attr[3][9][kLanes];
-  const bool flat = f.shading == 0, gouraud = f.shading == 1;
+  const Triangle* t[kLanes];
   for (int i = 0; i < kLanes; ++i) {
     const TileScratch::Fragment& fr = fragments[std::min(i, count - 1)];
-    const Triangle& t = f.triangles[fr.triangle];
+    t[i] = &f.triangles[fr.triangle];
     px[i] = static_cast<float>(tc.px + fr.x) + 0.5f;
     py[i] = static_cast<float>(tc.py + fr.y) + 0.5f;
-    for (int k = 0; k < 3; ++k) {
-      plane[k][i] = t.l1[k];
-      plane[3 + k][i] = t.l2[k];
-      const ShadeVertex& v = f.vertices[t.v[k]];
-      inv_w[k][i] = v.inv_w;
-      for (int a = 0; a < 3; ++a) attr[k][6 + a][i] = v.c[a];
-      if (flat) {
-        for (int a = 0; a < 3; ++a) attr[k][a][i] = v.p[a];
-      } else if (!gouraud) {
-        for (int a = 0; a < 3; ++a) attr[k][3 + a][i] = v.n[a];
-      }
-    }
-    const Material& m = f.materials[t.material];
+    const Material& m = f.materials[t[i]->material];
     ks[i] = m.specular;
     shine[i] = m.shininess;
     wrap[i] = m.wrap;
   }
+  const bool flat = f.shading == 0, gouraud = f.shading == 1;
+  // The corners' attributes, one vector per corner and attribute over the lanes: 8 floats of
+  // each lane's record loaded at once and transposed (normal, colour, 1/w; the triangle's
+  // barycentric planes).
+  vf attr[3][9], inv_w[3], rows[kLanes];
+  for (int k = 0; k < 3; ++k) {
+    if (flat) {  // the positions too (for the face's normal)
+      for (int i = 0; i < kLanes; ++i) rows[i] = Load(f.vertices[t[i]->v[k]].p);
+      Transpose(rows);
+      for (int a = 0; a < 3; ++a) attr[k][a] = rows[a];
+    }
+    for (int i = 0; i < kLanes; ++i) rows[i] = Load(f.vertices[t[i]->v[k]].n);
+    Transpose(rows);
+    for (int a = 0; a < 6; ++a) attr[k][3 + a] = rows[a];
+    inv_w[k] = rows[6];
+  }
+  for (int i = 0; i < kLanes; ++i) rows[i] = Load(t[i]->l1);  // l1, l2, z_slope, material
+  Transpose(rows);
   const vf x = Load(px), y = Load(py);
-  const vf l1 = Load(plane[0]) + Load(plane[1]) * x + Load(plane[2]) * y;
-  const vf l2 = Load(plane[3]) + Load(plane[4]) * x + Load(plane[5]) * y;
+  const vf l1 = rows[0] + rows[1] * x + rows[2] * y;
+  const vf l2 = rows[3] + rows[4] * x + rows[5] * y;
   const vf l0 = 1.0f - l1 - l2;
-  const vf w0 = l0 * Load(inv_w[0]), w1 = l1 * Load(inv_w[1]), w2 = l2 * Load(inv_w[2]);
+  const vf w0 = l0 * inv_w[0], w1 = l1 * inv_w[1], w2 = l2 * inv_w[2];
   const vf w = 1.0f / (w0 + w1 + w2);  // the clip w at the pixel: -z in view space
   const vf m0 = w0 * w, m1 = w1 * w, m2 = w2 * w;
   auto interpolate = [&](int a) {
-    return V3{m0 * Load(attr[0][a]) + m1 * Load(attr[1][a]) + m2 * Load(attr[2][a]),
-              m0 * Load(attr[0][a + 1]) + m1 * Load(attr[1][a + 1]) + m2 * Load(attr[2][a + 1]),
-              m0 * Load(attr[0][a + 2]) + m1 * Load(attr[1][a + 2]) + m2 * Load(attr[2][a + 2])};
+    return V3{m0 * attr[0][a] + m1 * attr[1][a] + m2 * attr[2][a],
+              m0 * attr[0][a + 1] + m1 * attr[1][a + 1] + m2 * attr[2][a + 1],
+              m0 * attr[0][a + 2] + m1 * attr[1][a + 2] + m2 * attr[2][a + 2]};
   };
   const V3 color3 = interpolate(6);
   V3 lit;
@@ -389,7 +420,7 @@ void ShadeBatch(const FrameData& f, const TileContext& tc, const TileScratch::Fr
                w * (f.eye_y[0] + f.eye_y[1] * x + f.eye_y[2] * y), Splat(0.0f) - w};
     V3 n;
     if (flat) {  // the face's normal (GL: the derivatives' cross product)
-      auto corner = [&](int k) { return V3{Load(attr[k][0]), Load(attr[k][1]), Load(attr[k][2])}; };
+      auto corner = [&](int k) { return V3{attr[k][0], attr[k][1], attr[k][2]}; };
       n = Normalize(Cross(corner(1) - corner(0), corner(2) - corner(0)));
     } else {
       n = Normalize(interpolate(3));
@@ -480,6 +511,9 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
         }
         continue;
       }
+      // The pixel's triangles and the samples each covers.
+      uint32_t tri[n], masks[n];
+      int count = 0;
       uint32_t done = 0;
       for (int k = 0; k < n; ++k) {
         if (done >> k & 1u) continue;
@@ -489,8 +523,32 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
         if (ids[k] == kNoTriangle) {
           background_samples(base, x, y, mask, background);
         } else {
-          s->fragments.push_back({x, y, ids[k], mask});
+          tri[count] = ids[k];
+          masks[count++] = mask;
         }
+      }
+      // Triangles that meet here on one surface (the same material, the same depth at the
+      // pixel's centre within their slopes) are one fragment, shaded once with the one that
+      // covers most samples: an edge inside a smooth surface does not need two shadings
+      // (the head's triangles are so small that most covered pixels hold such an edge). At an
+      // occluding edge (lips over teeth, a lid over the eye) each surface keeps its own.
+      const float cx = static_cast<float>(tc.px + x) + 0.5f,
+                  cy = static_cast<float>(tc.py + y) + 0.5f;
+      for (int i = 0; i < count; ++i) {
+        if (masks[i] == 0) continue;
+        const Triangle& a = f.triangles[tri[i]];
+        const float za = a.z[0] + a.z[1] * cx + a.z[2] * cy;
+        for (int j = i + 1; j < count; ++j) {
+          if (masks[j] == 0) continue;
+          const Triangle& b = f.triangles[tri[j]];
+          if (b.material != a.material) continue;
+          const float zb = b.z[0] + b.z[1] * cx + b.z[2] * cy;
+          if (std::abs(za - zb) > 2.0f * std::max(a.z_slope, b.z_slope) + 1e-7f) continue;
+          if (__builtin_popcount(masks[j]) > __builtin_popcount(masks[i])) tri[i] = tri[j];
+          masks[i] |= masks[j];
+          masks[j] = 0;
+        }
+        s->fragments.push_back({x, y, tri[i], masks[i]});
       }
     }
   }
@@ -500,7 +558,8 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
     const float* c = &s->shaded[3 * i];
     const uint32_t q[3] = {Quantize(c[0]), Quantize(c[1]), Quantize(c[2])};
     if (direct) {
-      const uint32_t count = static_cast<uint32_t>(__builtin_popcount(fr.mask));
+      const uint32_t count = fr.mask == all ? static_cast<uint32_t>(n)
+                                            : static_cast<uint32_t>(__builtin_popcount(fr.mask));
       uint32_t* sum = &s->sums[3 * (static_cast<size_t>(fr.y) * kTileSize + fr.x)];
       for (int ch = 0; ch < 3; ++ch) sum[ch] += count * q[ch];
       continue;
@@ -516,8 +575,8 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
                  shift = static_cast<uint32_t>(__builtin_ctz(n));
   for (int y = 0; y < tc.h; ++y) {
     if (!s->cleared[y]) continue;
-    uint8_t* out = f.image + 3 * (static_cast<size_t>(tc.py + y) * f.width + tc.px);
-    const uint32_t* sum = &s->sums[3 * static_cast<size_t>(y) * kTileSize];
+    uint8_t* __restrict out = f.image + 3 * (static_cast<size_t>(tc.py + y) * f.width + tc.px);
+    const uint32_t* __restrict sum = &s->sums[3 * static_cast<size_t>(y) * kTileSize];
     for (int i = 0; i < 3 * tc.w; ++i) out[i] = static_cast<uint8_t>((sum[i] + half) >> shift);
   }
 }
