@@ -1,5 +1,9 @@
 #include "facies/physics/physics_config.h"
 
+#include <cstdio>
+#include <string>
+
+#include "facies/core/error.h"
 #include "facies/core/file.h"
 #include "facies/core/limits.h"
 #include "facies_internal/json_fields.h"
@@ -22,6 +26,39 @@ void ReadLayer(const Field& root, std::string_view name, LayerMaterial* layer) {
 }
 
 }  // namespace
+
+namespace {
+
+[[noreturn]] void BadSetting(const std::string& field, const std::string& expected, double value) {
+  char got[32];
+  std::snprintf(got, sizeof(got), "%g", value);
+  throw Error("physics configuration: " + field + ": expected " + expected + ", got " + got);
+}
+
+void Count(const std::string& field, int value, int min, int max) {
+  if (value < min || value > max)
+    BadSetting(field, "a whole number in " + std::to_string(min) + ".." + std::to_string(max),
+               value);
+}
+
+}  // namespace
+
+void PhysicsConfig::Check() const {
+  if (integrator != TissueIntegrator::kStatic && integrator != TissueIntegrator::kImplicit &&
+      integrator != TissueIntegrator::kSymplectic)
+    BadSetting("integrator", "static, implicit or symplectic", static_cast<int>(integrator));
+  // The same ranges as the file's (PhysicsConfigFromJson).
+  Count("substeps", substeps, 0, 10000);
+  if (!(safety > 0 && safety <= 1)) BadSetting("safety", "a number in (0, 1]", safety);
+  Count("sequence_iterations", sequence_iterations, 1, 100000);
+  Count("implicit_iterations", implicit_iterations, 1, 1000);
+  Count("implicit_linear_iterations", implicit_linear_iterations, 0, 1000);
+  Count("static.iterations", static_iterations, 1, 100000);
+  Count("static.linear_iterations", static_linear_iterations, 0, 1000);
+  if (!(static_tolerance_mm > 0 && static_tolerance_mm < 10))
+    BadSetting("static.tolerance_mm", "a number of mm in (0, 10)", static_tolerance_mm);
+  tissue.Check();
+}
 
 PhysicsConfig PhysicsConfigFromJson(std::string_view text, std::string_view source_view) {
   const std::string source(source_view);

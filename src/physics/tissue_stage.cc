@@ -8,7 +8,7 @@
 namespace facies {
 
 TissueStage::TissueStage(const Rig& rig, const PhysicsConfig& config)
-    : config_(config), simulation_(BuildTissueMesh(rig, config.tissue)) {
+    : config_((config.Check(), config)), simulation_(BuildTissueMesh(rig, config.tissue)) {
   unit_mm_ = simulation_.mesh().meters_per_unit * 1e3;
   for (const RigParamRange& range : rig.param_layout()) {
     if (range.stage == "muscles" || range.stage == "direct")

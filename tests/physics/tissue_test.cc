@@ -1,6 +1,7 @@
 // The layered tissue (physics/): rest, energy and stability of the integrators, element
 // quality under every muscle, symmetry, agreement with the geometric rig, the bulge the volume
 // makes, and the inertia of a jaw drop. The default rig and tissue are built once.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -378,6 +379,38 @@ TEST(TissueMeshTest, RefusesBadOptionsWithTheField) {
             "got 0");
   EXPECT_NO_THROW(TissueOptions{}.Check());
   EXPECT_NO_THROW(PhysicsConfigFromJson(R"({"facies_physics": 1})", "p.json").tissue.Check());
+}
+
+// A configuration made in code is checked as a file's is: a safety of 0 divided by zero in the
+// symplectic integrator's step count, a negative substep count looped forever.
+TEST(PhysicsConfigTest, SettingsFromCodeAreChecked) {
+  auto message = [](void (*edit)(PhysicsConfig*)) {
+    PhysicsConfig config;
+    edit(&config);
+    return test::ErrorOf([&] { config.Check(); });
+  };
+  EXPECT_EQ(message([](PhysicsConfig* c) { c->safety = 0; }),
+            "physics configuration: safety: expected a number in (0, 1], got 0");
+  EXPECT_EQ(message([](PhysicsConfig* c) { c->safety = std::nan(""); }),
+            "physics configuration: safety: expected a number in (0, 1], got nan");
+  EXPECT_EQ(message([](PhysicsConfig* c) { c->substeps = -1; }),
+            "physics configuration: substeps: expected a whole number in 0..10000, got -1");
+  EXPECT_EQ(
+      message([](PhysicsConfig* c) { c->static_iterations = 0; }),
+      "physics configuration: static.iterations: expected a whole number in 1..100000, got 0");
+  EXPECT_EQ(
+      message([](PhysicsConfig* c) { c->static_tolerance_mm = 0; }),
+      "physics configuration: static.tolerance_mm: expected a number of mm in (0, 10), got 0");
+  EXPECT_EQ(message([](PhysicsConfig* c) { c->integrator = static_cast<TissueIntegrator>(7); }),
+            "physics configuration: integrator: expected static, implicit or symplectic, got 7");
+  EXPECT_EQ(message([](PhysicsConfig* c) { c->tissue.spacing_mm = -2; }),
+            "tissue physics: spacing_mm: expected a number > 0, got -2");
+  EXPECT_NO_THROW(PhysicsConfig{}.Check());
+  // The stage refuses it before building anything.
+  PhysicsConfig bad;
+  bad.safety = 0;
+  EXPECT_THAT(test::ErrorOf([&] { TissueStage stage(test::DefaultRig(), bad); }),
+              ::testing::HasSubstr("safety"));
 }
 
 // docs/formats.md, "Reading rules": members a format does not define are ignored (a file may

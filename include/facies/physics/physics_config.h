@@ -41,6 +41,10 @@ struct PhysicsConfig {
   int static_linear_iterations = 5;
   int implicit_iterations = 3;
   int implicit_linear_iterations = 10;
+
+  // Throws facies::Error "physics configuration: <field>: expected ..., got ..." for a value the
+  // file reader would refuse (its ranges), and the tissue's own (TissueOptions::Check).
+  void Check() const;
 };
 
 inline constexpr int kPhysicsConfigVersion = 1;
