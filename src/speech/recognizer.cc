@@ -302,9 +302,10 @@ struct Recognizer::Impl {
     if (!set) return {};
     std::vector<RecognizedSegment> out;
     ps_start_stream(aligner);
-    if (ps_start_utt(aligner) < 0 || ps_process_raw(aligner, pcm, samples, FALSE, TRUE) < 0 ||
-        ps_end_utt(aligner) < 0)
-      return {};
+    if (ps_start_utt(aligner) < 0) return {};
+    const bool processed = ps_process_raw(aligner, pcm, samples, FALSE, TRUE) >= 0;
+    // Ended even when processing failed, so that the next chunk can start its utterance.
+    if (ps_end_utt(aligner) < 0 || !processed) return {};
     size_t k = 0;
     for (ps_seg_t* seg = ps_seg_iter(aligner); seg != nullptr; seg = ps_seg_next(seg)) {
       int sf = 0, ef = 0;
@@ -389,7 +390,12 @@ Recognizer::Recognizer(const RecognizerOptions& options) : impl_(std::make_uniqu
     throw Error("PocketSphinx could not load its model from " + dir.string() +
                 " (is it the en-us model of pocketsphinx-en-us?)");
   if (options.mode == RecognizerMode::kWords) {
-    impl_->general_search = ps_get_search(impl_->ps);
+    // The decoder's one search so far (its n-gram model). Named through an iterator freed
+    // here: ps_get_search leaves its own iterator allocated (24 bytes a decoder).
+    ps_search_iter_t* search = ps_search_iter(impl_->ps);
+    if (search == nullptr) throw Error("PocketSphinx made no search for its language model");
+    impl_->general_search = ps_search_iter_val(search);
+    ps_search_iter_free(search);
     // The aligner: the same acoustic model, no language model (a grammar per chunk), and a
     // dictionary of the phones as one-phone words "ph_AA" ... (in a decoder of their own:
     // added to the word decoder, they would become words of its language model).
@@ -456,8 +462,10 @@ Recognition Recognizer::Recognize(const Audio& recording, std::string_view dialo
     // utterance's mean (-cmn batch in its feat.params), which needs all of it; fed in blocks,
     // each block would be normalised alone (the first of three identical sentences was
     // misrecognised that way).
-    if (ps_process_raw(ps, pcm.data() + bounds[c], bounds[c + 1] - bounds[c], FALSE, TRUE) < 0)
+    if (ps_process_raw(ps, pcm.data() + bounds[c], bounds[c + 1] - bounds[c], FALSE, TRUE) < 0) {
+      ps_end_utt(ps);  // the decoder stays usable for the next recording
       throw Error("PocketSphinx failed on the recording at " + std::to_string(offset) + " s");
+    }
     if (ps_end_utt(ps) < 0) throw Error("PocketSphinx could not end an utterance");
     // Word mode: the chunk's words as decoded ("the(2)": the dictionary's second
     // pronunciation of "the") and its silences, to time their phones.

@@ -169,6 +169,8 @@ TEST(SayTest, ADialogHintAndTheRecognisersConfidence) {
            {"say --audio rec.wav --dialog 'zzqx qqzx' -o x.tsv", "knows (zzqx, qqzx)"},
            {"say --hints --audio rec.wav -o x.tsv", "--hints: takes a --batch table"},
            {"say --audio rec.wav --min-confidence 2 -o x.tsv", "--min-confidence"},
+           {"say hi --min-confidence 0.2 -o x.tsv", "a text is taken as exact"},
+           {"say hi --audio rec.wav --min-confidence 0.2 -o x.tsv", "a text is taken as exact"},
        }) {
     run = Facies(args, dir);
     EXPECT_NE(run.code, 0) << args;  // 1, or 2 for a usage error
@@ -254,6 +256,14 @@ TEST(SayTest, BatchLinesWithRecordingsAndWithout) {
   EXPECT_FALSE(speech("synthetic").contains("recognized"));
   EXPECT_FALSE(speech("hello").contains("recognized"));  // timed by its transcript
   EXPECT_TRUE(speech("call").contains("recognized"));
+  // With --hints a line's text is its recording's dialog: its words the recogniser does not
+  // know are noted with the line's id, as a single recording's are.
+  test::WriteText(dir / "takes" / "hinted.tsv", "hello\tGood morning zzqx.\thello.wav\n");
+  std::filesystem::create_directory(dir / "hinted");
+  run = Facies("say --batch takes/hinted.tsv --hints --format tsv -o hinted", dir);
+  ASSERT_EQ(run.code, 0) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("note: hello: ")) << run.err;
+  EXPECT_THAT(run.err, HasSubstr("zzqx")) << run.err;
   // A batch never writes over the recordings it reads (the lines' sounds into their folder).
   const std::string before = test::ReadBytes(dir / "takes" / "hello.wav");
   run = Facies("say --batch takes/lines.tsv --format wav -o takes", dir);

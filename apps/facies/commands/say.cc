@@ -83,9 +83,12 @@ AnimationWriteOptions WriteOptionsOf(const SayOptions& o, const std::string& for
 
 // The text said, or the recording timed by its transcript (or dialog hint) or recognised, as
 // an animation. `recognizer` is loaded on first use (the models take a second or two).
+// The line said; its notes (a dialog's words the dictionary lacks, ...) printed, or with
+// `notes_of_batch` kept there (a batch prints them after its lines, each with its line's id).
 Animation Said(const SayOptions& o, const std::string& text, const std::string& recording,
                bool text_is_hint, std::unique_ptr<Recognizer>* recognizer, const Rig& rig,
-               bool notes) {
+               std::vector<std::string>* notes_of_batch) {
+  const bool notes = notes_of_batch == nullptr;
   const SpeakOptions options = SpeakOptionsOf(o);
   SpokenAnimation spoken;
   if (recording.empty()) {
@@ -108,7 +111,11 @@ Animation Said(const SayOptions& o, const std::string& text, const std::string& 
     }
     spoken = Speak(audio, **recognizer, rig, options, text);
   }
-  if (notes) PrintNotes(spoken.notes);
+  if (notes) {
+    PrintNotes(spoken.notes);
+  } else {
+    *notes_of_batch = spoken.notes;
+  }
   return spoken.ToAnimation(recording);
 }
 
@@ -188,7 +195,7 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   const BatchPool pool = BatchPoolFor(o.jobs, static_cast<int>(todo.size()), simulated);
   std::atomic<size_t> next{0};
   std::mutex mutex;
-  std::vector<std::pair<size_t, std::string>> failures;  // (line, message)
+  std::vector<std::pair<size_t, std::string>> failures, notes;  // (line, message)
   int done = 0;
   Progress progress("say", static_cast<int>(todo.size()), "lines");
   // Each worker encodes with few x264 threads: the lines' encoders run beside each other.
@@ -204,8 +211,14 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
       try {
         if (!renderer && format.name() == "mp4") renderer = MakeBatchRenderer(o, pool);
         if (mine.all().empty()) mine = CliAnimationFormats(render, renderer.get(), video);
+        std::vector<std::string> line_notes;
         const Animation said =
-            Said(o, line.text, line.recording.string(), o.hints, &recognizer, rig, false);
+            Said(o, line.text, line.recording.string(), o.hints, &recognizer, rig, &line_notes);
+        {
+          const std::lock_guard<std::mutex> lock(mutex);
+          for (const std::string& note : line_notes)
+            notes.emplace_back(todo[k], line.id + ": " + note);
+        }
         WriteAnimation(said, rig, std::filesystem::path(o.output) / (line.id + extension),
                        WriteOptionsOf(o, format.name()), mine);
       } catch (const std::exception& e) {
@@ -220,7 +233,11 @@ void RunBatch(const SayOptions& o, const Rig& rig) {
   for (int t = 1; t < pool.jobs; ++t) threads.emplace_back(work);
   work();
   for (std::thread& thread : threads) thread.join();
-  std::sort(failures.begin(), failures.end());  // in the table's order, however they finished
+  // In the table's order, however they finished.
+  std::stable_sort(notes.begin(), notes.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [line, note] : notes) std::fprintf(stderr, "facies: note: %s\n", note.c_str());
+  std::sort(failures.begin(), failures.end());
   std::printf("wrote %zu of %zu lines into %s (%zu already there, %zu failed; %d jobs)\n",
               todo.size() - failures.size(), lines.size(), o.output.c_str(), skipped,
               failures.size(), pool.jobs);
@@ -255,6 +272,10 @@ void RunSay(const SayOptions& o) {
         "is taken as exact)");
   if (!o.dialog.empty() && o.recognizer == "phonetic")
     throw Error("--dialog: guides the word recogniser; --recognizer phonetic takes none");
+  if (o.min_confidence > 0.0 && !text.empty())
+    throw Error(
+        "--min-confidence: applies to recognised words (--audio without its text, or with "
+        "--dialog); a text is taken as exact");
   // Fail early on what does not need the speech: the format, the output's folder, the render
   // options.
   const AnimationWriteOptions write = WriteOptionsOf(o, o.format);
@@ -268,7 +289,7 @@ void RunSay(const SayOptions& o) {
   if (video) renderer = std::make_unique<Renderer>(RenderBackendFromString(o.backend));
   std::unique_ptr<Recognizer> recognizer;
   const Animation said = Said(o, o.dialog.empty() ? text : o.dialog, o.audio, !o.dialog.empty(),
-                              &recognizer, rig, true);
+                              &recognizer, rig, nullptr);
   WriteAnimationFile(said, rig, o.output, write, CliAnimationFormats(render, renderer.get()),
                      {o.audio, o.mesh, o.rig, o.physics.config}, true);
 }
