@@ -16,7 +16,7 @@ facies_add_library(NAME render
     video_writer.cc
     worker_pool.cc
   PUBLIC_DEPS facies::core facies::rig facies::anim
-  PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::STB Threads::Threads)
+  PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::STB Threads::Threads ${CMAKE_DL_LIBS})
 
 # The CPU rasterizer's kernels, one build per instruction set (chosen at run time). No FMA and
 # no contraction anywhere, so that every build computes the same bits; -Wno-psabi: the vector

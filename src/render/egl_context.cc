@@ -1,5 +1,6 @@
 #include "egl_context.h"
 
+#include <dlfcn.h>
 #include <epoxy/egl.h>
 
 #include <map>
@@ -44,6 +45,15 @@ std::string EglErrorText() {
 }  // namespace
 
 EglContext::EglContext() {
+  // libepoxy aborts the process when it cannot load libEGL: look first, so that a machine
+  // without it gets an error (and kAuto the CPU rasterizer).
+  if (void* egl = dlopen("libEGL.so.1", RTLD_LAZY | RTLD_LOCAL)) {
+    dlclose(egl);
+  } else {
+    throw Error(
+        "no EGL library (libEGL.so.1) for OpenGL rendering; install libegl1 and Mesa "
+        "(libegl-mesa0, libgl1-mesa-dri) or a GPU driver, or render with --backend cpu");
+  }
   // Surfaceless rendering needs no window system: Mesa offers it on GPUs and on llvmpipe.
   EGLDisplay display = EGL_NO_DISPLAY;
   if (epoxy_has_egl_extension(EGL_NO_DISPLAY, "EGL_MESA_platform_surfaceless")) {
