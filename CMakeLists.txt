@@ -17,6 +17,11 @@ option(FACIES_BUILD_EXAMPLES "Build the example programs" ON)
 option(FACIES_BUILD_FUZZERS "Build libFuzzer targets for the readers (needs clang)" OFF)
 option(FACIES_WERROR "Treat compiler warnings as errors (CI turns it on: .ci/run)" OFF)
 option(FACIES_CCACHE "Compile through ccache where it is installed" ON)
+# The libraries' sources compiled a few at a time in unity files (cmake/FaciesLibrary.cmake):
+# about half the CPU time of a first build, which the demo waits for. A source's file-local
+# names must then not clash with another's of its library (anonymous namespaces do not
+# separate them in one unity file).
+option(FACIES_UNITY_BUILD "Compile each library's sources as a few unity files" ON)
 # ccache where installed and no launcher was chosen: a new build folder, or a build after a
 # branch switch, compiles only what the cache has not seen.
 if(FACIES_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)

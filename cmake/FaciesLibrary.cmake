@@ -6,7 +6,8 @@ function(facies_add_library)
   set(target facies_${ARG_NAME})
   add_library(${target} STATIC ${ARG_SOURCES})
   add_library(facies::${ARG_NAME} ALIAS ${target})
-  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_NAME} POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${ARG_NAME} POSITION_INDEPENDENT_CODE ON
+    UNITY_BUILD ${FACIES_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
   target_include_directories(${target}
     PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
     PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

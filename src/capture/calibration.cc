@@ -86,7 +86,7 @@ double Rms(const Camera& camera, const std::vector<Correspondence>& points,
 
 // Reprojection error of one reference point; parameters: intrinsics (fx, fy, cx, cy, skew),
 // pose (angle-axis, translation), distortion (k1, k2).
-struct Reprojection {
+struct ReferenceReprojection {
   Eigen::Vector3d x;
   Eigen::Vector2d pixel;
   template <typename T>
@@ -159,8 +159,8 @@ Camera Calibrate(const std::vector<Correspondence>& points, const CalibrationOpt
     double d[2] = {0.0, 0.0};
     ceres::Problem problem;
     for (const Correspondence& c : points) {
-      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<Reprojection, 2, 5, 6, 2>(
-                                   new Reprojection{c.x_in_world, c.pixel}),
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<ReferenceReprojection, 2, 5, 6, 2>(
+                                   new ReferenceReprojection{c.x_in_world, c.pixel}),
                                nullptr, k, pose, d);
     }
     if (options.zero_skew) problem.SetManifold(k, new ceres::SubsetManifold(5, {4}));

@@ -42,7 +42,7 @@ std::string_view TrimRight(std::string_view s) {
   return s;
 }
 
-std::string_view Trim(std::string_view s) {
+std::string_view TrimLabel(std::string_view s) {  // of spaces and NULs
   s = TrimRight(s);
   while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
   return s;
@@ -389,7 +389,7 @@ class C3dReader {
     const Parameter* units = Find("POINT", "UNITS");
     if (units != nullptr) {
       const std::vector<std::string> strings = Strings(*units);
-      const std::string unit = strings.empty() ? std::string() : Upper(Trim(strings[0]));
+      const std::string unit = strings.empty() ? std::string() : Upper(TrimLabel(strings[0]));
       take->meters_per_unit = unit == "MM" ? 0.001 : unit == "CM" ? 0.01 : unit == "M" ? 1.0 : 0.0;
     }
   }
@@ -471,7 +471,7 @@ class C3dReader {
     }
     for (int e = 0; e < count; ++e) {
       MarkerEvent event;
-      event.label = std::string(Trim(bytes_.substr(2 * (199 - 1) + 4 * e, 4)));
+      event.label = std::string(TrimLabel(bytes_.substr(2 * (199 - 1) + 4 * e, 4)));
       event.time = HeaderF32(153 + 2 * e);
       if (!std::isfinite(event.time)) {
         Fail("header", "event " + std::to_string(e + 1) + ": time is not finite");

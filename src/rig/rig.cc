@@ -12,7 +12,8 @@
 namespace facies {
 namespace {
 
-constexpr float kDegrees = static_cast<float>(M_PI / 180.0);
+// Degrees to radians (its own name: muscles/zone.h has one too, and a unity build joins them).
+constexpr float kRigDegrees = static_cast<float>(M_PI / 180.0);
 
 // 1 inside the ellipsoid of `radii` around `centre`, fading to 0 at `falloff` times the radii
 // by Perlin's smootherstep: its second derivative vanishes at both ends too, so the skin's
@@ -114,8 +115,8 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
         rig.rest_.FindPart(PartRole::kEyeball, left ? Side::kLeft : Side::kRight) != nullptr;
     rig.eyes_.push_back(has_eye ? internal::BuildEyeRig(rig.rest_, left, rig.face_scale_)
                                 : internal::EyeRig{});
-    rig.eyes_.back().limits = {spec.eyes.max_yaw_deg * kDegrees, spec.eyes.max_pitch_deg * kDegrees,
-                               spec.eyes.max_wide_deg * kDegrees};
+    rig.eyes_.back().limits = {spec.eyes.max_yaw_deg * kRigDegrees, spec.eyes.max_pitch_deg * kRigDegrees,
+                               spec.eyes.max_wide_deg * kRigDegrees};
   }
   // The head turns about a point behind the jaw joints, low in the skull; the neck carries it
   // fully to just below the chin and not at all at the base of the neck.
@@ -280,7 +281,7 @@ void Rig::ApplyJaw(const RigParams& params, int begin, int end, Positions* posit
   // The rigid motion of the mandible: rotation about the temporomandibular axis, then slides,
   // blended per vertex by its jaw weight.
   const Eigen::Matrix3f rotation =
-      Eigen::AngleAxisf(open * spec_.jaw.max_open_deg * kDegrees, jaw_axis_).toRotationMatrix();
+      Eigen::AngleAxisf(open * spec_.jaw.max_open_deg * kRigDegrees, jaw_axis_).toRotationMatrix();
   const Vec3f slide = face_scale_ * (forward * spec_.jaw.max_forward * ahead +
                                      side * spec_.jaw.max_side * jaw_axis_);
   const auto [first, last] = InRange(jaw_vertices_, begin, end);
@@ -304,9 +305,9 @@ void Rig::ApplyHead(const RigParams& params, int begin, int end, Positions* posi
   if (k[0] == 0.0f && k[1] == 0.0f && k[2] == 0.0f) return;
   const HeadSpec& head = spec_.head;
   const Eigen::Matrix3f rotation =
-      (Eigen::AngleAxisf(k[0] * head.max_yaw_deg * kDegrees, Vec3f::UnitY()) *
-       Eigen::AngleAxisf(-k[1] * head.max_pitch_deg * kDegrees, Vec3f::UnitX()) *
-       Eigen::AngleAxisf(-k[2] * head.max_roll_deg * kDegrees, Vec3f::UnitZ()))
+      (Eigen::AngleAxisf(k[0] * head.max_yaw_deg * kRigDegrees, Vec3f::UnitY()) *
+       Eigen::AngleAxisf(-k[1] * head.max_pitch_deg * kRigDegrees, Vec3f::UnitX()) *
+       Eigen::AngleAxisf(-k[2] * head.max_roll_deg * kRigDegrees, Vec3f::UnitZ()))
           .toRotationMatrix();
   const auto [first, last] = InRange(head_vertices_, begin, end);
   for (size_t i = first; i < last; ++i) {
