@@ -161,12 +161,6 @@ inline V3 Light(V3 p, V3 n, V3 albedo, vf ks, vf shine, vf wrap) {
          Lamp(n, v, kRim, 0.40f, albedo, ks, shine, wrap);
 }
 
-// The gentle tone curve (Reinhard, white at 2.5) and the sRGB gamma, as the GL shader.
-inline vf Display(vf c) {
-  c = c * (1.0f + c / 6.25f) / (1.0f + c);
-  return Pow(Min(Max(c, Splat(0.0f)), Splat(1.0f)), Splat(1.0f / 2.2f));
-}
-
 inline uint32_t Quantize(float c) { return static_cast<uint32_t>(c * 255.0f + 0.5f); }
 inline uint32_t Pack(uint32_t r, uint32_t g, uint32_t b) {
   return r | g << 8 | b << 16 | 255u << 24;
@@ -176,15 +170,19 @@ inline uint32_t Pack(uint32_t r, uint32_t g, uint32_t b) {
 // (pixel-major), and a vector covers 8 consecutive slots, 8 / S pixels (or half a pixel at
 // S = 16, two phases).
 struct TileContext {
-  int px, py;  // the tile's first pixel
-  int w, h;    // its pixels inside the image
-  int samples, phases;
-  int row_slots;
+  int px, py;       // the tile's first pixel
+  int w, h;         // its pixels inside the image
   vi ox[2], oy[2];  // per phase: slot offsets from the group's first pixel corner, subpixels
   vf fx[2], fy[2];  // the same in pixels
   vf cx[2];         // the slot's pixel centre, x from the group's first pixel
   int pixel_of_slot[2][kLanes], sample_of_slot[2][kLanes];
 };
+
+// At N samples a pixel: the slots of a tile row, and the vector groups' phases.
+template <int N>
+constexpr int kRowSlots = kTileSize* N;
+template <int N>
+constexpr int kPhases = N > kLanes ? N / kLanes : 1;
 
 TileContext MakeContext(const FrameData& f, int tile) {
   TileContext c{};
@@ -192,10 +190,7 @@ TileContext MakeContext(const FrameData& f, int tile) {
   c.py = (tile / f.tiles_x) * kTileSize;
   c.w = std::min(kTileSize, f.width - c.px);
   c.h = std::min(kTileSize, f.height - c.py);
-  c.samples = f.samples;
-  c.phases = std::max(1, f.samples / kLanes);
-  c.row_slots = kTileSize * f.samples;
-  for (int ph = 0; ph < c.phases; ++ph) {
+  for (int ph = 0; ph < std::max(1, f.samples / kLanes); ++ph) {
     for (int j = 0; j < kLanes; ++j) {
       const int slot = ph * kLanes + j;  // from the group's first pixel's first slot
       const int pixel = slot / f.samples, sample = slot % f.samples;
@@ -244,9 +239,9 @@ void ClearRows(int y0, int y1, TileScratch* s) {
   for (int y = y0; y <= y1; ++y) {
     if (s->cleared[y]) continue;
     s->cleared[y] = 1;
-    float* depth = &s->depth[static_cast<size_t>(y) * (kTileSize * N)];
-    uint32_t* id = &s->id[static_cast<size_t>(y) * (kTileSize * N)];
-    for (int i = 0; i < (kTileSize * N); i += kLanes) {
+    float* depth = &s->depth[static_cast<size_t>(y) * kRowSlots<N>];
+    uint32_t* id = &s->id[static_cast<size_t>(y) * kRowSlots<N>];
+    for (int i = 0; i < kRowSlots<N>; i += kLanes) {
       Store(depth + i, Splat(1.0f));
       StoreI(id + i, SplatI(static_cast<int32_t>(kNoTriangle)));
     }
@@ -267,11 +262,11 @@ void ForEachGroup(const Triangle& t, const TileContext& tc, TileScratch* s, Visi
   ClearRows<N>(y0, y1, s);
   constexpr int n = N;
   vi d[2][3];
-  for (int ph = 0; ph < (N > kLanes ? N / kLanes : 1); ++ph) {
+  for (int ph = 0; ph < kPhases<N>; ++ph) {
     for (int k = 0; k < 3; ++k) d[ph][k] = e.a[k] * tc.ox[ph] + e.b[k] * tc.oy[ph];
   }
   const int g0 = x0 * n / kLanes, g1 = ((x1 + 1) * n - 1) / kLanes;
-  const int log_n = __builtin_ctz(n), phase_mask = (N > kLanes ? N / kLanes : 1) - 1;
+  const int log_n = __builtin_ctz(n), phase_mask = kPhases<N> - 1;
   // Up to 8 samples a group, every group has the same offsets: the edge values step by a
   // constant from group to group; at 16 samples the two phases alternate.
   const int32_t step = (n <= kLanes ? kLanes / n : 0) * kSubpixel;
@@ -300,7 +295,7 @@ void ForEachGroup(const Triangle& t, const TileContext& tc, TileScratch* s, Visi
       if (!all && !Any(inside)) continue;
       const vf z = t.z[0] + t.z[1] * (static_cast<float>(tc.px + gx) + tc.fx[ph]) +
                    (ph == 0 ? zy : t.z[2] * (static_cast<float>(tc.py + y) + tc.fy[ph]));
-      visit(y * (kTileSize * N) + g * kLanes, gx, y, ph, inside, z);
+      visit(y * kRowSlots<N> + g * kLanes, gx, y, ph, inside, z);
     }
   }
 }
@@ -337,9 +332,9 @@ void RasterOpaque(const FrameData& f, uint32_t index, const TileContext& tc, Til
   }
 }
 
-// The display curve (Display) as a table over sqrt(c), where c^(1 / 2.2) = s^(2 / 2.2) has a
-// bounded slope: within 0.05 of an 8-bit level of the exact curve, for one gather a channel
-// instead of a power.
+// The display curve, the GL shader's gamma pow(c, 1 / 2.2) after its tone curve, as a table
+// over sqrt(c), where c^(1 / 2.2) = s^(2 / 2.2) has a bounded slope: within 0.05 of an 8-bit
+// level of the exact curve, for one gather a channel instead of a power.
 constexpr int kDisplaySteps = 4096;
 const float* DisplayTable() {
   static const std::vector<float> table = [] {
@@ -356,7 +351,8 @@ const float* DisplayTable() {
   return table.data();
 }
 
-// The tone curve as Display, then the table.
+// The table's index for a linear colour: the gentle tone curve (Reinhard, white at 2.5) as the
+// GL shader's, clamped.
 inline vi DisplayIndex(vf c) {
   c = c * (1.0f + c / 6.25f) / (1.0f + c);
   c = Min(Max(c, Splat(0.0f)), Splat(1.0f));
@@ -484,14 +480,13 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
             out[3 * x + ch] = static_cast<uint8_t>(background >> (8 * ch));
         }
       } else {
-        std::fill_n(&s->color[static_cast<size_t>(y) * (kTileSize * N)], (kTileSize * N),
-                    background);
+        std::fill_n(&s->color[static_cast<size_t>(y) * kRowSlots<N>], kRowSlots<N>, background);
       }
       continue;
     }
     if (direct) std::fill_n(&s->sums[3 * static_cast<size_t>(y) * kTileSize], 3 * kTileSize, 0u);
     for (int x = 0; x < tc.w; ++x) {
-      const size_t base = static_cast<size_t>(y) * (kTileSize * N) + static_cast<size_t>(x) * n;
+      const size_t base = static_cast<size_t>(y) * kRowSlots<N> + static_cast<size_t>(x) * n;
       const uint32_t* ids = &s->id[base];
       bool same;
       if (n == 4) {  // the usual case: two 64-bit compares
@@ -565,7 +560,7 @@ void ShadeVisible(const FrameData& f, const TileContext& tc, bool direct, TileSc
       continue;
     }
     const uint32_t rgba = Pack(q[0], q[1], q[2]);
-    const size_t base = static_cast<size_t>(fr.y) * (kTileSize * N) + static_cast<size_t>(fr.x) * n;
+    const size_t base = static_cast<size_t>(fr.y) * kRowSlots<N> + static_cast<size_t>(fr.x) * n;
     for (int k = 0; k < n; ++k) {
       if (fr.mask >> k & 1u) s->color[base + k] = rgba;
     }
@@ -618,7 +613,7 @@ void DrawBlended(const FrameData& f, uint32_t index, const TileContext& tc, Tile
   for (size_t i = 0; i < s->fragments.size(); ++i) {
     const TileScratch::Fragment& fr = s->fragments[i];
     const float* c = &s->shaded[3 * i];
-    const size_t base = static_cast<size_t>(fr.y) * (kTileSize * N) + static_cast<size_t>(fr.x) * n;
+    const size_t base = static_cast<size_t>(fr.y) * kRowSlots<N> + static_cast<size_t>(fr.x) * n;
     for (int k = 0; k < n; ++k) {
       if (!(fr.mask >> k & 1u)) continue;
       uint32_t& dst = s->color[base + k];
@@ -641,7 +636,7 @@ void DrawWires(const FrameData& f, const TileContext& tc, TileScratch* s, uint32
     x -= tc.px;
     y -= tc.py;
     if (x < 0 || y < 0 || x >= tc.w || y >= tc.h || !s->cleared[y]) return;
-    const size_t base = static_cast<size_t>(y) * (kTileSize * N) + static_cast<size_t>(x) * n;
+    const size_t base = static_cast<size_t>(y) * kRowSlots<N> + static_cast<size_t>(x) * n;
     for (int k = 0; k < n; ++k) {
       const uint32_t id = s->id[base + k];
       const float offset = id == kNoTriangle ? 0.0f : f.triangles[id].z_slope + 1e-6f;
@@ -696,7 +691,7 @@ void Resolve(const FrameData& f, const TileContext& tc, const TileScratch& s) {
   const uint32_t shift = static_cast<uint32_t>(__builtin_ctz(n));
   for (int y = 0; y < tc.h; ++y) {
     uint8_t* out = f.image + 3 * (static_cast<size_t>(tc.py + y) * f.width + tc.px);
-    const uint32_t* c = &s.color[static_cast<size_t>(y) * (kTileSize * N)];
+    const uint32_t* c = &s.color[static_cast<size_t>(y) * kRowSlots<N>];
     for (int x = 0; x < tc.w; ++x, c += n) {
       uint32_t r = 0, g = 0, b = 0;
       for (int k = 0; k < n; ++k) {
@@ -736,7 +731,7 @@ void DrawTile(const FrameData& f, int tile, TileScratch* s) {
     }
     return;
   }
-  const size_t slots = static_cast<size_t>(kTileSize) * (kTileSize * N);
+  const size_t slots = static_cast<size_t>(kTileSize) * kRowSlots<N>;
   s->depth.resize(slots);
   s->id.resize(slots);
   std::fill_n(s->cleared, kTileSize, uint8_t{0});
@@ -751,10 +746,11 @@ void DrawTile(const FrameData& f, int tile, TileScratch* s) {
     for (uint32_t index : blended(set)) DrawBlended<N>(f, index, tc, s);
   }
   if (f.wireframe) {
-    alignas(32) float wire[3] = {0.05f, 0.05f, 0.08f};
-    uint32_t c[3];
-    for (int k = 0; k < 3; ++k) c[k] = Quantize(Display(Splat(wire[k]))[0]);
-    DrawWires<N>(f, tc, s, Pack(c[0], c[1], c[2]));
+    const vi wire = DisplayIndex(vf{0.05f, 0.05f, 0.08f});
+    const float* table = DisplayTable();
+    DrawWires<N>(
+        f, tc, s,
+        Pack(Quantize(table[wire[0]]), Quantize(table[wire[1]]), Quantize(table[wire[2]])));
   }
   Resolve<N>(f, tc, *s);
 }

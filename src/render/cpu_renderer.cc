@@ -68,7 +68,7 @@ class CpuBackend final : public Backend {
 
  private:
   void Prepare(const Mesh& mesh);
-  void TransformVertices(const Mesh& mesh, const RenderOptions& options, int samples);
+  void TransformVertices(const Mesh& mesh, const RenderOptions& options);
   void BinTriangles(int set, size_t begin, size_t end, int width, int height);
   static void DrawOverlay(const RenderOptions& options, const Eigen::Matrix4f& clip, Image* image);
 
@@ -123,8 +123,7 @@ void CpuBackend::Prepare(const Mesh& mesh) {
   kernels_.to_linear(linear_.data(), static_cast<int>(linear_.size()));
 }
 
-void CpuBackend::TransformVertices(const Mesh& mesh, const RenderOptions& options, int samples) {
-  (void)samples;
+void CpuBackend::TransformVertices(const Mesh& mesh, const RenderOptions& options) {
   const int n = static_cast<int>(mesh.NumVertices());
   vertices_.resize(n);
   screen_.resize(n);
@@ -294,8 +293,9 @@ Image CpuBackend::Render(const Mesh& mesh, const RenderOptions& options) {
   ComputeVertexNormals(mesh.positions, scene_.triangles, &normals_);
   const Framing framing = Frame(mesh, options);
   view_ = GlView(framing.camera);
-  clip_ = GlProjection(framing, options.width, options.height) * view_;
-  TransformVertices(mesh, options, samples);
+  const Eigen::Matrix4f projection = GlProjection(framing, options.width, options.height);
+  clip_ = projection * view_;
+  TransformVertices(mesh, options);
 
   const int threads = pool_.size();
   tiles_x_ = (options.width + kTileSize - 1) / kTileSize;
@@ -322,7 +322,6 @@ Image CpuBackend::Render(const Mesh& mesh, const RenderOptions& options) {
   frame.materials = materials_.data();
   // The projection's inverse along a pixel's ray (GlProjection: clip.w = -z, clip.x = P00 x +
   // P01 y + P02 z, clip.y = P11 y + P12 z; x and y in NDC from the pixel).
-  const Eigen::Matrix4f projection = GlProjection(framing, options.width, options.height);
   const double p00 = projection(0, 0), p01 = projection(0, 1), p02 = projection(0, 2),
                p11 = projection(1, 1), p12 = projection(1, 2);
   const double ey0 = (1.0 + p12) / p11, ey2 = -2.0 / (options.height * p11);
