@@ -18,17 +18,24 @@ using test::FakeFfmpeg;
 using test::StreamDuration;
 using ::testing::HasSubstr;
 
+// The jaw opening from shut to wide over `duration` seconds.
+Animation JawOpening(double duration, double fps) {
+  Animation animation;
+  animation.timeline.duration = duration;
+  animation.timeline.fps = fps;
+  animation.timeline.layers.push_back(
+      {"keys",
+       LayerMode::kAdditive,
+       1.0f,
+       {},
+       {{"jaw_open", {MakeKey(0.0, 0.0f), MakeKey(duration, 1.0f)}}},
+       {}});
+  return animation;
+}
+
 TEST(AnimationVideoTest, TheMp4FormatRendersTheMotionWithItsSoundInMemory) {
   ASSERT_FALSE(FindFfmpeg().empty()) << "ffmpeg is needed (scripts/deps installs it)";
-  Animation animation;
-  animation.timeline.duration = 0.5;
-  animation.timeline.fps = 10.0;
-  animation.timeline.layers.push_back({"keys",
-                                       LayerMode::kAdditive,
-                                       1.0f,
-                                       {},
-                                       {{"jaw_open", {MakeKey(0.0, 0.0f), MakeKey(0.5, 1.0f)}}},
-                                       {}});
+  Animation animation = JawOpening(0.5, 10.0);
   animation.sound.sample_rate = 8000;
   for (int i = 0; i < 4000; ++i) animation.sound.samples.push_back(0.3f * std::sin(0.05f * i));
   RenderOptions options;
@@ -47,15 +54,7 @@ TEST(AnimationVideoTest, TheMp4FormatRendersTheMotionWithItsSoundInMemory) {
 }
 
 TEST(AnimationVideoTest, AnEncoderDyingMidStreamLeavesNothing) {
-  Animation animation;
-  animation.timeline.duration = 4.0;
-  animation.timeline.fps = 30.0;
-  animation.timeline.layers.push_back({"keys",
-                                       LayerMode::kAdditive,
-                                       1.0f,
-                                       {},
-                                       {{"jaw_open", {MakeKey(0.0, 0.0f), MakeKey(4.0, 1.0f)}}},
-                                       {}});
+  Animation animation = JawOpening(4.0, 30.0);
   RenderOptions options;
   options.width = 64;
   options.height = 64;
