@@ -39,6 +39,11 @@ option(FACIES_WITH_CAPTURE "Build the capture and calibrate modules (Ceres)" ON)
 # calibrate follows capture: the option is there to drop a dependency, and the two are the
 # modules that need Ceres, so a switch of its own would drop nothing.
 set(FACIES_WITH_CALIBRATE ${FACIES_WITH_CAPTURE})
+# live (facies live: streaming a face in real time) speaks through speech, so it is on where
+# speech is; it adds Boost.Asio/Beast (headers) and liblo.
+include(CMakeDependentOption)
+cmake_dependent_option(FACIES_WITH_LIVE "Build the live module (Boost.Beast, liblo)" ON
+  "FACIES_WITH_SPEECH" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -77,13 +82,17 @@ endif()
 if(FACIES_WITH_CALIBRATE)
   add_subdirectory(src/calibrate)
 endif()
+if(FACIES_WITH_LIVE)
+  add_subdirectory(src/live)
+endif()
 # The modules this build has, in the order they were added (facies_add_library records them).
 get_property(FACIES_MODULES GLOBAL PROPERTY FACIES_MODULES)
 
-# The umbrella target that users link: facies::facies, every built module but speech. speech
-# links espeak-ng (GPL-3.0), so a program takes it in only by linking facies::speech itself.
+# The umbrella target that users link: facies::facies, every built module but speech (and live,
+# which uses it). speech links espeak-ng (GPL-3.0), so a program takes it in only by linking
+# facies::speech (or facies::live) itself.
 set(facies_umbrella_modules ${FACIES_MODULES})
-list(REMOVE_ITEM facies_umbrella_modules speech)
+list(REMOVE_ITEM facies_umbrella_modules speech live)
 list(TRANSFORM facies_umbrella_modules PREPEND facies::)
 add_library(facies_facies INTERFACE)
 add_library(facies::facies ALIAS facies_facies)

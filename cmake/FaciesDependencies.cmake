@@ -36,3 +36,10 @@ if(FACIES_WITH_SPEECH)
   set_target_properties(PkgConfig::POCKETSPHINX PROPERTIES
     INTERFACE_INCLUDE_DIRECTORIES "${_ps_existing}")
 endif()
+# live: Boost.Asio and Boost.Beast (header-only, Debian's libboost-dev) for the WebSocket and
+# HTTP server, liblo for OSC (the VMC protocol).
+if(FACIES_WITH_LIVE)
+  find_package(Boost 1.74 REQUIRED)
+  find_package(Threads REQUIRED)
+  pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
+endif()

@@ -11,7 +11,8 @@ set(FACIES_FUZZERS
   capture_project=facies::capture surface=facies::model physics_config=facies::physics
   c3d=facies::mocap trc=facies::mocap marker_csv=facies::mocap landmark_take=facies::mocap
   marker_set=facies::mocap
-  wav=facies::speech ssml=facies::speech dialogue=facies::speech)
+  wav=facies::speech ssml=facies::speech dialogue=facies::speech
+  livelink=facies::live)
 foreach(entry ${FACIES_FUZZERS})
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 reader)

@@ -191,3 +191,14 @@ facies_add_test(NAME headers
 facies_add_test(NAME physics
   SOURCES physics/tissue_test.cc
   DEPS facies_rig_test_support facies::physics)
+
+# facies live (live/): Live Link Face packets over UDP, the WebSocket, VMC over OSC (decoded by
+# liblo's server side), barge-in, --from-livelink; loopback and ephemeral ports only.
+if(FACIES_WITH_LIVE)
+facies_add_test(NAME live
+  SOURCES live/livelink_test.cc live/live_session_test.cc live/live_stream_test.cc
+    live/live_cli_test.cc
+  DEPS facies_cli_test_support facies_rig_test_support facies::live nlohmann_json::nlohmann_json
+    Boost::headers PkgConfig::LIBLO Threads::Threads)
+add_dependencies(live_test facies)
+endif()

@@ -35,6 +35,10 @@ if(FACIES_WITH_CAPTURE)
   target_sources(facies PRIVATE
     commands/capture.cc)
 endif()
+if(FACIES_WITH_LIVE)
+  target_sources(facies PRIVATE
+    commands/live.cc)
+endif()
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The verbs compile as three unity files: each of the 18 sources instantiates much the same of
 # CLI11, nlohmann-json and Eigen, 5-6 CPU-seconds of GCC at -O3 apiece (about 100 of the ~350
@@ -49,10 +53,14 @@ target_link_libraries(facies PRIVATE facies::facies CLI11::CLI11 nlohmann_json::
 if(FACIES_WITH_SPEECH)
   target_link_libraries(facies PRIVATE facies::speech)
 endif()
+if(FACIES_WITH_LIVE)
+  target_link_libraries(facies PRIVATE facies::live)
+endif()
 target_compile_definitions(facies PRIVATE FACIES_VERSION="${PROJECT_VERSION}"
   FACIES_WITH_SPEECH=$<BOOL:${FACIES_WITH_SPEECH}>
   FACIES_WITH_RENDER=$<BOOL:${FACIES_WITH_RENDER}>
   FACIES_WITH_CAPTURE=$<BOOL:${FACIES_WITH_CAPTURE}>
+  FACIES_WITH_LIVE=$<BOOL:${FACIES_WITH_LIVE}>
   FACIES_WITH_CALIBRATE=$<BOOL:${FACIES_WITH_CALIBRATE}>)
 # Component cli: the Debian package (cmake/FaciesPackage.cmake) holds it and its data.
 install(TARGETS facies COMPONENT cli)

@@ -30,6 +30,9 @@ constexpr void (*kVerbs[])(CLI::App&) = {
 #if FACIES_WITH_SPEECH
     facies::cli::AddVoicesCommand,
 #endif
+#if FACIES_WITH_LIVE
+    facies::cli::AddLiveCommand,
+#endif
 #if FACIES_WITH_CAPTURE
     facies::cli::AddCaptureCommands,
 #endif
@@ -61,6 +64,9 @@ std::vector<LeftOut> LeftOutVerbs() {
 #endif
 #if !FACIES_WITH_SPEECH
   add("voices", "-DFACIES_WITH_SPEECH=ON");
+#endif
+#if !FACIES_WITH_LIVE
+  add("live", "-DFACIES_WITH_SPEECH=ON -DFACIES_WITH_LIVE=ON");
 #endif
 #if !FACIES_WITH_CAPTURE
   add("calibrate", "-DFACIES_WITH_CAPTURE=ON");

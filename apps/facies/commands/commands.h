@@ -18,6 +18,7 @@ void AddRenderCommand(CLI::App& app);
 void AddSheetCommand(CLI::App& app);
 void AddSayCommand(CLI::App& app);
 void AddVoicesCommand(CLI::App& app);
+void AddLiveCommand(CLI::App& app);
 // calibrate, triangulate, reconstruct
 void AddCaptureCommands(CLI::App& app);
 // surface, voxelize
