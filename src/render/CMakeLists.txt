@@ -15,6 +15,7 @@ facies_add_library(NAME render
     scene.cc
     video_writer.cc
     worker_pool.cc
+    vertex_paint.cc
   PUBLIC_DEPS facies::core facies::rig facies::anim
   PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::STB Threads::Threads ${CMAKE_DL_LIBS})
 
