@@ -23,6 +23,14 @@ add_executable(lipsync_compare speech/lipsync_compare.cc)
 target_link_libraries(lipsync_compare PRIVATE facies_lipsync_test_support
   facies_rig_test_support facies::speech facies_flags)
 endif()
+# facies live: latency, audio against face over a 60 s session, Live Link's bit rate against
+# H.264 of the same clip (it runs `facies say` to MP4 for that).
+if(FACIES_WITH_LIVE AND FACIES_WITH_RENDER)
+facies_add_benchmark(NAME live SOURCES live/live_bench.cc
+  DEPS facies::live facies::model Boost::headers nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(live_bench PRIVATE FACIES_CLI_PATH="$<TARGET_FILE:facies>")
+add_dependencies(live_bench facies)
+endif()
 if(FACIES_WITH_CAPTURE)
 facies_add_benchmark(NAME triangulate SOURCES capture/triangulate_bench.cc DEPS facies::capture)
 endif()

@@ -38,7 +38,11 @@ VmcSender::~VmcSender() {
 
 bool VmcSender::Send(const std::array<float, kLiveLinkValueCount>& values, double time) {
   const std::array<std::string_view, kLiveLinkValueCount>& names = LiveLinkValueNames();
-  lo_bundle bundle = lo_bundle_new(LO_TT_IMMEDIATE);
+  // LO_TT_IMMEDIATE spelled out: the macro is a C compound literal, not C++.
+  lo_timetag immediate;
+  immediate.sec = 0;
+  immediate.frac = 1;
+  lo_bundle bundle = lo_bundle_new(immediate);
   lo_message ok = lo_message_new();
   lo_message_add_int32(ok, 1);
   lo_bundle_add_message(bundle, "/VMC/Ext/OK", ok);
