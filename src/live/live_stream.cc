@@ -250,8 +250,11 @@ struct LiveStreamer::Impl {
     std::vector<std::string> rest;  // the current line's clauses still to synthesise
     std::unique_lock lock(mutex);
     while (!stopped) {
+      // Without barge-in a line waits until the one heard has been said to its end (its last
+      // clause applied, not only synthesised).
       const bool next_line =
-          !incoming.empty() && (options.barge_in || (rest.empty() && now >= queued_until));
+          !incoming.empty() &&
+          (options.barge_in || (rest.empty() && events.empty() && now >= queued_until));
       const bool next_clause =
           !rest.empty() && events.empty() && queued_until - now < options.look_ahead_seconds;
       if (!next_line && !next_clause) {
@@ -344,7 +347,12 @@ struct LiveStreamer::Impl {
     const int64_t frames = static_cast<int64_t>(std::floor(seconds * options.fps + 1e-9));
     for (int64_t k = 0; k <= frames; ++k) {
       const double t = k / options.fps;
-      while (next < lines.size() && lines[next].first <= t + 1e-9) {
+      // Without barge-in a line due waits for the one heard to end, as in Run.
+      const auto may_start = [&] {
+        return options.barge_in ||
+               (rest.empty() && !session.AwaitsClauses() && t >= session.QueuedUntil());
+      };
+      while (next < lines.size() && lines[next].first <= t + 1e-9 && may_start()) {
         const std::string why = Check(lines[next].second);
         if (!why.empty()) {
           summary.refused.push_back(why);

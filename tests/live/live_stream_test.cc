@@ -213,6 +213,23 @@ TEST(LiveStreamTest, PortInUseAndBadOptionsAreClearErrors) {
   EXPECT_THAT(plain.Say(std::string(3000, 'a')), HasSubstr("3000 bytes is longer than the limit"));
 }
 
+// --queue: a line waits for the one heard to end instead of interrupting it.
+TEST(LiveStreamTest, WithoutBargeInLinesWaitTheirTurn) {
+  const Rig& rig = test::DefaultRig();
+  LiveStreamOptions options;
+  options.barge_in = false;
+  LiveStreamer streamer(rig, options);
+  const LiveSummary summary = streamer.RunScripted(
+      {{0.0, "First, in two clauses."}, {0.1, "Second."}, {0.1, "Third."}}, 6.0);
+  ASSERT_EQ(summary.lines.size(), 3u);
+  for (size_t i = 1; i < summary.lines.size(); ++i) {
+    const LiveLineReport& before = summary.lines[i - 1];
+    EXPECT_GE(summary.lines[i].heard_from, before.heard_from + before.duration - 1e-9)
+        << "line " << i + 1 << " cut line " << i;
+  }
+  EXPECT_EQ(summary.lines[0].clauses, 2);
+}
+
 struct OscLog {
   std::vector<std::string> paths;
   std::vector<std::pair<std::string, float>> blends;
