@@ -36,6 +36,8 @@ endif()
 option(FACIES_WITH_SPEECH "Build the speech module (espeak-ng, libsndfile, libsamplerate, PocketSphinx; GPL)" ON)
 option(FACIES_WITH_RENDER "Build the render module (EGL, libepoxy)" ON)
 option(FACIES_WITH_CAPTURE "Build the capture and calibrate modules (Ceres)" ON)
+# facies studio, the web front end (apps/facies/studio): cpp-httplib and three.js (libjs-three).
+option(FACIES_WITH_STUDIO "Build facies studio (cpp-httplib, libjs-three)" ON)
 # calibrate follows capture: the option is there to drop a dependency, and the two are the
 # modules that need Ceres, so a switch of its own would drop nothing.
 set(FACIES_WITH_CALIBRATE ${FACIES_WITH_CAPTURE})

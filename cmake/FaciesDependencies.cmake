@@ -43,3 +43,12 @@ if(FACIES_WITH_LIVE)
   find_package(Threads REQUIRED)
   pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 endif()
+# facies studio: cpp-httplib (Debian builds it as a shared library; its .pc carries the TLS,
+# zlib and Brotli defines the library was built with, which the header must see too) and
+# three.js, served from Debian's libjs-three folder. The studio speaks and renders, so only
+# a build with speech and render looks for them.
+if(FACIES_WITH_STUDIO AND FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)
+  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+  find_path(FACIES_THREE_JS_DIR three.min.js PATHS /usr/share/javascript/three NO_DEFAULT_PATH
+    REQUIRED)
+endif()

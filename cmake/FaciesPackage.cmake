@@ -32,6 +32,9 @@ set(facies_runtime_depends ffmpeg libegl1 libgl1 libegl-mesa0 libgl1-mesa-dri)
 if(FACIES_WITH_SPEECH)
   list(APPEND facies_runtime_depends espeak-ng-data pocketsphinx-en-us)
 endif()
+if(FACIES_HAS_STUDIO)  # facies studio serves three.js from Debian's libjs-three
+  list(APPEND facies_runtime_depends libjs-three)
+endif()
 list(JOIN facies_runtime_depends ", " CPACK_DEBIAN_PACKAGE_DEPENDS)
 set(CPACK_STRIP_FILES ON)
 # xz: 17 MB, against 26 MB with gzip (56 MB unpacked, most of it the identity modes); some

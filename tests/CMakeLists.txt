@@ -126,6 +126,25 @@ add_test(NAME package.Deb
 set_tests_properties(package.Deb PROPERTIES LABELS package)
 endif()
 
+# facies studio: its security from a plain HTTP client (Python's http.client), and the page in
+# Debian's chromium through playwright-core (tests/studio/package-lock.json; scripts/test runs
+# npm ci; exit 77 skips it where chromium or the package is missing).
+if(FACIES_HAS_STUDIO)
+add_test(NAME studio.Security
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/studio/security_test.py $<TARGET_FILE:facies>
+    ${CMAKE_CURRENT_BINARY_DIR}/studio-security)
+set_tests_properties(studio.Security PROPERTIES LABELS studio TIMEOUT 60
+  ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+find_program(FACIES_NODE node)
+if(FACIES_NODE)
+add_test(NAME studio.Browser
+  COMMAND ${FACIES_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/studio/browser_test.mjs $<TARGET_FILE:facies>
+    ${CMAKE_CURRENT_BINARY_DIR}/studio-browser)
+set_tests_properties(studio.Browser PROPERTIES LABELS studio TIMEOUT 120 SKIP_RETURN_CODE 77
+  ENVIRONMENT "FACIES_DATA_DIR=${PROJECT_SOURCE_DIR}/data")
+endif()
+endif()
+
 # The Khronos glTF validator on every kind of glTF/GLB the CLI writes (scripts/test installs it).
 if(FACIES_WITH_SPEECH AND FACIES_WITH_RENDER AND FACIES_WITH_CAPTURE)  # say and reconstruct_test
 add_test(NAME validate.GltfOutputs

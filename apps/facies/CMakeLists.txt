@@ -39,6 +39,23 @@ if(FACIES_WITH_LIVE)
   target_sources(facies PRIVATE
     commands/live.cc)
 endif()
+# facies studio (studio/: the server, one concept a file; the page is data/studio).
+# It speaks (Say panel) and exports videos, so it needs speech and render too.
+set(FACIES_HAS_STUDIO OFF)
+if(FACIES_WITH_STUDIO AND FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)
+  set(FACIES_HAS_STUDIO ON)
+  target_sources(facies PRIVATE
+    commands/studio.cc
+    studio/project_dir.cc
+    studio/request_guard.cc
+    studio/studio_face.cc
+    studio/studio_server.cc
+    studio/studio_speech.cc
+    studio/studio_timeline.cc)
+  target_link_libraries(facies PRIVATE PkgConfig::HTTPLIB)
+  target_compile_definitions(facies PRIVATE FACIES_THREE_JS_DIR="${FACIES_THREE_JS_DIR}")
+endif()
+set(FACIES_HAS_STUDIO ${FACIES_HAS_STUDIO} PARENT_SCOPE)  # tests/CMakeLists.txt: the studio tests
 target_include_directories(facies PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # The verbs compile as three unity files: each of the 18 sources instantiates much the same of
 # CLI11, nlohmann-json and Eigen, 5-6 CPU-seconds of GCC at -O3 apiece (about 100 of the ~350
@@ -61,6 +78,7 @@ target_compile_definitions(facies PRIVATE FACIES_VERSION="${PROJECT_VERSION}"
   FACIES_WITH_RENDER=$<BOOL:${FACIES_WITH_RENDER}>
   FACIES_WITH_CAPTURE=$<BOOL:${FACIES_WITH_CAPTURE}>
   FACIES_WITH_LIVE=$<BOOL:${FACIES_WITH_LIVE}>
-  FACIES_WITH_CALIBRATE=$<BOOL:${FACIES_WITH_CALIBRATE}>)
+  FACIES_WITH_CALIBRATE=$<BOOL:${FACIES_WITH_CALIBRATE}>
+  FACIES_WITH_STUDIO=$<BOOL:${FACIES_HAS_STUDIO}>)
 # Component cli: the Debian package (cmake/FaciesPackage.cmake) holds it and its data.
 install(TARGETS facies COMPONENT cli)

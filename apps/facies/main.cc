@@ -36,6 +36,9 @@ constexpr void (*kVerbs[])(CLI::App&) = {
 #if FACIES_WITH_CAPTURE
     facies::cli::AddCaptureCommands,
 #endif
+#if FACIES_WITH_STUDIO
+    facies::cli::AddStudioCommand,
+#endif
     facies::cli::AddSurfaceCommands,
 };
 
@@ -72,6 +75,9 @@ std::vector<LeftOut> LeftOutVerbs() {
   add("calibrate", "-DFACIES_WITH_CAPTURE=ON");
   add("triangulate", "-DFACIES_WITH_CAPTURE=ON");
   add("reconstruct", "-DFACIES_WITH_CAPTURE=ON");
+#endif
+#if !FACIES_WITH_STUDIO
+  add("studio", "-DFACIES_WITH_STUDIO=ON -DFACIES_WITH_SPEECH=ON -DFACIES_WITH_RENDER=ON");
 #endif
   return verbs;
 }

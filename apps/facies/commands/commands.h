@@ -21,6 +21,8 @@ void AddVoicesCommand(CLI::App& app);
 void AddLiveCommand(CLI::App& app);
 // calibrate, triangulate, reconstruct
 void AddCaptureCommands(CLI::App& app);
+// studio: the web front end (studio/)
+void AddStudioCommand(CLI::App& app);
 // surface, voxelize
 void AddSurfaceCommands(CLI::App& app);
 

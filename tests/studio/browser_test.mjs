@@ -1,0 +1,211 @@
+// facies studio in Debian's chromium, headless (CTest studio.Browser): the page loads with no
+// console error; dragging the jaw slider changes the mouth's pixels (and measures the update
+// rate of both posing paths); a sentence plays with its animation as long as its audio; a key
+// added on the timeline is in the saved scene file; an export writes its GLB. Screenshots of
+// each panel go to WORK_DIR. Usage: node browser_test.mjs FACIES WORK_DIR. Exit 77: skipped
+// (no chromium, or playwright-core not installed: npm ci --prefix tests/studio).
+import {spawn} from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import {createInterface} from 'node:readline';
+
+const [facies, work] = process.argv.slice(2);
+const chromiumPath = ['/usr/bin/chromium', '/usr/bin/chromium-browser'].find((p) => fs.existsSync(p));
+if (!chromiumPath) { console.log('SKIP: no chromium (apt-get install chromium)'); process.exit(77); }
+let chromium;
+try {
+  ({chromium} = await import(new URL('./node_modules/playwright-core/index.mjs', import.meta.url)));
+} catch (e) {
+  console.log('SKIP: playwright-core is not installed (npm ci --prefix tests/studio)');
+  process.exit(77);
+}
+
+const failures = [];
+const check = (what, ok, detail = '') => {
+  console.log(`${ok ? 'ok  ' : 'FAIL'} ${what}${detail ? ': ' + detail : ''}`);
+  if (!ok) failures.push(what);
+};
+
+fs.rmSync(work, {recursive: true, force: true});
+const project = path.join(work, 'project');
+fs.mkdirSync(project, {recursive: true});
+const server = spawn(facies, ['studio', '--port', '0', '--project', project], {stdio: ['ignore', 'pipe', 'inherit']});
+const url = await new Promise((resolve, reject) => {
+  const lines = createInterface({input: server.stdout});
+  lines.once('line', (line) => { const m = line.match(/http:\/\/\S+/); m ? resolve(m[0]) : reject(new Error(line)); });
+  server.once('exit', (code) => reject(new Error(`facies studio exited with ${code}`)));
+});
+
+const browser = await chromium.launch({
+  executablePath: chromiumPath,
+  args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--autoplay-policy=no-user-gesture-required',
+         '--no-sandbox', '--mute-audio']});
+const measurements = {};
+try {
+  const page = await browser.newPage({viewport: {width: 1100, height: 720}});
+  page.setDefaultTimeout(15000);
+  const errors = [];
+  page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
+  page.on('pageerror', (e) => errors.push(e.message));
+  page.on('dialog', (d) => d.dismiss());
+
+  await page.goto(url);
+  await page.waitForFunction(() => window.studio && window.studio.ready, null, {timeout: 20000});
+  await page.waitForTimeout(300);
+  await page.screenshot({path: path.join(work, 'pose.png')});
+
+  // The mouth's box on the screen: the 68-point landmarks 48-67 (the lips), projected.
+  const mouthBox = () => page.evaluate(() => {
+    const {face, info} = window.studio;
+    const canvas = face.renderer.domElement.getBoundingClientRect();
+    const lips = info.mesh.landmarks.slice(48, 68);
+    const xs = [], ys = [];
+    for (const l of lips) {
+      const p = face.screenPoint(l.vertex);
+      xs.push(canvas.left + p.x * canvas.width); ys.push(canvas.top + p.y * canvas.height);
+    }
+    const pad = 24;
+    return {x: Math.min(...xs) - pad, y: Math.min(...ys) - pad,
+            width: Math.max(...xs) - Math.min(...xs) + 2 * pad, height: Math.max(...ys) - Math.min(...ys) + 2.5 * pad};
+  });
+  const box = await mouthBox();
+  check('mouth on screen', box.width > 20 && box.height > 10, JSON.stringify(box));
+  const before = await page.screenshot({clip: box});
+
+  // Drag the jaw slider, as a user does.
+  await page.click('summary:has-text("Jaw")');
+  const slider = page.locator('input[data-name="jaw_open"]');
+  const r = await slider.boundingBox();
+  await page.mouse.move(r.x + 2, r.y + r.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(r.x + r.width * 0.85, r.y + r.height / 2, {steps: 8});
+  await page.mouse.up();
+  await page.waitForFunction(() => !window.studio.face.inFlight && window.studio.face.pending === null);
+
+  // The update rate of both posing paths: poses submitted as fast as the face takes them for
+  // 1.5 s each (what a drag asks for when the page is not starved of CPU), rendering on demand.
+  // Measured twice: with the view drawn (what the page shows here, on a software GL without a
+  // GPU, where a draw costs far more than a pose), and with drawing paused (the posing path
+  // alone: request, deform or blend, normals).
+  const rate = (mode, paused) => page.evaluate(async ([mode, paused]) => {
+    const f = window.studio.face;
+    await f.setMode(mode);
+    f.paused = paused;
+    const idle = () => new Promise((done) => {
+      const poll = () => (!f.inFlight && f.pending === null ? done() : setTimeout(poll, 0));
+      poll();
+    });
+    await idle();
+    const n0 = f.stats.updates, frames0 = f.frames, t0 = performance.now();
+    const deform = [], apply = [], trip = [];
+    for (let i = 0; performance.now() - t0 < 1500; ++i) {
+      f.submit({params: {jaw_open: 0.5 + 0.4 * Math.sin(i * 0.35)}});
+      await idle();
+      deform.push(f.stats.deformMs); apply.push(f.stats.applyMs); trip.push(f.stats.roundTripMs);
+    }
+    const seconds = (performance.now() - t0) / 1000;
+    const median = (a) => a.slice().sort((x, y) => x - y)[a.length >> 1];
+    f.submit({params: {jaw_open: 0.85}});
+    await idle();
+    await f.setMode('server');
+    f.paused = false;
+    return {drawMs: f.stats.drawMs, updates: f.stats.updates - n0, seconds, updatesPerSecond: (f.stats.updates - n0) / seconds,
+            framesDrawnPerSecond: (f.frames - frames0) / seconds,
+            medianServerDeformMs: mode === 'server' ? median(deform) : null,
+            medianPageApplyMs: median(apply), medianRoundTripMs: median(trip)};
+  }, [mode, paused]);
+  for (const mode of ['server', 'morph']) {
+    for (const paused of [false, true]) {
+      const name = mode + (paused ? ' (drawing paused)' : '');
+      measurements[name] = await rate(mode, paused);
+      console.log(name + ': ' + JSON.stringify(measurements[name]));
+    }
+  }
+  check('>= 30 updates/s deforming on the server', measurements.server.updatesPerSecond >= 30,
+        measurements.server.updatesPerSecond.toFixed(1));
+  await page.evaluate(() => { const s = document.querySelector('input[data-name="jaw_open"]'); s.value = 0.85; });
+  const jaw = await page.evaluate(() => window.studio.pose.state.params.jaw_open);
+  check('jaw slider set', jaw > 0.5, String(jaw));
+  await page.waitForTimeout(200);
+  const after = await page.screenshot({clip: box});
+  const changed = await page.evaluate(async ([a, b]) => {
+    const load = async (data) => { const img = new Image(); img.src = 'data:image/png;base64,' + data; await img.decode(); return img; };
+    const [ia, ib] = await Promise.all([load(a), load(b)]);
+    const c = document.createElement('canvas'); c.width = ia.width; c.height = ia.height;
+    const g = c.getContext('2d');
+    g.drawImage(ia, 0, 0); const da = g.getImageData(0, 0, c.width, c.height).data;
+    g.drawImage(ib, 0, 0); const db = g.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < da.length; i += 4) if (Math.abs(da[i] - db[i]) + Math.abs(da[i + 1] - db[i + 1]) + Math.abs(da[i + 2] - db[i + 2]) > 30) ++n;
+    return n / (c.width * c.height);
+  }, [before.toString('base64'), after.toString('base64')]);
+  check('the jaw slider changes the mouth pixels', changed > 0.05, `${(100 * changed).toFixed(1)}% of the mouth's box`);
+  await page.check('#muscles');
+  await page.waitForTimeout(200);
+  await page.screenshot({path: path.join(work, 'pose-jaw-muscles.png')});
+  await page.uncheck('#muscles');
+
+  // Say a sentence: the voice plays (Web Audio) and the face follows its clock.
+  await page.click('#pose-reset');
+  await page.click('nav button[data-panel="say"]');
+  await page.fill('#say-text', 'Hello there, how are you today?');
+  await page.click('#say-go');
+  await page.waitForFunction(() => window.studio.speech.playing, null, {timeout: 20000});
+  await page.waitForTimeout(700);
+  await page.screenshot({path: path.join(work, 'say.png')});
+  await page.waitForFunction(() => window.studio.speech.last, null, {timeout: 20000});
+  const said = await page.evaluate(() => window.studio.speech.last);
+  console.log('said:', JSON.stringify(said));
+  measurements.say = said;
+  check('animation as long as its audio', Math.abs(said.animationDuration - said.audioDuration) <= 1 / said.fps + 1e-3,
+        `animation ${said.animationDuration.toFixed(3)} s, audio ${said.audioDuration.toFixed(3)} s`);
+  check('the face ends on the last frame', said.lastFrame === said.frameCount - 1,
+        `last frame ${said.lastFrame} of ${said.frameCount} (the last one drawn on the clock: ${said.lastTickFrame})`);
+  check('playback ran on the audio clock', Math.abs(said.clockAtEnd - said.audioDuration) < 0.25,
+        `clock ${said.clockAtEnd.toFixed(3)} s at the end`);
+
+  // Timeline: a track, a key at 1.5 s (a click on its row), undo / redo, save, export.
+  await page.click('nav button[data-panel="timeline"]');
+  await page.fill('#tl-track-name', 'jaw_open');
+  await page.click('#tl-add-track');
+  await page.waitForFunction(() => window.studio.timeline.rows().length === 1);
+  await page.fill('#tl-value', '0.8');
+  const point = await page.evaluate(() => {
+    const tl = window.studio.timeline;
+    const r = tl.canvas.getBoundingClientRect();
+    return {x: r.left + tl.x(1.5), y: r.top + 18 + 10};
+  });
+  await page.mouse.click(point.x, point.y);
+  const keys = () => page.evaluate(() => window.studio.timeline.doc.layers[0].tracks[0].keys.map((k) => [k.t, k.v]));
+  const added = await keys();
+  check('a click on the track adds a key', added.length === 2 && Math.abs(added[1][0] - 1.5) < 0.02 && added[1][1] === 0.8,
+        JSON.stringify(added));
+  await page.click('#tl-undo');
+  check('undo removes it', (await keys()).length === 1);
+  await page.click('#tl-redo');
+  check('redo brings it back', (await keys()).length === 2);
+  await page.mouse.click(point.x, point.y);  // on the key: selects it
+  await page.selectOption('#tl-key-interp', 'cubic');
+  await page.evaluate(() => window.studio.timeline.setTime(1.5));
+  await page.waitForTimeout(300);
+  await page.fill('#tl-path', 'scenes/test.json');
+  await page.click('#tl-save');
+  await page.waitForFunction(() => window.studio.timeline.saved, null, {timeout: 5000});
+  const saved = JSON.parse(fs.readFileSync(path.join(project, 'scenes', 'test.json'), 'utf8'));
+  const track = saved.layers[0].tracks.find((t) => t.name === 'jaw_open');
+  const key = track && track.keys.find((k) => Math.abs(k.t - 1.5) < 0.02);
+  check('the key is in the saved scene file', key && Math.abs(key.v - 0.8) < 1e-6 && key.interp === 'cubic', JSON.stringify(track));
+  await page.fill('#tl-export-path', 'exports/test.glb');
+  await page.click('#tl-export');
+  await page.waitForFunction(() => window.studio.timeline.exported, null, {timeout: 20000});
+  check('the export wrote its GLB', fs.existsSync(path.join(project, 'exports', 'test.glb')));
+  await page.screenshot({path: path.join(work, 'timeline.png')});
+
+  check('no console errors', errors.length === 0, errors.join(' | '));
+} finally {
+  fs.writeFileSync(path.join(work, 'measurements.json'), JSON.stringify(measurements, null, 1));
+  await browser.close();
+  server.kill('SIGTERM');
+}
+console.log(failures.length ? `${failures.length} failed` : 'all passed');
+process.exit(failures.length ? 1 : 0);
