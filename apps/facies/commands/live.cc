@@ -92,11 +92,11 @@ void RunFromLiveLink(const LiveCliOptions& o) {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
   std::printf(
-      "received %lld frames (%.2f s of take), %lld malformed packets skipped; %s bytes in "
-      "%.2f s: %.1f kbit/s\n",
+      "received %lld frames (%.2f s of take), %lld malformed packets skipped; %s bytes: "
+      "%.1f kbit/s\n",
       static_cast<long long>(summary.frames), summary.seconds,
       static_cast<long long>(summary.malformed), WithThousands(summary.bytes).c_str(),
-      summary.wall_seconds, summary.bits_per_second() / 1000.0);
+      summary.bits_per_second() / 1000.0);
   if (o.output.empty()) return;
   if (take.frames() == 0) throw Error("no Live Link frame came: nothing written to " + o.output);
   WriteAnimationFile(take.ToAnimation(), rig, o.output, write, formats, {o.mesh, o.rig}, video);
@@ -188,8 +188,8 @@ void RunLive(const LiveCliOptions& o) {
   }
   if (options.osc) std::printf("; %lld VMC bundles", static_cast<long long>(summary.osc_bundles));
   if (options.server) {
-    std::printf("; %lld audio samples over the WebSocket",
-                static_cast<long long>(summary.audio_samples));
+    std::printf("; %s audio samples over the WebSocket",
+                WithThousands(summary.audio_samples).c_str());
   }
   std::printf("\n");
   if (summary.late_frames > 0 || summary.send_failures > 0) {
@@ -250,7 +250,7 @@ void AddLiveCommand(CLI::App& app) {
       ->capture_default_str();
   command->add_option("--emotion", o->emotions, "Say the lines with an expression: happiness=0.5")
       ->delimiter(',');
-  command->add_flag("--still", o->still, "No blinks, gaze shifts or head sway between words");
+  command->add_flag("--still", o->still, "No blinks, gaze shifts or head sway");
   command
       ->add_option("--from-livelink", o->from_livelink,
                    "Receive Live Link Face packets on this UDP PORT (an iPhone's Live Link Face "

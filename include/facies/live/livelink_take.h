@@ -54,7 +54,9 @@ struct LiveLinkInputSummary {
   int64_t bytes = 0;      // of every datagram received
   double seconds = 0.0;   // the take's duration
   double wall_seconds = 0.0;
-  double bits_per_second() const { return wall_seconds > 0 ? 8.0 * bytes / wall_seconds : 0.0; }
+  // The rate the sender sent at: the bytes over the take's span (not the wait before its first
+  // packet or after its last).
+  double bits_per_second() const { return seconds > 0 ? 8.0 * bytes / seconds : 0.0; }
 };
 
 // Receives into `take` until the options' limits or *stop. Each malformed packet is counted,
