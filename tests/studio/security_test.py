@@ -165,6 +165,9 @@ try:
     check("unknown parameter named", b"jaw_opn" in data, repr(data[:200]))
     status, data, _ = request(port, "POST", "/api/deform", b"\0\0\0\0", {"Content-Type": "application/octet-stream"})
     refused("wrong pose size", status, 400, data)
+    for voice in ["../../../../etc/passwd", "/etc/passwd", "en-us; rm -rf /", ""]:
+        status, data, _ = request(port, "POST", "/api/say", json.dumps({"text": "hi", "voice": voice}).encode(), JSON)
+        refused("voice " + repr(voice), status, 400, data)
     status, data, _ = request(port, "GET", "/api/file?path=scenes/missing.json")
     refused("missing file", status, 404, data)
     status, data, _ = request(port, "GET", "/api/nothing")

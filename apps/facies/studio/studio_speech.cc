@@ -75,6 +75,16 @@ nlohmann::json StudioSpeech::Say(const nlohmann::json& request, const Rig& rig) 
   }
   SpeakOptions options;
   options.synthesis.voice = FieldOr<std::string>(request, "voice", "en-us");
+  // espeak-ng takes a voice name with a '/' as a file under its voices folder: a name from
+  // the page is a name (letters, digits, - _ + and '/' as in gmw/de), never a path that climbs.
+  const std::string& voice = options.synthesis.voice;
+  if (voice.size() > 64 || voice.find("..") != std::string::npos ||
+      (!voice.empty() && voice.front() == '/') ||
+      voice.find_first_not_of(
+          "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789-_+/") !=
+          std::string::npos) {
+    throw Error("say.voice: '" + Excerpt(voice) + "' is not a voice name (see facies voices)");
+  }
   options.synthesis.rate = FieldOr<int>(request, "rate", 175);
   options.synthesis.pitch = FieldOr<int>(request, "pitch", 50);
   const std::string emotion = FieldOr<std::string>(request, "emotion", "");
