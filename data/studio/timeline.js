@@ -19,6 +19,7 @@ export class TimelinePanel {
     this.undoStack = [];
     this.redoStack = [];
     this.selected = null;  // {layer, track, key}
+    this.layer = 0;        // where new tracks go
     this.time = 0;
     this.frames = null;
     this.playing = false;
@@ -33,6 +34,19 @@ export class TimelinePanel {
     const $ = (id) => document.getElementById(id);
     $('tl-add-track').addEventListener('click', () => this.addTrack($('tl-track-name').value.trim()));
     $('tl-key-pose').addEventListener('click', () => this.keyPose());
+    $('tl-layer').addEventListener('change', (e) => { this.layer = parseInt(e.target.value, 10); this.showLayer(); });
+    $('tl-layer-mode').addEventListener('change', (e) => this.mutate(() => { this.doc.layers[this.layer].mode = e.target.value; }));
+    $('tl-layer-weight').addEventListener('change', (e) => {
+      const w = parseFloat(e.target.value);
+      if (w >= 0 && w <= 1) this.mutate(() => { this.doc.layers[this.layer].weight = w; });
+      else tell('a layer weight is in [0, 1]', true);
+    });
+    $('tl-add-layer').addEventListener('click', () => {
+      const name = window.prompt('Name of the new layer', `layer ${this.doc.layers.length + 1}`);
+      if (!name) return;
+      if (this.doc.layers.some((l) => l.name === name)) { tell(`layer '${name}' is already there`, true); return; }
+      this.mutate(() => { this.doc.layers.push({name, mode: 'override', weight: 1, tracks: []}); this.layer = this.doc.layers.length - 1; });
+    });
     $('tl-play').addEventListener('click', () => (this.playing ? this.stop() : this.play()));
     $('tl-undo').addEventListener('click', () => this.undo());
     $('tl-redo').addEventListener('click', () => this.redo());
@@ -109,12 +123,26 @@ export class TimelinePanel {
       delete this.doc.speech;
       if (!this.doc.layers.length) this.doc.layers.push(emptyTimeline().layers[0]);
       this.selected = null;
+      this.layer = 0;
     });
     document.getElementById('tl-duration').value = this.doc.duration;
     tell(`opened ${what}: ${this.rows().length} tracks, ${this.doc.duration.toFixed(2)} s`);
   }
 
+  // The layer selector, and the mode and weight of the layer new tracks go to.
+  showLayer() {
+    if (this.layer >= this.doc.layers.length) this.layer = this.doc.layers.length - 1;
+    const select = document.getElementById('tl-layer');
+    select.innerHTML = '';
+    this.doc.layers.forEach((l, i) => select.add(new Option(l.name, i)));
+    select.value = this.layer;
+    const layer = this.doc.layers[this.layer];
+    document.getElementById('tl-layer-mode').value = layer.mode || 'additive';
+    document.getElementById('tl-layer-weight').value = layer.weight === undefined ? 1 : layer.weight;
+  }
+
   changed() {
+    this.showLayer();
     document.getElementById('tl-undo').disabled = !this.undoStack.length;
     document.getElementById('tl-redo').disabled = !this.redoStack.length;
     this.showSelected();
@@ -138,16 +166,14 @@ export class TimelinePanel {
   // ---- editing ----
   async addTrack(name) {
     if (!name) { tell('name the track first (a parameter, au:N, emotion:NAME or arkit:NAME)', true); return; }
-    const layer = this.doc.layers[0];
-    if (layer.tracks.some((t) => t.name === name)) { tell(`track '${name}' is already there`, true); return; }
+    const layer = this.doc.layers[this.layer];
+    if (layer.tracks.some((t) => t.name === name)) { tell(`track '${name}' is already in layer '${layer.name}'`, true); return; }
     const candidate = JSON.parse(JSON.stringify(this.doc));
-    const value = parseFloat(document.getElementById('tl-value').value) || 0;
-    candidate.layers[0].tracks.push({name, keys: [{t: 0, v: 0}]});
+    candidate.layers[this.layer].tracks.push({name, keys: [{t: 0, v: 0}]});
     try {
       await postJson('/api/sample', {timeline: candidate, fps: 1});  // the server knows the name
     } catch (error) { reportError(error); return; }
     this.mutate(() => { layer.tracks.push({name, keys: [{t: 0, v: 0}]}); });
-    void value;
   }
 
   insertKey(track, t, v) {
@@ -164,7 +190,7 @@ export class TimelinePanel {
     const names = Object.keys(values);
     if (!names.length) { tell('the Pose panel sets nothing to key', true); return; }
     this.mutate(() => {
-      const layer = this.doc.layers[0];
+      const layer = this.doc.layers[this.layer];
       for (const name of names) {
         let track = layer.tracks.find((t) => t.name === name);
         if (!track) { track = {name, keys: []}; layer.tracks.push(track); }

@@ -47,7 +47,8 @@ try {
   const errors = [];
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(e.message));
-  page.on('dialog', (d) => d.dismiss());
+  // A prompt (the name of a new layer) is answered; a confirm (overwrite?) is declined.
+  page.on('dialog', (d) => (d.type() === 'prompt' ? d.accept('lips') : d.dismiss()));
 
   await page.goto(url);
   await page.waitForFunction(() => window.studio && window.studio.ready, null, {timeout: 20000});
@@ -188,12 +189,23 @@ try {
   await page.selectOption('#tl-key-interp', 'cubic');
   await page.evaluate(() => window.studio.timeline.setTime(1.5));
   await page.waitForTimeout(300);
+  // A second layer, override at half weight, with a track of its own.
+  await page.click('#tl-add-layer');
+  await page.waitForFunction(() => window.studio.timeline.doc.layers.length === 2);
+  await page.fill('#tl-layer-weight', '0.5');
+  await page.press('#tl-layer-weight', 'Enter');
+  await page.fill('#tl-track-name', 'au:12');
+  await page.click('#tl-add-track');
+  await page.waitForFunction(() => window.studio.timeline.rows().length === 2);
   await page.fill('#tl-path', 'scenes/test.json');
   await page.click('#tl-save');
   await page.waitForFunction(() => window.studio.timeline.saved, null, {timeout: 5000});
   const saved = JSON.parse(fs.readFileSync(path.join(project, 'scenes', 'test.json'), 'utf8'));
   const track = saved.layers[0].tracks.find((t) => t.name === 'jaw_open');
   const key = track && track.keys.find((k) => Math.abs(k.t - 1.5) < 0.02);
+  const lips = saved.layers[1];
+  check('the second layer is saved', lips && lips.name === 'lips' && lips.mode === 'override' &&
+        lips.weight === 0.5 && lips.tracks[0].name === 'au:12', JSON.stringify(lips));
   check('the key is in the saved scene file', key && Math.abs(key.v - 0.8) < 1e-6 && key.interp === 'cubic', JSON.stringify(track));
   await page.fill('#tl-export-path', 'exports/test.glb');
   await page.click('#tl-export');
