@@ -21,16 +21,22 @@ async function start() {
       for (const p of document.querySelectorAll('.panel')) p.classList.toggle('hidden', p.id !== 'panel-' + button.dataset.panel);
     });
   }
-  document.getElementById('muscles').addEventListener('change', (e) => { face.showOverlay(e.target.checked); });
+  document.getElementById('muscles').addEventListener('change', (e) => {
+    face.showOverlay(e.target.checked);
+    // Colour the muscles by the pose shown (unless a line or the timeline is playing).
+    if (e.target.checked && !speech.playing && !timeline.playing) face.submit(pose.expression());
+  });
   document.getElementById('deform-mode').addEventListener('change', async (e) => {
     try { await face.setMode(e.target.value); } catch (error) { reportError(error); }
   });
   const stats = document.getElementById('stats');
-  face.onUpdate = (s) => {
+  const showStats = (s) => {
     stats.textContent = `${face.updatesPerSecond()} updates/s · ${s.mode === 'server'
         ? `server deform ${s.deformMs.toFixed(1)} ms` : `morph blend ${s.applyMs.toFixed(1)} ms`} · ` +
         `round trip ${s.roundTripMs.toFixed(1)} ms · ${info.mesh.vertices} vertices`;
   };
+  face.onUpdate = showStats;
+  setInterval(() => { if (face.stats.updates) showStats(face.stats); }, 500);  // decays to 0 when idle
   stats.textContent = `${info.params.length} parameters · ${info.mesh.vertices} vertices`;
   // For the tests and the console: the panels and the face's measurements.
   window.studio = {info, face, pose, timeline, speech, ready: true};

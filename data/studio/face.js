@@ -169,11 +169,16 @@ export class FaceView {
         const {positions, ms} = await deform(pose);
         this.stats.deformMs = ms;
         this.setPositions(positions);
+        // The overlay shows each muscle's contraction: an expression's values come from the
+        // server (a small reply) only while the overlay is on.
+        if (this.overlay.visible) {
+          this.showActivation(pose instanceof Float32Array ? pose : (await postJson('/api/expression', pose)).values);
+        }
       } else {
         const values = pose instanceof Float32Array ? pose
             : Float32Array.from((await postJson('/api/expression', pose)).values);
         this.blendMorphs(values);
-        this.lastValues = values;
+        if (this.overlay.visible) this.showActivation(values);
       }
       this.stats.roundTripMs = performance.now() - start;
       this.countUpdate();
