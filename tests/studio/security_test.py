@@ -132,8 +132,9 @@ try:
                                 ("Sec-Fetch-Site cross-site", {**JSON, "Sec-Fetch-Site": "cross-site"}, None)]:
         status, data, _ = request(port, "POST", "/api/scene", body, headers, host)
         refused(what, status, 403, data)
-        status, data, _ = request(port, "GET", "/api/info", None, {k: v for k, v in headers.items() if k != "Content-Type"}, host)
-        refused(what + " (GET)", status, 403, data)
+        for target in ["/api/info", "/", "/three/build/three.module.js"]:  # the page and three.js too
+            status, data, _ = request(port, "GET", target, None, {k: v for k, v in headers.items() if k != "Content-Type"}, host)
+            refused(what + " (GET " + target + ")", status, 403, data)
     status, data, _ = request(port, "GET", "/api/info", None, {"Origin": f"http://127.0.0.1:{port}"})
     check("own Origin", status == 200, f"{status}")
     status, data, _ = request(port, "GET", "/api/info", None, None, f"localhost:{port}")
