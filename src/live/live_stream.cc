@@ -62,7 +62,6 @@ struct LiveStreamer::Impl {
   LiveLinkMapping mapping;
   std::unique_ptr<live_internal::UdpSender> livelink;
   std::unique_ptr<live_internal::VmcSender> osc;
-  std::unique_ptr<live_internal::WebSocketServer> server;
   Clock::time_point t0 = Clock::now();
 
   // Lines waiting to be said, and what the synthesis thread hands the frame thread.
@@ -98,6 +97,8 @@ struct LiveStreamer::Impl {
   std::string frame_message;
   LiveSummary summary;
   std::vector<int> open_reports;  // lines whose first frame is yet to be sent
+  // Last, so that it goes first: its I/O thread calls Accept, which uses the members above.
+  std::unique_ptr<live_internal::WebSocketServer> server;
 
   Impl(const Rig& r, const LiveStreamOptions& o)
       : rig(&r), options((o.Check(), o)), session(r, o.session), mapping(r) {

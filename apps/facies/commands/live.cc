@@ -126,8 +126,11 @@ void RunLive(const LiveCliOptions& o) {
   if (!o.osc.empty()) options.osc = ParseEndpoint(o.osc, "--osc");
   if (!o.ws.empty()) options.server = ParseEndpoint(o.ws, "--ws", 0);
   options.notes = PrintLiveNote;
-  const Rig rig = LoadRig(o.mesh, o.rig);
-  LiveStreamer streamer(rig, options);
+  // Shared with the thread that reads stdin, which may outlive Run (a read cannot be
+  // interrupted): the rig and the streamer live as long as either needs them.
+  const auto rig = std::make_shared<const Rig>(LoadRig(o.mesh, o.rig));
+  auto streamer_owner = std::make_shared<LiveStreamer>(*rig, options);
+  LiveStreamer& streamer = *streamer_owner;
 
   std::string to;
   if (options.livelink) {
@@ -163,13 +166,14 @@ void RunLive(const LiveCliOptions& o) {
   });
   if (!o.no_stdin) {
     // Detached: a read of stdin cannot be interrupted, and the process ends with the stream.
-    std::thread([&streamer] {
+    std::thread([kept = std::make_pair(rig, streamer_owner)] {
+      LiveStreamer& lines_to = *kept.second;
       std::string line;
       while (std::getline(std::cin, line)) {
-        const std::string refused = streamer.Say(line);
+        const std::string refused = lines_to.Say(line);
         if (!refused.empty()) PrintLiveNote("line refused: " + refused);
       }
-      streamer.Close();
+      lines_to.Close();
     }).detach();
   }
   const LiveSummary summary = streamer.Run();
