@@ -52,6 +52,9 @@ if(FACIES_WITH_STUDIO AND FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)
     studio/studio_server.cc
     studio/studio_speech.cc
     studio/studio_timeline.cc)
+  if(FACIES_WITH_CAPTURE)  # the Capture panel
+    target_sources(facies PRIVATE studio/studio_capture.cc)
+  endif()
   target_link_libraries(facies PRIVATE PkgConfig::HTTPLIB)
   target_compile_definitions(facies PRIVATE FACIES_THREE_JS_DIR="${FACIES_THREE_JS_DIR}")
 endif()

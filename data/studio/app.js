@@ -4,6 +4,7 @@ import {FaceView} from '/face.js';
 import {PosePanel} from '/pose.js';
 import {SayPanel} from '/say.js';
 import {TimelinePanel} from '/timeline.js';
+import {CapturePanel} from '/capture.js';
 
 async function start() {
   const [info, rest, indices, colors, muscles] = await Promise.all([
@@ -14,11 +15,14 @@ async function start() {
   const pose = new PosePanel(info, face);
   const timeline = new TimelinePanel(info, face, pose);
   const speech = new SayPanel(info, face, timeline);
+  const capture = info.capture ? new CapturePanel(info, face) : null;
+  if (capture) document.getElementById('tab-capture').classList.remove('hidden');
 
   for (const button of document.querySelectorAll('#tabs button')) {
     button.addEventListener('click', () => {
       for (const b of document.querySelectorAll('#tabs button')) b.classList.toggle('active', b === button);
       for (const p of document.querySelectorAll('.panel')) p.classList.toggle('hidden', p.id !== 'panel-' + button.dataset.panel);
+      if (capture) capture.setActive(button.dataset.panel === 'capture');
     });
   }
   document.getElementById('muscles').addEventListener('change', (e) => {
@@ -39,7 +43,7 @@ async function start() {
   setInterval(() => { if (face.stats.updates) showStats(face.stats); }, 500);  // decays to 0 when idle
   stats.textContent = `${info.params.length} parameters · ${info.mesh.vertices} vertices`;
   // For the tests and the console: the panels and the face's measurements.
-  window.studio = {info, face, pose, timeline, speech, ready: true};
+  window.studio = {info, face, pose, timeline, speech, capture, ready: true};
 }
 
 start().catch((error) => { reportError(error); console.error(error); });

@@ -4,6 +4,7 @@
 // are coalesced: one request in flight, the newest pose waits, the ones between are dropped.
 import * as THREE from '/three/build/three.module.js';
 import {OrbitControls} from '/three/examples/jsm/controls/OrbitControls.js';
+import {GLTFLoader} from '/three/examples/jsm/loaders/GLTFLoader.js';
 import {deform, getBinary, postJson, reportError} from '/api.js';
 
 export class FaceView {
@@ -129,6 +130,39 @@ export class FaceView {
   }
 
   showOverlay(on) { this.overlay.visible = on; this.dirty = true; }
+
+  // A GLB of the project (a reconstructed head) in place of the rig's face, its files (the
+  // texture beside it) fetched from the project too.
+  async showGlb(path) {
+    const folder = path.includes('/') ? path.slice(0, path.lastIndexOf('/') + 1) : '';
+    const manager = new THREE.LoadingManager();
+    manager.setURLModifier((url) => (url.startsWith('/api/') || url.startsWith('blob:') || url.startsWith('data:') ? url
+        : '/api/file?path=' + encodeURIComponent(folder + url.replace(/^.*\//, ''))));
+    const gltf = await new Promise((resolve, reject) =>
+      new GLTFLoader(manager).load('/api/file?path=' + encodeURIComponent(path), resolve, undefined, reject));
+    if (this.other) this.scene.remove(this.other);
+    this.other = gltf.scene;
+    // glTF is in metres and the rig's head in its own units (centimetres): shown at the rig's
+    // size and place, so the camera frames it as it frames the face.
+    const fitted = new THREE.Box3().setFromObject(this.other);
+    const size = new THREE.Vector3(); fitted.getSize(size);
+    const target = new THREE.Vector3(); this.geometry.boundingBox.getSize(target);
+    if (size.y > 0) this.other.scale.setScalar(target.y / size.y);
+    const placed = new THREE.Box3().setFromObject(this.other);
+    const from = new THREE.Vector3(); placed.getCenter(from);
+    const to = new THREE.Vector3(); this.geometry.boundingBox.getCenter(to);
+    this.other.position.add(to.sub(from));
+    this.scene.add(this.other);
+    this.mesh.visible = false;
+    this.overlay.visible = false;
+    this.dirty = true;
+  }
+  showRig() {
+    if (this.other) this.scene.remove(this.other);
+    this.other = null;
+    this.mesh.visible = true;
+    this.dirty = true;
+  }
 
   // Where a vertex of the posed face is on the canvas, in [0, 1] from the top left.
   screenPoint(vertex) {

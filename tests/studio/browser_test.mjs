@@ -54,6 +54,7 @@ try {
   await page.waitForFunction(() => window.studio && window.studio.ready, null, {timeout: 20000});
   await page.waitForTimeout(300);
   await page.screenshot({path: path.join(work, 'pose.png')});
+  check('the page loads with no console error', errors.length === 0, errors.join(' | '));
 
   // The mouth's box on the screen: the 68-point landmarks 48-67 (the lips), projected.
   const mouthBox = () => page.evaluate(() => {
@@ -213,7 +214,76 @@ try {
   check('the export wrote its GLB', fs.existsSync(path.join(project, 'exports', 'test.glb')));
   await page.screenshot({path: path.join(work, 'timeline.png')});
 
-  check('no console errors', errors.length === 0, errors.join(' | '));
+  // Capture: a photo uploaded, two points clicked on it, the project saved and opened again.
+  if (await page.evaluate(() => window.studio.info.capture)) {
+    await page.click('nav button[data-panel="capture"]');
+    await page.setInputFiles('#cap-upload', path.join(work, 'pose.png'));
+    await page.waitForFunction(() => window.studio.capture.image !== null);
+    await page.fill('#cap-refs', JSON.stringify({ref_a: [0, 0, 10], ref_b: [1, 2, 3]}));
+    await page.dispatchEvent('#cap-refs', 'change');
+    const photoBox = await page.locator('#photo').boundingBox();
+    for (const [name, fx, fy] of [['ref_a', 0.3, 0.4], ['nose_tip', 0.42, 0.55]]) {
+      await page.fill('#cap-point', name);
+      await page.mouse.click(photoBox.x + fx * photoBox.width, photoBox.y + fy * photoBox.height);
+    }
+    const placed = await page.evaluate(() => window.studio.capture.doc.photos[0].points);
+    await page.click('#cap-save');
+    await page.waitForFunction(() => window.studio.capture.savedPath);
+    const file = JSON.parse(fs.readFileSync(path.join(project, 'capture', 'project.json'), 'utf8'));
+    check('two points placed by clicks', Object.keys(placed).length === 2 && placed.ref_a[0] > 0, JSON.stringify(placed));
+    check('the capture project holds the photo and its points',
+          file.photos.length === 1 && file.photos[0].image === 'pose.png' &&
+          JSON.stringify(file.photos[0].points) === JSON.stringify(placed) && file.reference_points.ref_a[2] === 10,
+          JSON.stringify(file.photos));
+    await page.evaluate(() => { window.studio.capture.doc.photos = []; });
+    await page.click('#cap-open');
+    await page.waitForFunction(() => window.studio.capture.doc.photos.length === 1);
+    check('the capture project round-trips', JSON.stringify(await page.evaluate(() => window.studio.capture.doc.photos[0].points)) === JSON.stringify(placed));
+    await page.screenshot({path: path.join(work, 'capture-points.png')});
+    await page.click('#cap-calibrate');
+    await page.waitForFunction(() => document.getElementById('cap-report').textContent.length > 0);
+    const refused = await page.textContent('#cap-report');
+    check('calibrating two points names the problem', /at least 6 reference points/.test(refused), refused);
+
+    // A synthetic project: eight reference points and the head's 68 landmarks seen by three
+    // cameras (known), calibrated to ~0 px and reconstructed.
+    await page.fill('#cap-path', 'capture/synthetic.json');
+    await page.evaluate(() => {
+      const {face, info, capture} = window.studio;
+      const a = face.rest;
+      const refs = {};
+      for (let i = 0; i < 8; ++i) refs['ref_' + i] = [((i * 37) % 23) - 11, ((i * 53) % 29) - 14, ((i * 71) % 19) - 4];
+      const photos = [['front', 0], ['left', 0.5], ['right', -0.5]].map(([name, angle]) => {
+        const c = Math.cos(angle), s = Math.sin(angle);
+        const project = ([x, y, z]) => {  // y down, looking at the face (+z) from 80 in front
+          const xr = c * x + s * z, zr = -s * x + c * z;
+          const X = xr, Y = -y + 10, Z = -zr + 80;
+          return [1500 * X / Z + 640, 1500 * Y / Z + 480];
+        };
+        const points = {};
+        for (const [n, x] of Object.entries(refs)) points[n] = project(x);
+        for (const l of info.mesh.landmarks) points[l.name] = project([a[3 * l.vertex], a[3 * l.vertex + 1], a[3 * l.vertex + 2]]);
+        return {name, points};
+      });
+      capture.doc = {facies_capture: 1, reference_points: refs, photos};
+      document.getElementById('cap-refs').value = JSON.stringify(refs);
+    });
+    await page.click('#cap-calibrate');
+    await page.waitForFunction(() => /px RMS/.test(document.getElementById('cap-report').textContent));
+    const report = await page.textContent('#cap-report');
+    const rms = [...report.matchAll(/([\d.]+) px RMS/g)].map((m) => parseFloat(m[1]));
+    check('the synthetic cameras calibrate to ~0 px', rms.length === 3 && rms.every((r) => r < 0.01), report);
+    await page.click('#cap-reconstruct');
+    await page.waitForFunction(() => !document.getElementById('cap-back').classList.contains('hidden'), null, {timeout: 30000});
+    check('the reconstructed head is written', fs.existsSync(path.join(project, 'capture', 'head.glb')));
+    await page.waitForTimeout(500);
+    await page.screenshot({path: path.join(work, 'capture-head.png')});
+  }
+
+  // Chrome logs every reply with an error status as a console error: the refused calibration
+  // above (400) is one, on purpose. Anything else is a script error.
+  const scriptErrors = errors.filter((e) => !/^Failed to load resource: the server responded with a status of 400/.test(e));
+  check('no script errors', scriptErrors.length === 0, scriptErrors.join(' | '));
 } finally {
   fs.writeFileSync(path.join(work, 'measurements.json'), JSON.stringify(measurements, null, 1));
   await browser.close();

@@ -117,6 +117,19 @@ try:
         body = json.dumps({"path": path.replace("%2e", ".").replace(".json", ".csv"), "timeline": timeline}).encode()
         status, data, _ = request(port, "POST", "/api/export", body, JSON)
         refused("export to " + path, status, 403, data)
+    # A capture project may name photos anywhere: one that names a file out of the project is
+    # refused before anything reads it, and the head is never written out of the project.
+    capture = {"facies_capture": 1, "reference_points": {}, "photos": [
+        {"name": "a", "image": "../../outside/secret.txt", "points": {}}]}
+    with open(os.path.join(project, "scenes", "capture.json"), "w") as f:
+        json.dump(capture, f)
+    for call, extra in [("/api/capture/solve", {}), ("/api/capture/reconstruct", {"output": "head.glb"})]:
+        body = json.dumps({"path": "scenes/capture.json", **extra}).encode()
+        status, data, _ = request(port, "POST", call, body, JSON)
+        refused(call + " with a photo out of the project", status, 403, data)
+    body = json.dumps({"path": "scenes/capture.json", "output": "../outside/head.glb"}).encode()
+    status, data, _ = request(port, "POST", "/api/capture/reconstruct", body, JSON)
+    refused("reconstruct out of the project", status, 403, data)
     status, data, _ = request(port, "PUT", "/api/file?path=secret.txt&overwrite=1", b"overwritten")
     refused("upload over a link out", status, 403, data)
 

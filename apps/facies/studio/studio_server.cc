@@ -10,6 +10,9 @@
 #include "studio/http_error.h"
 #include "studio/project_dir.h"
 #include "studio/request_guard.h"
+#if FACIES_WITH_CAPTURE
+#include "studio/studio_capture.h"
+#endif
 #include "studio/studio_face.h"
 #include "studio/studio_speech.h"
 #include "studio/studio_timeline.h"
@@ -171,6 +174,7 @@ std::string StudioServer::Bind() {
                nlohmann::json info = s.face.Info();
                info["project"] = s.project.root().string();
                info["max_upload_bytes"] = s.options.max_upload_bytes;
+               info["capture"] = FACIES_WITH_CAPTURE != 0;
                res.set_content(info.dump(), kJson);
              }));
   server.Get("/api/mesh/indices", Guarded([&s](const httplib::Request&, httplib::Response& res) {
@@ -247,6 +251,18 @@ std::string StudioServer::Bind() {
                                     .dump(),
                                 kJson);
               }));
+#if FACIES_WITH_CAPTURE
+  server.Post("/api/capture/solve",
+              Guarded([&s](const httplib::Request& req, httplib::Response& res) {
+                res.set_content(SolveCaptureProject(s.project, JsonBody(req)).dump(), kJson);
+              }));
+  server.Post("/api/capture/reconstruct",
+              Guarded([&s](const httplib::Request& req, httplib::Response& res) {
+                std::unique_lock lock(s.export_mutex, std::try_to_lock);
+                if (!lock.owns_lock()) throw HttpError(409, "an export is running; wait for it");
+                res.set_content(ReconstructCaptureProject(s.project, JsonBody(req)).dump(), kJson);
+              }));
+#endif
   server.Get("/api/export/progress", Guarded([&s](const httplib::Request&, httplib::Response& res) {
                res.set_content(nlohmann::json{{"done", s.progress.done.load()},
                                               {"total", s.progress.total.load()}}
