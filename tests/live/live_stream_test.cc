@@ -12,6 +12,7 @@
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
 #include <cmath>
+#include <cstring>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -237,16 +238,25 @@ struct OscLog {
   std::vector<std::string> head_names;
 };
 
+// liblo's arguments point into the message at OSC's 4-byte alignment, short of lo_arg's 8: they
+// are read as bytes, not through the union's members.
+float OscFloat(const lo_arg* arg) {
+  float f;
+  std::memcpy(&f, arg, sizeof f);
+  return f;
+}
+const char* OscString(const lo_arg* arg) { return reinterpret_cast<const char*>(arg); }
+
 int OnOsc(const char* path, const char* types, lo_arg** argv, int argc, lo_message, void* data) {
   OscLog& log = *static_cast<OscLog*>(data);
   log.paths.push_back(path);
   const std::string p = path;
   if (p == "/VMC/Ext/Blend/Val" && std::string(types) == "sf") {
-    log.blends.push_back({&argv[0]->s, argv[1]->f});
+    log.blends.push_back({OscString(argv[0]), OscFloat(argv[1])});
   } else if (p == "/VMC/Ext/Bone/Pos" && argc == 8 && types[0] == 's') {
-    log.head_names.push_back(&argv[0]->s);
+    log.head_names.push_back(OscString(argv[0]));
     std::vector<float> v;
-    for (int i = 1; i < 8; ++i) v.push_back(argv[i]->f);
+    for (int i = 1; i < 8; ++i) v.push_back(OscFloat(argv[i]));
     log.heads.push_back(v);
   }
   return 0;
