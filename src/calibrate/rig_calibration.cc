@@ -101,6 +101,7 @@ struct Problem {
   const Rig* rig = nullptr;
   std::vector<int32_t> vertices;       // residual vertices (the area)
   std::vector<int32_t> landmark_rows;  // rows of `vertices` that are landmarks
+  std::vector<Vec3f> normals;          // each residual vertex's rest normal (the metrics')
   std::vector<Block> blocks;
   std::map<int, std::pair<int, bool>> block_of;  // muscle -> (block, is the twin)
 };
@@ -126,10 +127,17 @@ void AddField(const Problem& problem, int b, bool twin, const double* x, double 
   }
 }
 
-constexpr double kLandmarkWeight = 6.0;
+// The landmarks' residuals count again, this many times: the targets hold each landmark.
+constexpr double kLandmarkWeight = 8.0;
+// Motion along the skin's normal of the wrong sign (or under kNormalMargin of the authored
+// motion's) costs a one-sided residual of this weight per vertex: a squared error alone lets
+// the skin dip where the authored skin bulges, as long as it is small (the normal-sign target).
+constexpr double kNormalWeight = 1.0;
+constexpr double kNormalMargin = 0.2;
 
 // The residuals of one example: weight * (sum_j a_j F_j + fixed - target) over the area's
-// vertices, then again over its landmarks times kLandmarkWeight. Parameter blocks: the muscle
+// vertices, then again over its landmarks times kLandmarkWeight, then the normal hinge per
+// vertex. Parameter blocks: the muscle
 // blocks the recipe uses, then its activations. Jacobians by central differences.
 class ExampleCost : public ceres::CostFunction {
  public:
@@ -139,16 +147,18 @@ class ExampleCost : public ceres::CostFunction {
     bool twin;
   };
   ExampleCost(const Problem* problem, std::vector<Entry> entries, std::vector<int> blocks,
-              std::vector<double> fixed_minus_target, double weight)
+              std::vector<double> fixed_minus_target, std::vector<double> target_normal,
+              double weight)
       : problem_(problem),
         entries_(std::move(entries)),
         blocks_(std::move(blocks)),
         offset_(std::move(fixed_minus_target)),
+        target_normal_(std::move(target_normal)),
         weight_(weight) {
     for (int b : blocks_) mutable_parameter_block_sizes()->push_back(problem_->blocks[b].x.size());
     mutable_parameter_block_sizes()->push_back(static_cast<int>(entries_.size()));
     set_num_residuals(
-        static_cast<int>(3 * (problem_->vertices.size() + problem_->landmark_rows.size())));
+        static_cast<int>(4 * problem_->vertices.size() + 3 * problem_->landmark_rows.size()));
   }
 
   bool Evaluate(const double* const* params, double* residuals, double** jacobians) const override {
@@ -162,6 +172,21 @@ class ExampleCost : public ceres::CostFunction {
       for (size_t r = 0; r < n; ++r) sum[r] += a[j] * fields[j][r];
     }
     Write(sum, residuals);
+    // The hinge rows: the made motion along the normal, of the authored sign.
+    const size_t base = n + 3 * problem_->landmark_rows.size();
+    std::vector<char> active(problem_->vertices.size(), 0);
+    for (size_t i = 0; i < problem_->vertices.size(); ++i) {
+      const double t = target_normal_[i];
+      residuals[base + i] = 0.0;
+      if (t == 0.0) continue;
+      const double made = Normal(sum.data(), i) + t;
+      const double s = t > 0 ? 1.0 : -1.0;
+      const double h = s * made - kNormalMargin * std::abs(t);
+      if (h < 0) {
+        active[i] = 1;
+        residuals[base + i] = kNormalWeight * weight_ * h;
+      }
+    }
     if (jacobians == nullptr) return true;
     const int rows = num_residuals();
     if (double* J = jacobians[blocks_.size()]) {
@@ -169,6 +194,7 @@ class ExampleCost : public ceres::CostFunction {
       std::vector<double> column(rows);
       for (int j = 0; j < cols; ++j) {
         Write(fields[j], column.data());
+        WriteHinge(fields[j], active, column.data());
         for (int r = 0; r < rows; ++r) J[r * cols + j] = column[r];
       }
     }
@@ -192,6 +218,7 @@ class ExampleCost : public ceres::CostFunction {
           x[k] = params[slot][k];
         }
         Write(diff, column.data());
+        WriteHinge(diff, active, column.data());
         for (int r = 0; r < rows; ++r) J[r * cols + k] = column[r];
       }
     }
@@ -199,6 +226,19 @@ class ExampleCost : public ceres::CostFunction {
   }
 
  private:
+  double Normal(const double* values, size_t i) const {
+    const Vec3f& nn = problem_->normals[i];
+    return values[3 * i] * nn.x() + values[3 * i + 1] * nn.y() + values[3 * i + 2] * nn.z();
+  }
+  void WriteHinge(const std::vector<double>& column, const std::vector<char>& active,
+                  double* out) const {
+    const size_t base = column.size() + 3 * problem_->landmark_rows.size();
+    for (size_t i = 0; i < problem_->vertices.size(); ++i) {
+      out[base + i] = active[i] ? kNormalWeight * weight_ * (target_normal_[i] > 0 ? 1.0 : -1.0) *
+                                      Normal(column.data(), i)
+                                : 0.0;
+    }
+  }
   // Weighted vertex rows, then the landmark rows again with their extra weight.
   void Write(const std::vector<double>& values, double* out) const {
     const size_t n = values.size();
@@ -214,6 +254,7 @@ class ExampleCost : public ceres::CostFunction {
   std::vector<Entry> entries_;
   std::vector<int> blocks_;
   std::vector<double> offset_;
+  std::vector<double> target_normal_;  // per vertex; 0 where the target moves <= 0.5 mm
   double weight_;
 };
 
@@ -381,6 +422,113 @@ class JawCost {
   const ShapeArea& area_;
 };
 
+// The residuals of the lids' fit: the eye shapes over the area (landmarks again, weighted), on
+// the rig restricted to the area, with the candidate lids (no rebuild: Rig::WithEyes).
+class EyeCost {
+ public:
+  EyeCost(const Rig& restricted, const std::vector<const ExampleShape*>& examples,
+          const ShapeArea& area)
+      : rig_(restricted), examples_(examples), area_(area) {
+    for (size_t i = 0; i < area.vertices.size(); ++i) {
+      if (std::find(area.landmarks.begin(), area.landmarks.end(), area.vertices[i]) !=
+          area.landmarks.end())
+        landmark_rows_.push_back(static_cast<int>(i));
+    }
+  }
+  static constexpr int kParams = 10;
+  int NumResiduals() const {
+    return static_cast<int>(examples_.size() * 3 * (area_.vertices.size() + landmark_rows_.size()));
+  }
+  bool operator()(double const* const* params, double* residuals) const {
+    EyesSpec eyes = rig_.spec().eyes;
+    Apply(params[0], &eyes);
+    const Rig rig = rig_.WithEyes(eyes);
+    double* r = residuals;
+    for (const ExampleShape* example : examples_) {
+      const Positions made = *RigShapeForLabel(rig, example->label);
+      double norm2 = 0.0;
+      for (int v : area_.vertices) norm2 += example->offsets.row(v).squaredNorm();
+      const double weight = 1.0 / std::sqrt(std::max(norm2 / area_.vertices.size(), 1e-12));
+      auto error = [&](size_t i, int c) {
+        return weight * (made(i, c) - example->offsets(area_.vertices[i], c));
+      };
+      for (size_t i = 0; i < area_.vertices.size(); ++i) {
+        for (int c = 0; c < 3; ++c) *r++ = error(i, c);
+      }
+      for (int i : landmark_rows_) {
+        for (int c = 0; c < 3; ++c) *r++ = kLandmarkWeight * error(i, c);
+      }
+    }
+    return true;
+  }
+  static std::vector<double> Values(const EyesSpec& e) {
+    return {e.upper_follow_up,   e.upper_follow_down, e.lower_follow, e.yaw_follow,
+            e.blink_upper_share, e.blink_medial,      e.squint_upper, e.squint_lower,
+            e.squint_medial,     e.max_wide_deg};
+  }
+  // The spec's lids from the parameters (rounded as the rig file keeps them, when `round`).
+  static void Apply(const double* x, EyesSpec* e, bool round = false) {
+    auto f = [round](double value) { return round ? Round4(value) : static_cast<float>(value); };
+    e->upper_follow_up = f(x[0]);
+    e->upper_follow_down = f(x[1]);
+    e->lower_follow = f(x[2]);
+    e->yaw_follow = f(x[3]);
+    e->blink_upper_share = f(x[4]);
+    e->blink_medial = f(x[5]);
+    e->squint_upper = f(x[6]);
+    e->squint_lower = f(x[7]);
+    e->squint_medial = f(x[8]);
+    e->max_wide_deg = f(x[9]);
+  }
+
+ private:
+  const Rig& rig_;
+  std::vector<const ExampleShape*> examples_;
+  const ShapeArea& area_;
+  std::vector<int> landmark_rows_;
+};
+
+// The lids (their follow of the gaze, blink and squint shares and slides, the wide lift)
+// fitted to the shapes whose recipes move the eyes (eyeBlink, eyeSquint, eyeWide, eyeLook*),
+// posed with the seed's muscles where a recipe has some (the squint's orbicularis oculi).
+EyesSpec FitEyes(const RigSpec& seed, const Mesh& head, const std::vector<ExampleShape>& examples,
+                 const ShapeArea& area, const RigCalibrationOptions& options) {
+  std::vector<const ExampleShape*> eye_examples;
+  for (const ExampleShape& example : examples) {
+    const std::optional<ParamConfig> recipe = LabelRecipe(seed, example.label);
+    if (!recipe || OnTopOf(example.label) != nullptr) continue;
+    bool moves_eyes = false;
+    for (const auto& [name, value] : *recipe)
+      moves_eyes |= name.starts_with("eyelid_") || name.starts_with("eye_");
+    if (moves_eyes) eye_examples.push_back(&example);
+  }
+  if (eye_examples.empty() || !options.fit_geometry) return seed.eyes;
+  const Rig restricted = Rig::Build(seed, head).Restrict(area.vertices);
+  std::vector<double> x = EyeCost::Values(seed.eyes);
+  const EyeCost* functor = new EyeCost(restricted, eye_examples, area);
+  auto* cost = new ceres::DynamicNumericDiffCostFunction<EyeCost>(functor);
+  cost->AddParameterBlock(EyeCost::kParams);
+  cost->SetNumResiduals(functor->NumResiduals());
+  ceres::Problem problem;
+  problem.AddResidualBlock(cost, nullptr, x.data());
+  // Physiological ranges: follows up to 1.2 of the gaze, slides up to 0.05 face scales (4 mm).
+  const double lower[EyeCost::kParams] = {0, 0, 0, 0, 0.5, 0, 0, 0, 0, 4};
+  const double upper[EyeCost::kParams] = {1.2, 1.2, 1.2, 1.2, 1.0, 0.05, 0.6, 0.6, 0.05, 30};
+  for (int i = 0; i < EyeCost::kParams; ++i) {
+    problem.SetParameterLowerBound(x.data(), i, lower[i]);
+    problem.SetParameterUpperBound(x.data(), i, upper[i]);
+  }
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 30;
+  solver.num_threads = std::max(1, options.threads);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, &problem, &summary);
+  EyesSpec out = seed.eyes;
+  EyeCost::Apply(x.data(), &out, /*round=*/true);
+  return out;
+}
+
 JawSpec FitJaw(const RigSpec& seed, const Mesh& head, const std::vector<ExampleShape>& examples,
                const ShapeArea& area, const RigCalibrationOptions& options) {
   std::vector<const ExampleShape*> jaw_examples;
@@ -440,6 +588,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
   // The jaw first: the muscles' examples that open it then see the fitted jaw.
   RigSpec seed = input;
   seed.jaw = FitJaw(input, head, examples, area, options);
+  seed.eyes = FitEyes(seed, head, examples, area, options);
   const Rig rig = Rig::Build(seed, head);
   out.summary.shapes = CompareWithExamples(rig, examples, area);
   for (size_t e = 0; e < before.size(); ++e) out.summary.shapes[e].before = before[e].before;
@@ -447,6 +596,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
   Problem problem;
   problem.rig = &rig;
   problem.vertices = area.vertices;
+  for (int32_t v : problem.vertices) problem.normals.push_back(area.normals.row(v));
   for (size_t i = 0; i < problem.vertices.size(); ++i) {
     if (std::find(area.landmarks.begin(), area.landmarks.end(), problem.vertices[i]) !=
         area.landmarks.end()) {
@@ -555,6 +705,11 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       }
     }
     const double weight = 1.0 / std::sqrt(std::max(norm2 / problem.vertices.size(), 1e-12));
+    std::vector<double> target_normal(problem.vertices.size(), 0.0);
+    for (size_t i = 0; i < problem.vertices.size(); ++i) {
+      const Vec3f t = example.offsets.row(problem.vertices[i]);
+      if (t.norm() * area.mm_per_unit > 0.5) target_normal[i] = t.dot(problem.normals[i]);
+    }
     std::vector<ExampleCost::Entry> entries;
     std::vector<int> blocks;
     for (const std::string& name : f.names) {
@@ -571,9 +726,9 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
     std::vector<double*> parameter_blocks;
     for (int b : blocks) parameter_blocks.push_back(problem.blocks[b].x.data());
     parameter_blocks.push_back(f.activations->data());
-    solver_problem.AddResidualBlock(
-        new ExampleCost(&problem, entries, blocks, std::move(offset), weight), nullptr,
-        parameter_blocks);
+    solver_problem.AddResidualBlock(new ExampleCost(&problem, entries, blocks, std::move(offset),
+                                                    std::move(target_normal), weight),
+                                    nullptr, parameter_blocks);
   }
   if (fitted.empty()) throw Error("no example has a recipe that moves a muscle of the rig");
 

@@ -12,12 +12,6 @@ namespace facies::internal {
 namespace {
 
 constexpr float kDegree = static_cast<float>(M_PI / 180.0);
-// How much the lids follow the gaze (how far each control turns is the rig's EyeLimits).
-constexpr float kLidFollow = 0.35f;
-// The lids also follow a sideways gaze (the kit's measured eyeLookIn/Out move them 2.5 mm): they
-// turn with the eye about its vertical axis by this share of its yaw.
-constexpr float kLidFollowYaw = 0.3f;
-constexpr float kBlinkUpperShare = 0.8f;  // the upper lid travels 80% of the gap in a blink
 
 Vec3f LandmarkPosition(const Mesh& mesh, IctLandmark landmark) {
   const Landmark* found = mesh.FindLandmark(IctLandmarkName(landmark));
@@ -84,6 +78,7 @@ EyeRig BuildEyeRig(const Mesh& mesh, bool left, float face_scale) {
   const Vec3f c = eye.centre;
   const float x_inner = LandmarkPosition(mesh, inner).x(),
               x_outer = LandmarkPosition(mesh, outer).x();
+  eye.medial = Vec3f(x_inner > x_outer ? 1.0f : -1.0f, 0.0f, 0.0f);
   auto across = [&](const Vec3f& p) {
     return 2.0f * (p.x() - x_inner) / (x_outer - x_inner) - 1.0f;
   };
@@ -190,29 +185,40 @@ void ApplyEye(const EyeRig& eye, const EyeControls& k, int begin, int end, Posit
   };
   // Rotating about +x by a positive angle turns the front (+z) down (-y).
   const Vec3f axis = Vec3f::UnitX();
-  constexpr float kSquintUpper = 0.15f, kSquintLower = 0.35f;
   const EyeLimits& limits = eye.limits;
+  // The turns that follow the gaze, and the lids' slide toward the inner corner (per weight).
+  const float pitch = k.pitch * limits.max_pitch;
+  const float upper_follow =
+      pitch * (k.pitch > 0 ? limits.upper_follow_up : limits.upper_follow_down);
+  const float lower_follow = pitch * limits.lower_follow;
+  const float yaw_follow = k.yaw * limits.max_yaw * limits.yaw_follow;
+  const Vec3f slide =
+      (k.blink * limits.blink_medial + k.squint * limits.squint_medial) * eye.medial;
+  const bool slides = slide.squaredNorm() > 0.0f;
   const auto [u0, u1] = range(eye.upper);
   for (size_t i = u0; i < u1; ++i) {
     const float down =
-        (kBlinkUpperShare * k.blink + kSquintUpper * k.squint) * eye.upper_blink[i] -
-        (k.wide * limits.wide + kLidFollow * k.pitch * limits.max_pitch) * eye.upper_weight[i];
+        (limits.blink_upper_share * k.blink + limits.squint_upper * k.squint) * eye.upper_blink[i] -
+        (k.wide * limits.wide + upper_follow) * eye.upper_weight[i];
     if (down != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(down, axis), positions, eye.upper[i]);
-    const float side = kLidFollowYaw * k.yaw * limits.max_yaw * eye.upper_weight[i];
+    const float side = yaw_follow * eye.upper_weight[i];
     if (side != 0.0f) {
       Rotate(eye.centre, Eigen::AngleAxisf(side, Vec3f::UnitY()), positions, eye.upper[i]);
     }
+    if (slides) positions->row(eye.upper[i]) += eye.upper_weight[i] * slide.transpose();
   }
   const auto [l0, l1] = range(eye.lower);
   for (size_t i = l0; i < l1; ++i) {
     const float up =
-        ((1.0f - kBlinkUpperShare) * k.blink + kSquintLower * k.squint) * eye.lower_blink[i] +
-        kLidFollow * k.pitch * limits.max_pitch * eye.lower_weight[i];
+        ((1.0f - limits.blink_upper_share) * k.blink + limits.squint_lower * k.squint) *
+            eye.lower_blink[i] +
+        lower_follow * eye.lower_weight[i];
     if (up != 0.0f) Rotate(eye.centre, Eigen::AngleAxisf(-up, axis), positions, eye.lower[i]);
-    const float side = kLidFollowYaw * k.yaw * limits.max_yaw * eye.lower_weight[i];
+    const float side = yaw_follow * eye.lower_weight[i];
     if (side != 0.0f) {
       Rotate(eye.centre, Eigen::AngleAxisf(side, Vec3f::UnitY()), positions, eye.lower[i]);
     }
+    if (slides) positions->row(eye.lower[i]) += eye.lower_weight[i] * slide.transpose();
   }
   if (k.yaw != 0.0f || k.pitch != 0.0f) {
     // Yaw about +y turns +z toward +x (the subject's left); pitch up turns +z toward +y.

@@ -8,16 +8,21 @@
 
 namespace facies::internal {
 
-// How far the controls turn at 1 (radians): the rig sets them from its spec (EyesSpec).
+// How far the controls turn at 1 (radians) and how the lids follow: the rig sets them from its
+// spec (EyesSpec; the slides here in mesh units).
 struct EyeLimits {
   float max_yaw = 0.0f, max_pitch = 0.0f;  // the gaze
   float wide = 0.0f;                       // the upper lid's lift
+  float upper_follow_up = 0.0f, upper_follow_down = 0.0f, lower_follow = 0.0f, yaw_follow = 0.0f;
+  float blink_upper_share = 0.0f, blink_medial = 0.0f;
+  float squint_upper = 0.0f, squint_lower = 0.0f, squint_medial = 0.0f;
 };
 
 struct EyeRig {
   EyeLimits limits;
   Vec3f centre = Vec3f::Zero();  // of the eyeball sphere
   float radius = 0.0f;
+  Vec3f medial = Vec3f::Zero();  // unit, toward the inner corner (across the face)
   // Per lid vertex: how many radians it turns for a full blink (down for the upper lid, up for
   // the lower), from its weight and the lid opening above it.
   std::vector<int32_t> upper, lower;

@@ -24,6 +24,23 @@ float Ellipsoid(const Vec3f& p, const Vec3f& centre, const Vec3f& radii, float f
   return 1.0f - t * t * t * (t * (6.0f * t - 15.0f) + 10.0f);
 }
 
+internal::EyeLimits EyeLimitsOf(const EyesSpec& e, float face_scale) {
+  internal::EyeLimits l;
+  l.max_yaw = e.max_yaw_deg * kRigDegrees;
+  l.max_pitch = e.max_pitch_deg * kRigDegrees;
+  l.wide = e.max_wide_deg * kRigDegrees;
+  l.upper_follow_up = e.upper_follow_up;
+  l.upper_follow_down = e.upper_follow_down;
+  l.lower_follow = e.lower_follow;
+  l.yaw_follow = e.yaw_follow;
+  l.blink_upper_share = e.blink_upper_share;
+  l.blink_medial = e.blink_medial * face_scale;
+  l.squint_upper = e.squint_upper;
+  l.squint_lower = e.squint_lower;
+  l.squint_medial = e.squint_medial * face_scale;
+  return l;
+}
+
 }  // namespace
 
 Rig::Rig() = default;
@@ -115,8 +132,7 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
         rig.rest_.FindPart(PartRole::kEyeball, left ? Side::kLeft : Side::kRight) != nullptr;
     rig.eyes_.push_back(has_eye ? internal::BuildEyeRig(rig.rest_, left, rig.face_scale_)
                                 : internal::EyeRig{});
-    rig.eyes_.back().limits = {spec.eyes.max_yaw_deg * kRigDegrees, spec.eyes.max_pitch_deg * kRigDegrees,
-                               spec.eyes.max_wide_deg * kRigDegrees};
+    rig.eyes_.back().limits = EyeLimitsOf(spec.eyes, rig.face_scale_);
   }
   // The head turns about a point behind the jaw joints, low in the skull; the neck carries it
   // fully to just below the chin and not at all at the base of the neck.
@@ -380,6 +396,13 @@ void KeepVertices(const std::vector<int32_t>& index, std::vector<int32_t>* verti
 }
 
 }  // namespace
+
+Rig Rig::WithEyes(const EyesSpec& eyes) const {
+  Rig out = *this;
+  out.spec_.eyes = eyes;
+  for (internal::EyeRig& eye : out.eyes_) eye.limits = EyeLimitsOf(eyes, face_scale_);
+  return out;
+}
 
 Rig Rig::Restrict(const std::vector<int32_t>& vertices) const {
   std::vector<int32_t> index(rest_.NumVertices(), -1);

@@ -288,6 +288,18 @@ RigSpec ParseRigSpec(std::string_view json_text, std::string_view source) {
     spec.eyes.max_pitch_deg =
         eyes->Float("max_pitch_deg", kAngle, spec.eyes.max_pitch_deg, "degrees");
     spec.eyes.max_wide_deg = eyes->Float("max_wide_deg", kAngle, spec.eyes.max_wide_deg, "degrees");
+    const Range follow = Range::Closed(0.0, 1.5), share = Range::Closed(0.0, 1.0);
+    const Range slide = Range::Closed(0.0, 0.2);
+    EyesSpec& e = spec.eyes;
+    e.upper_follow_up = eyes->Float("upper_follow_up", follow, e.upper_follow_up, "a share");
+    e.upper_follow_down = eyes->Float("upper_follow_down", follow, e.upper_follow_down, "a share");
+    e.lower_follow = eyes->Float("lower_follow", follow, e.lower_follow, "a share");
+    e.yaw_follow = eyes->Float("yaw_follow", follow, e.yaw_follow, "a share");
+    e.blink_upper_share = eyes->Float("blink_upper_share", share, e.blink_upper_share, "a share");
+    e.blink_medial = eyes->Float("blink_medial", slide, e.blink_medial, kUnits);
+    e.squint_upper = eyes->Float("squint_upper", share, e.squint_upper, "a share");
+    e.squint_lower = eyes->Float("squint_lower", share, e.squint_lower, "a share");
+    e.squint_medial = eyes->Float("squint_medial", slide, e.squint_medial, kUnits);
   }
   if (const auto head = f.Find("head")) {
     head->Object();
@@ -444,9 +456,19 @@ std::string FormatRigSpec(const RigSpec& spec) {
   // The other stages' reach only where it is not the default (older files read the same).
   if (!(spec.tongue == TongueSpec{})) root["tongue"] = {{"max_out", Number(spec.tongue.max_out)}};
   if (!(spec.eyes == EyesSpec{})) {
-    root["eyes"] = {{"max_yaw_deg", Number(spec.eyes.max_yaw_deg)},
-                    {"max_pitch_deg", Number(spec.eyes.max_pitch_deg)},
-                    {"max_wide_deg", Number(spec.eyes.max_wide_deg)}};
+    const EyesSpec& e = spec.eyes;
+    root["eyes"] = {{"max_yaw_deg", Number(e.max_yaw_deg)},
+                    {"max_pitch_deg", Number(e.max_pitch_deg)},
+                    {"max_wide_deg", Number(e.max_wide_deg)},
+                    {"upper_follow_up", Number(e.upper_follow_up)},
+                    {"upper_follow_down", Number(e.upper_follow_down)},
+                    {"lower_follow", Number(e.lower_follow)},
+                    {"yaw_follow", Number(e.yaw_follow)},
+                    {"blink_upper_share", Number(e.blink_upper_share)},
+                    {"blink_medial", Number(e.blink_medial)},
+                    {"squint_upper", Number(e.squint_upper)},
+                    {"squint_lower", Number(e.squint_lower)},
+                    {"squint_medial", Number(e.squint_medial)}};
   }
   if (!(spec.head == HeadSpec{})) {
     root["head"] = {{"max_yaw_deg", Number(spec.head.max_yaw_deg)},

@@ -180,5 +180,25 @@ TEST(RigSpecTest, StageLimitsReadAndWriteBack) {
   EXPECT_EQ(ErrorOf(bad), "r.json: eyes.max_yaw_deg: expected degrees in (0, 90], got \"far\"");
 }
 
+// The lids' behaviour (what the calibration fits) reads and writes back, each field checked.
+TEST(RigSpecTest, LidFieldsReadAndWriteBack) {
+  json rig = MinimalRig();
+  rig["eyes"] = {{"upper_follow_down", 0.8}, {"blink_medial", 0.01}, {"squint_lower", 0.3}};
+  const RigSpec spec = ParseRigSpec(rig.dump(), "r.json");
+  EXPECT_EQ(spec.eyes.upper_follow_down, 0.8f);
+  EXPECT_EQ(spec.eyes.blink_medial, 0.01f);
+  EXPECT_EQ(spec.eyes.squint_lower, 0.3f);
+  EXPECT_EQ(spec.eyes.upper_follow_up, EyesSpec{}.upper_follow_up);  // the default
+  const RigSpec again = ParseRigSpec(FormatRigSpec(spec), "written.json");
+  EXPECT_TRUE(again.eyes == spec.eyes);
+
+  json bad = MinimalRig();
+  bad["eyes"] = {{"blink_upper_share", 1.5}};
+  EXPECT_EQ(ErrorOf(bad), "r.json: eyes.blink_upper_share: expected a share in [0, 1], got 1.5");
+  bad["eyes"] = {{"squint_medial", -0.1}};
+  EXPECT_EQ(ErrorOf(bad),
+            "r.json: eyes.squint_medial: expected face-scale units in [0, 0.2], got -0.1");
+}
+
 }  // namespace
 }  // namespace facies

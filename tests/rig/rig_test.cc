@@ -477,11 +477,11 @@ TEST_F(RigTest, ParamLayoutIsTheStagesInOrder) {
 // default reach at half value.
 TEST_F(RigTest, StageLimitsComeFromTheSpec) {
   RigSpec half = *spec_;
-  half.head.max_yaw_deg = 15.0f;
-  half.head.max_roll_deg = 7.5f;
-  half.eyes.max_yaw_deg = 15.0f;
-  half.eyes.max_wide_deg = 6.0f;
-  half.tongue.max_out = 0.15f;
+  half.head.max_yaw_deg /= 2;
+  half.head.max_roll_deg /= 2;
+  half.eyes.max_yaw_deg /= 2;
+  half.eyes.max_wide_deg /= 2;
+  half.tongue.max_out /= 2;
   const Rig rig = Rig::Build(half, *head_);
   const char* names[] = {"head_yaw", "head_roll", "eye_yaw_left", "eyelid_wide_right",
                          "tongue_out"};
@@ -495,6 +495,38 @@ TEST_F(RigTest, StageLimitsComeFromTheSpec) {
   rig_->Deform(halfway, &b);
   EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-5f);
   EXPECT_GT((a - head_->positions).cwiseAbs().maxCoeff(), 1.0f);  // cm: it did move
+}
+
+// Other lids without a rebuild (what the calibration poses) are the rig built with them; a
+// blink's medial slide moves each lid toward its inner corner.
+TEST_F(RigTest, WithEyesIsTheRigBuiltWithThoseEyes) {
+  RigSpec other = *spec_;
+  other.eyes.upper_follow_down = 0.9f;
+  other.eyes.blink_medial = 0.03f;
+  other.eyes.squint_lower = 0.5f;
+  const Rig built = Rig::Build(other, *head_);
+  const Rig swapped = rig_->WithEyes(other.eyes);
+  EXPECT_TRUE(swapped.spec().eyes == other.eyes);
+  RigParams params = rig_->Neutral();
+  for (const char* name : {"eyelid_blink_left", "eyelid_squint_right", "eye_pitch_left"})
+    params.values[rig_->FindParam(name)] = name[4] == 'p' ? -0.7f : 0.6f;
+  Positions a, b, plain;
+  built.Deform(params, &a);
+  swapped.Deform(params, &b);
+  EXPECT_EQ((a - b).cwiseAbs().maxCoeff(), 0.0f);
+
+  RigSpec slid = *spec_;
+  slid.eyes.blink_medial = 0.03f;
+  RigParams blink = rig_->Neutral();
+  blink.values[rig_->FindParam("eyelid_blink_left")] = 1.0f;
+  blink.values[rig_->FindParam("eyelid_blink_right")] = 1.0f;
+  rig_->WithEyes(slid.eyes).Deform(blink, &a);
+  rig_->Deform(blink, &plain);
+  for (const auto& [landmark, inward] :
+       {std::pair{"left_eye_upper_outer", -1.0f}, std::pair{"right_eye_upper_outer", 1.0f}}) {
+    const int v = head_->FindLandmark(landmark)->vertex;
+    EXPECT_GT(inward * (a(v, 0) - plain(v, 0)), 0.1f) << landmark;  // cm toward the nose
+  }
 }
 
 TEST_F(RigTest, UnknownLandmarkNamesTheMuscle) {

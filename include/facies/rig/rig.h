@@ -60,6 +60,9 @@ class Rig {
   // those vertices alone, for solvers that pose a rig many times (the motion-capture solve
   // differentiates it). Its rest mesh has positions only; skin stages are not carried over.
   Rig Restrict(const std::vector<int32_t>& vertices) const;
+  // This rig with other lid and gaze reaches (its spec's `eyes`), without building it again:
+  // what the calibration's fit of the lids poses.
+  Rig WithEyes(const EyesSpec& eyes) const;
 
   // Adds a producer that refines the posed skin after the geometric stages (skin_stage.h says
   // when it runs, on which thread, and who owns it). Copies of this rig share it.

@@ -80,11 +80,29 @@ struct TongueSpec {
   bool operator==(const TongueSpec&) const = default;
 };
 // The eyes: the gaze's turn at eye_yaw / eye_pitch = +-1 and the upper lid's lift at
-// eyelid_wide = 1 (degrees, each in (0, 90]).
+// eyelid_wide = 1 (degrees, each in (0, 90]); how the lids follow the gaze and how they close.
+// The calibration fits the lids' fields to the eye shapes; these defaults are the hand-set seed.
 struct EyesSpec {
   float max_yaw_deg = 30.0f;
   float max_pitch_deg = 25.0f;
   float max_wide_deg = 12.0f;  // as the kit's measured eyeWide: the lid up 3 mm
+  // The share of the gaze's pitch the upper lid turns with looking up and looking down (a
+  // lid follows a downward gaze further: it covers the cornea), the lower lid's share, and both
+  // lids' share of the yaw, each in [0, 1.5].
+  float upper_follow_up = 0.35f;
+  float upper_follow_down = 0.35f;
+  float lower_follow = 0.35f;
+  float yaw_follow = 0.3f;
+  // A blink: the share of the lid opening the upper lid closes (the lower one closes the rest),
+  // and how far both lids slide toward the inner corner (face-scale units: the orbicularis
+  // oculi's palpebral part pulls toward its medial attachment).
+  float blink_upper_share = 0.8f;
+  float blink_medial = 0.0f;
+  // A squint (the lid tightener): the shares of the opening the upper and lower lids close, and
+  // their slide toward the inner corner (face-scale units).
+  float squint_upper = 0.15f;
+  float squint_lower = 0.35f;
+  float squint_medial = 0.0f;
   bool operator==(const EyesSpec&) const = default;
 };
 // The head's rigid turn about the neck at head_yaw / head_pitch / head_roll = +-1 (degrees, each
