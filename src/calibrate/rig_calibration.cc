@@ -145,6 +145,9 @@ class ExampleCost : public ceres::CostFunction {
     int block_slot;  // index among this cost's muscle blocks
     int block;
     bool twin;
+    // Passive tissue (MuscleSpec::driven_by): its activation is weight x the entries it names
+    // (indices among the recipe's entries), clamped to [0, 1]; it has no activation of its own.
+    std::vector<std::pair<int, double>> drivers;
   };
   ExampleCost(const Problem* problem, std::vector<Entry> entries, std::vector<int> blocks,
               std::vector<double> fixed_minus_target, std::vector<double> target_normal,
@@ -156,14 +159,24 @@ class ExampleCost : public ceres::CostFunction {
         target_normal_(std::move(target_normal)),
         weight_(weight) {
     for (int b : blocks_) mutable_parameter_block_sizes()->push_back(problem_->blocks[b].x.size());
-    mutable_parameter_block_sizes()->push_back(static_cast<int>(entries_.size()));
+    for (const Entry& e : entries_) recipe_entries_ += e.drivers.empty() ? 1 : 0;
+    mutable_parameter_block_sizes()->push_back(recipe_entries_);
     set_num_residuals(
         static_cast<int>(4 * problem_->vertices.size() + 3 * problem_->landmark_rows.size()));
   }
 
   bool Evaluate(const double* const* params, double* residuals, double** jacobians) const override {
     const size_t n = 3 * problem_->vertices.size();
-    const double* a = params[blocks_.size()];
+    // Each entry's activation: the recipe's, or a driven entry's from its drivers (and
+    // whether it is inside [0, 1], where it passes its drivers' derivatives on).
+    std::vector<double> a(params[blocks_.size()], params[blocks_.size()] + recipe_entries_);
+    std::vector<char> passes(entries_.size(), 0);
+    for (size_t j = recipe_entries_; j < entries_.size(); ++j) {
+      double k = 0.0;
+      for (const auto& [driver, weight] : entries_[j].drivers) k += weight * a[driver];
+      passes[j] = k > 0.0 && k < 1.0;
+      a.push_back(std::clamp(k, 0.0, 1.0));
+    }
     std::vector<std::vector<double>> fields(entries_.size(), std::vector<double>(n, 0.0));
     std::vector<double> sum = offset_;
     for (size_t j = 0; j < entries_.size(); ++j) {
@@ -190,11 +203,19 @@ class ExampleCost : public ceres::CostFunction {
     if (jacobians == nullptr) return true;
     const int rows = num_residuals();
     if (double* J = jacobians[blocks_.size()]) {
-      const int cols = static_cast<int>(entries_.size());
+      const int cols = recipe_entries_;
       std::vector<double> column(rows);
       for (int j = 0; j < cols; ++j) {
-        Write(fields[j], column.data());
-        WriteHinge(fields[j], active, column.data());
+        std::vector<double> field = fields[j];  // with the tissue it drives
+        for (size_t d = recipe_entries_; d < entries_.size(); ++d) {
+          if (!passes[d]) continue;
+          for (const auto& [driver, weight] : entries_[d].drivers) {
+            if (driver != j) continue;
+            for (size_t r = 0; r < n; ++r) field[r] += weight * fields[d][r];
+          }
+        }
+        Write(field, column.data());
+        WriteHinge(field, active, column.data());
         for (int r = 0; r < rows; ++r) J[r * cols + j] = column[r];
       }
     }
@@ -209,7 +230,7 @@ class ExampleCost : public ceres::CostFunction {
         std::fill(diff.begin(), diff.end(), 0.0);
         for (const Entry& e : entries_) {
           if (e.block_slot != static_cast<int>(slot)) continue;
-          const double aj = a[&e - entries_.data()];
+          const double aj = a[&e - entries_.data()];  // a driven entry's too
           if (aj == 0.0) continue;
           x[k] = params[slot][k] + h;
           AddField(*problem_, e.block, e.twin, x.data(), aj / (2 * h), diff.data());
@@ -256,6 +277,7 @@ class ExampleCost : public ceres::CostFunction {
   std::vector<double> offset_;
   std::vector<double> target_normal_;  // per vertex; 0 where the target moves <= 0.5 mm
   double weight_;
+  int recipe_entries_ = 0;  // the first entries, with activations; driven ones follow
 };
 
 class Progress : public ceres::IterationCallback {
@@ -312,6 +334,7 @@ std::vector<std::string> Candidates(const Rig& rig, const Positions& target, con
   const std::vector<MuscleSpec>& muscles = rig.spec().muscles;
   for (size_t m = 0; m < muscles.size(); ++m) {
     const std::string& name = muscles[m].name;
+    if (!muscles[m].driven_by.empty()) continue;  // passive tissue follows its drivers
     if (std::find(have.begin(), have.end(), name) != have.end()) continue;
     if (side != 0 && !IsMidline(name) && !HasSide(name, side)) continue;
     const Rig::Influence& influence = rig.influence(static_cast<int>(m));
@@ -721,7 +744,25 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
         blocks.push_back(b);
         slot = blocks.end() - 1;
       }
-      entries.push_back({static_cast<int>(slot - blocks.begin()), b, twin});
+      entries.push_back({static_cast<int>(slot - blocks.begin()), b, twin, {}});
+    }
+    // The passive tissue that the recipe's muscles drive.
+    for (size_t m = 0; m < seed.muscles.size(); ++m) {
+      if (std::find(f.names.begin(), f.names.end(), seed.muscles[m].name) != f.names.end())
+        continue;  // named by the recipe itself
+      std::vector<std::pair<int, double>> drivers;
+      for (const auto& [driver, w] : seed.muscles[m].driven_by) {
+        const auto j = std::find(f.names.begin(), f.names.end(), driver);
+        if (j != f.names.end()) drivers.emplace_back(static_cast<int>(j - f.names.begin()), w);
+      }
+      if (drivers.empty()) continue;
+      const auto [b, twin] = block_for(static_cast<int>(m));
+      auto slot = std::find(blocks.begin(), blocks.end(), b);
+      if (slot == blocks.end()) {
+        blocks.push_back(b);
+        slot = blocks.end() - 1;
+      }
+      entries.push_back({static_cast<int>(slot - blocks.begin()), b, twin, std::move(drivers)});
     }
     std::vector<double*> parameter_blocks;
     for (int b : blocks) parameter_blocks.push_back(problem.blocks[b].x.data());
@@ -739,6 +780,13 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       if ((*f.activations)[j] != 1.0) continue;
       const int m = muscle_index(f.names[j]);
       defined.insert(problem.blocks[problem.block_of[m].first].muscle);
+      // Passive tissue is defined where a muscle that drives it is.
+      for (size_t t = 0; t < seed.muscles.size(); ++t) {
+        for (const auto& [driver, w] : seed.muscles[t].driven_by) {
+          if (driver == f.names[j] && problem.block_of.count(static_cast<int>(t)))
+            defined.insert(problem.blocks[problem.block_of[static_cast<int>(t)].first].muscle);
+        }
+      }
     }
   }
   // Bounds, fixed parameters and priors.

@@ -81,6 +81,8 @@ PointSolver::PointSolver(const Rig& rig, std::vector<SolvePoint> points,
   const std::vector<RigParam>& params = rig.params();
   for (size_t i = 0; i < params.size(); ++i) {
     if (params[i].name.rfind("head_", 0) == 0) continue;
+    // Passive tissue follows the muscles that push it; it is not a control to solve.
+    if (i < rig.spec().muscles.size() && !rig.spec().muscles[i].driven_by.empty()) continue;
     bool fixed = false;
     for (const std::string& pattern : options_.fixed)
       fixed = fixed || Matches(params[i].name, pattern);

@@ -122,6 +122,21 @@ Rig Rig::Build(const RigSpec& spec, const Mesh& mesh) {
     rig.influences_.push_back(std::move(influence));
   }
   rig.layout_.push_back({"muscles", 0, static_cast<int>(spec.muscles.size())});
+  for (const MuscleSpec& muscle : spec.muscles) {
+    std::vector<std::pair<int, float>> drivers;
+    for (const auto& [driver, weight] : muscle.driven_by) {
+      const std::string where =
+          name + ": muscle '" + muscle.name + "': driven_by: '" + driver + "'";
+      int index = -1;
+      for (size_t m = 0; m < spec.muscles.size(); ++m)
+        if (spec.muscles[m].name == driver) index = static_cast<int>(m);
+      if (index < 0) throw Error(where + ": no such muscle");
+      if (!spec.muscles[index].driven_by.empty() || driver == muscle.name)
+        throw Error(where + ": a driver must be a muscle of its own, not driven");
+      drivers.emplace_back(index, weight);
+    }
+    rig.drivers_.push_back(std::move(drivers));
+  }
 
   rig.first_jaw_param_ = add_stage("jaw", JawParams());
   rig.first_tongue_param_ = add_stage("tongue", TongueParams());
@@ -247,9 +262,16 @@ std::pair<size_t, size_t> InRange(const std::vector<int32_t>& vertices, int begi
 
 }  // namespace
 
+float Rig::Contraction(const RigParams& params, int muscle) const {
+  float k = params.values[muscle];
+  if (drivers_[muscle].empty()) return k;
+  for (const auto& [driver, weight] : drivers_[muscle]) k += weight * params.values[driver];
+  return std::clamp(k, params_[muscle].min, params_[muscle].max);
+}
+
 void Rig::ApplyMuscles(const RigParams& params, int begin, int end, Positions* positions) const {
   for (size_t m = 0; m < influences_.size(); ++m) {
-    const float k = params.values[m];
+    const float k = Contraction(params, static_cast<int>(m));
     if (k == 0.0f) continue;
     const Influence& influence = influences_[m];
     const auto [first, last] = InRange(influence.vertices, begin, end);

@@ -134,6 +134,10 @@ MuscleSpec ParseMuscle(const Field& f) {
   m.min = named.Float("min", Range::Any(), 0.0f);
   m.max = named.Float("max", Range::Any(), 1.0f);
   if (!(m.min < m.max)) named.FailAt("min", "must be below max");
+  if (const auto driven = named.Find("driven_by")) {
+    for (const auto& [driver, weight] : driven->Members("{muscle: weight}"))
+      m.driven_by.emplace_back(driver, weight.AsFloat());
+  }
   std::visit([&](auto& spec) { ParseKind(named, &spec); }, m.kind);
   return m;
 }
@@ -238,6 +242,10 @@ MuscleSpec Mirror(const MuscleSpec& m) {
   MuscleSpec out = m;
   out.name = MirrorName(m.name);
   out.kind = Mirror(m.kind);
+  for (auto& [driver, weight] : out.driven_by) {
+    const std::string twin = MirrorName(driver);
+    if (!twin.empty()) driver = twin;
+  }
   return out;
 }
 
@@ -398,6 +406,11 @@ void KindJson(const SphincterMuscleSpec& m, ordered* out) {
 ordered MuscleJson(const MuscleSpec& m) {
   ordered out = Common(m.name, m.region, m.parts, m.min, m.max, 0.0f);
   out["type"] = m.type();
+  if (!m.driven_by.empty()) {
+    ordered driven = ordered::object();
+    for (const auto& [driver, weight] : m.driven_by) driven[driver] = Number(weight);
+    out["driven_by"] = driven;
+  }
   std::visit([&](const auto& kind) { KindJson(kind, &out); }, m.kind);
   return out;
 }

@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "facies/model/ict_head.h"
+#include "facies/rig/rig_spec.h"
 #include "support/default_rig.h"
 
 namespace facies {
@@ -108,6 +110,48 @@ TEST(RigCalibrationTest, LeftAndRightStayMirrorImages) {
     for (int i = 0; i < layout.point_values; i += 3)
       EXPECT_EQ(layout.values[i], 0.0) << muscle.name << ": point " << i / 3;
   }
+}
+
+// Passive tissue that muscles drive (MuscleSpec::driven_by) is fitted through its drivers: a
+// malar sheet over the cheek that the orbicularis oculi pushes, fitted to cheekRaiser alone,
+// takes a geometry of its own, stays out of the recipe, and brings the shape closer than the
+// same fit without it.
+TEST(RigCalibrationTest, DrivenTissueIsFittedThroughItsDrivers) {
+  const RigSpec seed = ReadRigSpec(kData / "rigs" / "ict_seed.json");
+  RigSpec with = seed;
+  MuscleSpec malar;
+  malar.name = "malar_sheet_left";
+  SheetMuscleSpec sheet;
+  sheet.bone = {"left_eye_outer_corner", Vec3f(0.0f, -0.15f, 0.0f)};
+  sheet.skin = {"jaw_left_3", Vec3f(-0.17f, 0.16f, 0.23f)};
+  sheet.semi_a = 0.4f, sheet.semi_b = 0.56f, sheet.max_pull = 0.08f, sheet.bulge = 0.02f;
+  malar.kind = sheet;
+  malar.driven_by = {{"orbicularis_oculi_left", 1.0f}};
+  with.muscles.push_back(malar);
+  with.muscles.push_back(Mirror(malar));
+  std::vector<ExampleShape> cheek;
+  for (const ExampleShape& e : Examples())
+    if (e.label == "cheekRaiser_L") cheek.push_back(e);
+  ASSERT_EQ(cheek.size(), 1u);
+  RigCalibrationOptions options;
+  options.max_iterations = 8;
+  options.threads = 2;
+  const CalibratedRig plain = CalibrateRig(seed, test::BuiltinHead(), cheek, options);
+  const CalibratedRig driven = CalibrateRig(with, test::BuiltinHead(), cheek, options);
+  const ShapeComparison& a = plain.summary.shapes[0].after;
+  const ShapeComparison& b = driven.summary.shapes[0].after;
+  std::printf("cheekRaiser_L without the malar sheet: cosine %.3f rms %.2f mm; with: %.3f %.2f\n",
+              a.cosine, a.rms_error_mm, b.cosine, b.rms_error_mm);
+  EXPECT_GT(b.cosine, a.cosine + 0.1);
+  EXPECT_LT(b.rms_error_mm, a.rms_error_mm);
+  const auto fitted =
+      std::find_if(driven.spec.muscles.begin(), driven.spec.muscles.end(),
+                   [](const MuscleSpec& m) { return m.name == "malar_sheet_left"; });
+  ASSERT_NE(fitted, driven.spec.muscles.end());
+  EXPECT_FALSE(*fitted == malar) << "its geometry is fitted";
+  EXPECT_EQ(fitted->driven_by, malar.driven_by);
+  for (const auto& [label, recipe] : driven.spec.arkit)
+    for (const auto& [name, value] : recipe) EXPECT_EQ(name.find("malar"), std::string::npos);
 }
 
 TEST(RigCalibrationTest, LabelsFindTheirRecipes) {

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "support/test_meshes.h"
@@ -178,6 +179,29 @@ TEST(RigSpecTest, StageLimitsReadAndWriteBack) {
   bad = MinimalRig();
   bad["eyes"] = {{"max_yaw_deg", "far"}};
   EXPECT_EQ(ErrorOf(bad), "r.json: eyes.max_yaw_deg: expected degrees in (0, 90], got \"far\"");
+}
+
+// Passive tissue names its drivers; a mirrored twin is driven by the drivers' twins.
+TEST(RigSpecTest, DrivenTissueReadsMirrorsAndWritesBack) {
+  json rig = MinimalRig();
+  json tissue = rig["muscles"][0];
+  tissue["name"] = "cheek_tissue_left";
+  tissue["mirror"] = true;
+  tissue["driven_by"] = {{"zyg_left", 1.0}, {"ring", 0.5}};
+  rig["muscles"].push_back(tissue);
+  const RigSpec spec = ParseRigSpec(rig.dump(), "r.json");
+  const MuscleSpec& left = spec.muscles[spec.muscles.size() - 2];
+  const MuscleSpec& right = spec.muscles.back();
+  EXPECT_EQ(right.name, "cheek_tissue_right");
+  ASSERT_EQ(left.driven_by.size(), 2u);
+  using Drivers = std::vector<std::pair<std::string, float>>;
+  Drivers twin = right.driven_by;
+  std::sort(twin.begin(), twin.end());
+  EXPECT_EQ(twin, (Drivers{{"ring", 0.5f}, {"zyg_right", 1.0f}}));  // a midline driver stays
+  const RigSpec again = ParseRigSpec(FormatRigSpec(spec), "written.json");
+  EXPECT_TRUE(again.muscles == spec.muscles);
+  rig["muscles"].back()["driven_by"] = {{"zyg_left", "much"}};
+  EXPECT_NE(ErrorOf(rig).find("driven_by.zyg_left"), std::string::npos) << ErrorOf(rig);
 }
 
 // The lids' behaviour (what the calibration fits) reads and writes back, each field checked.

@@ -529,6 +529,46 @@ TEST_F(RigTest, WithEyesIsTheRigBuiltWithThoseEyes) {
   }
 }
 
+// Passive tissue moves with the muscles that drive it: its contraction is its own parameter
+// plus weight x each driver's, clamped to its range; a driver must be a muscle of its own.
+TEST_F(RigTest, DrivenTissueFollowsItsDrivers) {
+  RigSpec spec = *spec_;
+  MuscleSpec tissue;
+  tissue.name = "cheek_tissue";
+  SheetMuscleSpec sheet;
+  sheet.bone = {"left_eye_outer_corner", Vec3f::Zero()};
+  sheet.skin = {"jaw_left_3", Vec3f(-0.17f, 0.16f, 0.23f)};
+  sheet.semi_a = 0.4f, sheet.semi_b = 0.5f, sheet.max_pull = 0.08f;
+  tissue.kind = sheet;
+  RigSpec free = spec;
+  free.muscles.push_back(tissue);
+  tissue.driven_by = {{"zygomaticus_major_left", 0.5f}, {"orbicularis_oculi_left", 1.0f}};
+  spec.muscles.push_back(tissue);
+  const Rig driven = Rig::Build(spec, *head_), own = Rig::Build(free, *head_);
+  const int m = driven.FindParam("cheek_tissue");
+  RigParams p = driven.Neutral();
+  p.values[driven.FindParam("zygomaticus_major_left")] = 0.6f;
+  EXPECT_FLOAT_EQ(driven.Contraction(p, m), 0.3f);
+  RigParams q = p;
+  q.values[m] = 0.3f;  // the same contraction, given as the tissue's own parameter
+  Positions a, b;
+  driven.Deform(p, &a);
+  own.Deform(q, &b);
+  EXPECT_LT((a - b).cwiseAbs().maxCoeff(), 1e-5f);
+  EXPECT_GT((a - head_->positions).cwiseAbs().maxCoeff(), 0.1f);
+  p.values[driven.FindParam("orbicularis_oculi_left")] = 1.0f;
+  EXPECT_FLOAT_EQ(driven.Contraction(p, m), 1.0f);  // 1.3, clamped
+
+  RigSpec bad = spec;
+  bad.muscles.back().driven_by = {{"third_cheek", 1.0f}};
+  EXPECT_EQ(test::ErrorOf([&] { Rig::Build(bad, *head_); }),
+            "rig 'ict_default': muscle 'cheek_tissue': driven_by: 'third_cheek': no such muscle");
+  bad.muscles.back().driven_by = {{"cheek_tissue", 1.0f}};
+  EXPECT_EQ(test::ErrorOf([&] { Rig::Build(bad, *head_); }),
+            "rig 'ict_default': muscle 'cheek_tissue': driven_by: 'cheek_tissue': a driver must "
+            "be a muscle of its own, not driven");
+}
+
 TEST_F(RigTest, UnknownLandmarkNamesTheMuscle) {
   RigSpec bad = *spec_;
   std::get<LinearMuscleSpec>(bad.muscles[3].kind).skin.landmark = "third_eye";

@@ -85,6 +85,9 @@ class Rig {
     std::vector<float> mask;  // the region/part mask of each vertex (for sequential mode)
   };
   const Influence& influence(int muscle) const { return influences_[muscle]; }
+  // A muscle's contraction in a pose: its parameter, plus its drivers' for passive tissue that
+  // other muscles push (MuscleSpec::driven_by), clamped to its range.
+  float Contraction(const RigParams& params, int muscle) const;
   // A drawing of a muscle for rigging views, as line segments in mesh units (its kind's
   // Outline): a linear muscle's axis from bone to skin and the circle where its zone meets the
   // fall-off start Rs; a sphincter's ellipse and its two semi-axes.
@@ -123,6 +126,8 @@ class Rig {
   std::vector<RigParam> params_;
   std::vector<RigParamRange> layout_;
   std::vector<Influence> influences_;  // one per muscle
+  // Per muscle: its drivers (muscle index, weight); empty for a muscle of its own.
+  std::vector<std::vector<std::pair<int, float>>> drivers_;
   std::vector<Influence> direct_;      // one per direct parameter
   int first_jaw_param_ = 0;            // jaw_open, jaw_forward, jaw_side
   int first_tongue_param_ = 0;         // tongue_out

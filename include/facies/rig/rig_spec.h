@@ -33,6 +33,11 @@ struct MuscleSpec {
   std::vector<std::string> parts = {"face"};  // mesh parts it may move (all, if the mesh has none)
   float min = 0.0f, max = 1.0f;               // contraction range
   MuscleKind kind;                            // a linear muscle unless the file says otherwise
+  // Passive tissue that other muscles push (the cheek's fat over the zygoma as the zygomaticus
+  // major contracts): its contraction is its own parameter plus weight x each driver's,
+  // clamped to its range. A driven muscle is not a control of its own: recipes leave it out,
+  // and a motion-capture solve does not solve it. Drivers are muscles that are not driven.
+  std::vector<std::pair<std::string, float>> driven_by;
 
   const char* type() const { return MuscleTypeName(kind); }
   template <typename Kind>
