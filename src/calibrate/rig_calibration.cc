@@ -445,6 +445,16 @@ class JawCost {
   const ShapeArea& area_;
 };
 
+// The jaw's and the lids' fits: a few parameters, each evaluation posing the examples.
+void SolveSmall(const RigCalibrationOptions& options, ceres::Problem* problem) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = 30;
+  solver.num_threads = std::max(1, options.threads);
+  ceres::Solver::Summary summary;
+  ceres::Solve(solver, problem, &summary);
+}
+
 // The residuals of the lids' fit: the eye shapes over the area (landmarks again, weighted), on
 // the rig restricted to the area, with the candidate lids (no rebuild: Rig::WithEyes).
 class EyeCost {
@@ -541,12 +551,7 @@ EyesSpec FitEyes(const RigSpec& seed, const Mesh& head, const std::vector<Exampl
     problem.SetParameterLowerBound(x.data(), i, lower[i]);
     problem.SetParameterUpperBound(x.data(), i, upper[i]);
   }
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = 30;
-  solver.num_threads = std::max(1, options.threads);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  SolveSmall(options, &problem);
   EyesSpec out = seed.eyes;
   EyeCost::Apply(x.data(), &out, /*round=*/true);
   return out;
@@ -583,12 +588,7 @@ JawSpec FitJaw(const RigSpec& seed, const Mesh& head, const std::vector<ExampleS
     problem.SetParameterLowerBound(x.data(), 3 + i, lower[i]);
     problem.SetParameterUpperBound(x.data(), 3 + i, upper[i]);
   }
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = 30;
-  solver.num_threads = std::max(1, options.threads);
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, &problem, &summary);
+  SolveSmall(options, &problem);
   JawSpec out = seed.jaw;
   JawCost::Apply(x.data(), &out, /*round=*/true);
   return out;

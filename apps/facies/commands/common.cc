@@ -96,4 +96,15 @@ void AddBackendOption(CLI::App* command, std::string* backend) {
       ->capture_default_str();
 }
 
+void AddVoiceOptions(CLI::App* command, std::string* voice, int* rate, int* pitch) {
+  command->add_option("--voice", *voice, "espeak-ng voice (see 'facies voices')")
+      ->capture_default_str();
+  command->add_option("--rate", *rate, "Words per minute (80-450)")
+      ->check(WholeNumber(80, 450))
+      ->capture_default_str();
+  command->add_option("--pitch", *pitch, "Base pitch (0-100)")
+      ->check(WholeNumber(0, 100))
+      ->capture_default_str();
+}
+
 }  // namespace facies::cli

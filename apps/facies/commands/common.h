@@ -48,4 +48,7 @@ CLI::Validator UnsignedWholeNumber();
 // --backend auto|gl|cpu, on every verb that renders (facies::RenderBackendFromString reads it).
 void AddBackendOption(CLI::App* command, std::string* backend);
 
+// --voice, --rate and --pitch, on every verb that synthesises speech (SynthesisOptions).
+void AddVoiceOptions(CLI::App* command, std::string* voice, int* rate, int* pitch);
+
 }  // namespace facies::cli

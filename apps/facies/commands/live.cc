@@ -244,14 +244,7 @@ void AddLiveCommand(CLI::App& app) {
   command->add_option("--fps", o->fps, "Frames sent a second")
       ->check(FiniteNumber(1.0, 240.0))
       ->capture_default_str();
-  command->add_option("--voice", o->voice, "espeak-ng voice (see 'facies voices')")
-      ->capture_default_str();
-  command->add_option("--rate", o->rate, "Words per minute (80-450)")
-      ->check(WholeNumber(80, 450))
-      ->capture_default_str();
-  command->add_option("--pitch", o->pitch, "Base pitch (0-100)")
-      ->check(WholeNumber(0, 100))
-      ->capture_default_str();
+  AddVoiceOptions(command, &o->voice, &o->rate, &o->pitch);
   command->add_option("--emotion", o->emotions, "Say the lines with an expression: happiness=0.5")
       ->delimiter(',');
   command->add_flag("--still", o->still, "No blinks, gaze shifts or head sway");

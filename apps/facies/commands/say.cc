@@ -326,14 +326,7 @@ void AddSayCommand(CLI::App& app) {
   command->add_flag("--hints", o->hints,
                     "Batch: the texts of lines with recordings are approximate (as --dialog), "
                     "not exact transcripts");
-  command->add_option("--voice", o->voice, "espeak-ng voice (see 'facies voices')")
-      ->capture_default_str();
-  command->add_option("--rate", o->rate, "Words per minute (80-450)")
-      ->check(WholeNumber(80, 450))
-      ->capture_default_str();
-  command->add_option("--pitch", o->pitch, "Base pitch (0-100)")
-      ->check(WholeNumber(0, 100))
-      ->capture_default_str();
+  AddVoiceOptions(command, &o->voice, &o->rate, &o->pitch);
   command->add_flag("--ssml", o->ssml, "The text is SSML");
   command->add_option("--emotion", o->emotions, "Say it with an expression: happiness=0.5")
       ->delimiter(',');
