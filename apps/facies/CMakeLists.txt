@@ -49,6 +49,7 @@ if(FACIES_WITH_STUDIO AND FACIES_WITH_SPEECH AND FACIES_WITH_RENDER)
     studio/project_dir.cc
     studio/request_guard.cc
     studio/studio_face.cc
+    studio/studio_head.cc
     studio/studio_server.cc
     studio/studio_speech.cc
     studio/studio_timeline.cc)

@@ -180,6 +180,15 @@ export class FaceView {
     this.dirty = true;
   }
 
+  // A new rest head (the same topology: the buffers stay): the morph targets, when they are the
+  // posing path, are fetched again first (the server computes them for the new rig), so that
+  // rest and targets always belong to one head; the caller poses again.
+  async setRest(rest) {
+    const morphs = this.mode === 'morph' ? parseMorphs(await getBinary('/api/morphs'), this.info.params) : null;
+    this.rest = rest;
+    this.morphs = morphs;
+  }
+
   async setMode(mode) {
     if (mode === 'morph' && !this.morphs) this.morphs = parseMorphs(await getBinary('/api/morphs'), this.info.params);
     this.mode = mode;

@@ -1,5 +1,10 @@
 // The Pose panel: a slider for every rig parameter (grouped by the rig file's groups, then by
 // stage), the action units, emotions and ARKit shapes; the server adds them up (Expression).
+// Conformation (Parke's parameters) and Identity (the morphable head's leading modes) change
+// the rest head instead: on a slider's release the server builds a new rig on the new head
+// (POST /api/head), the face takes its rest positions and the pose is applied again.
+import {getBinary, postJson, reportError, say} from '/api.js';
+
 export class PosePanel {
   constructor(info, face) {
     this.info = info;
@@ -22,6 +27,7 @@ export class PosePanel {
     for (const e of info.emotions) this.slider(emotions, 'emotions', e, e, 0, 1);
     const arkit = this.section(root, `ARKit (${info.arkit.length})`);
     for (const a of info.arkit) this.slider(arkit, 'arkit', a, a, 0, 1);
+    this.headSections(root, info.head);
 
     document.getElementById('pose-reset').addEventListener('click', () => this.reset());
     document.getElementById('pose-mirror').addEventListener('click', () => this.mirror());
@@ -109,7 +115,158 @@ export class PosePanel {
 
   filter(text) {
     const t = text.trim().toLowerCase();
-    for (const s of this.sliders) s.row.classList.toggle('hidden', t !== '' && !s.name.toLowerCase().includes(t));
+    for (const s of this.sliders.concat(this.headSliders)) s.row.classList.toggle('hidden', t !== '' && !s.name.toLowerCase().includes(t));
     for (const d of document.querySelectorAll('#pose-sliders details')) if (t) d.open = true;
   }
+
+  // The head's groups: Conformation (every parameter, at its neutral value) and Identity (the
+  // first modes, in standard deviations), each with a reset; Identity has a seeded draw.
+  headSections(root, head) {
+    this.headSliders = [];  // {kind, name, index, input, output, row, neutral}
+    this.head = {conformation: {...head.now.conformation}, identity: head.now.identity.slice()};
+    this.headGeneration = head.generation;
+    this.headPending = null;
+    this.headInFlight = false;
+    const conformation = this.section(root, `conformation (${head.conformation.length})`);
+    conformation.id = 'pose-conformation';
+    this.headTools(conformation, 'conformation');
+    for (const p of head.conformation) {
+      this.headSlider(conformation, 'conformation', p.name, p.name, p.min, p.max, p.neutral, p.description);
+    }
+    const identity = this.section(root, head.identity.modes
+      ? `Identity (${head.identity.shown} of ${head.identity.modes} modes)` : 'Identity (none)');
+    identity.id = 'pose-identity';
+    identity.querySelector('summary').classList.add('plain');  // "of 100 modes" in lower case
+    if (!head.identity.modes) {
+      const p = document.createElement('p');
+      p.className = 'info';
+      p.textContent = head.identity.why;
+      identity.appendChild(p);
+      return;
+    }
+    this.headTools(identity, 'identity');
+    for (let k = 0; k < head.identity.shown; ++k) {
+      this.headSlider(identity, 'identity', `identity_${k + 1}`, `mode ${k + 1}`, head.identity.min, head.identity.max, 0,
+                      `identity mode ${k + 1} (standard deviations)`, k);
+    }
+  }
+
+  headTools(parent, kind) {
+    const row = document.createElement('div');
+    row.className = 'row';
+    if (kind === 'identity') {
+      const seed = document.createElement('input');
+      seed.type = 'number'; seed.min = 0; seed.step = 1; seed.value = 1; seed.className = 'num';
+      seed.id = 'identity-seed'; seed.title = 'seed of the random identity';
+      const random = document.createElement('button');
+      random.id = 'identity-random'; random.textContent = 'Random identity';
+      random.title = 'every mode drawn from N(0, 1) with this seed';
+      random.addEventListener('click', () => {
+        const n = Math.max(0, Math.floor(Number(seed.value) || 0));
+        seed.value = n;
+        this.requestHead({conformation: this.head.conformation, identity_seed: n});
+      });
+      const label = document.createElement('label');
+      label.append('seed ', seed);
+      row.append(random, label);
+    }
+    const reset = document.createElement('button');
+    reset.id = kind + '-reset'; reset.textContent = 'Neutral';
+    reset.title = `back to the studio's head: every ${kind} value neutral`;
+    reset.addEventListener('click', () => {
+      if (kind === 'identity') this.head.identity = [];
+      else this.head.conformation = {};
+      this.showHead();
+      this.requestHead(this.headBody());
+    });
+    row.append(reset);
+    parent.appendChild(row);
+  }
+
+  headSlider(parent, kind, name, label, min, max, neutral, description, index = -1) {
+    const row = document.createElement('label');
+    row.className = 'slider';
+    const span = document.createElement('span');
+    span.textContent = label;
+    span.title = description;
+    const input = document.createElement('input');
+    input.type = 'range';
+    input.min = min; input.max = max; input.step = (max - min) / 200;
+    input.dataset.kind = kind; input.dataset.name = name;
+    const output = document.createElement('output');
+    row.append(span, input, output);
+    parent.appendChild(row);
+    const entry = {kind, name, index, input, output, row, neutral};
+    this.headSliders.push(entry);
+    this.showHeadSlider(entry);
+    // The number follows the drag; the head is rebuilt when the slider is let go ('change'),
+    // not on every step of a drag (a rebuild is a new rig).
+    input.addEventListener('input', () => {
+      output.textContent = parseFloat(input.value).toFixed(2);
+      row.classList.toggle('set', parseFloat(input.value) !== neutral);
+    });
+    input.addEventListener('change', () => {
+      const value = parseFloat(input.value);
+      if (kind === 'conformation') {
+        if (value === neutral) delete this.head.conformation[name];
+        else this.head.conformation[name] = value;
+      } else {
+        while (this.head.identity.length <= index) this.head.identity.push(0);
+        this.head.identity[index] = value;
+      }
+      this.showHeadSlider(entry);
+      this.requestHead(this.headBody());
+    });
+  }
+
+  headValue(entry) {
+    return entry.kind === 'conformation' ? (entry.name in this.head.conformation ? this.head.conformation[entry.name] : entry.neutral)
+      : (this.head.identity[entry.index] || 0);
+  }
+
+  showHeadSlider(entry) {
+    const value = this.headValue(entry);
+    entry.input.value = value;
+    entry.output.textContent = value.toFixed(2);
+    entry.row.classList.toggle('set', value !== entry.neutral);
+  }
+
+  showHead() { for (const s of this.headSliders) this.showHeadSlider(s); }
+
+  headBody() {
+    const identity = this.head.identity.slice();
+    while (identity.length && identity[identity.length - 1] === 0) identity.pop();
+    return {conformation: {...this.head.conformation}, identity};
+  }
+
+  // One head request at a time; the newest waits, the ones between are dropped (as poses are).
+  requestHead(body) {
+    this.headPending = body;
+    this.pumpHead();
+  }
+
+  async pumpHead() {
+    if (this.headInFlight || this.headPending === null) return;
+    const body = this.headPending;
+    this.headPending = null;
+    this.headInFlight = true;
+    try {
+      const reply = await postJson('/api/head', body);
+      const rest = new Float32Array(await getBinary('/api/mesh/positions'));
+      await this.face.setRest(rest);
+      this.head = {conformation: reply.conformation, identity: reply.identity};
+      this.headGeneration = reply.generation;
+      this.showHead();
+      this.face.submit(this.expression());
+      say(`new head: rig built in ${reply.build_ms.toFixed(0)} ms`);
+    } catch (error) {
+      reportError(error);
+    } finally {
+      this.headInFlight = false;
+    }
+    this.pumpHead();
+  }
+
+  // For the tests: no head change waiting or in flight.
+  headIdle() { return !this.headInFlight && this.headPending === null; }
 }

@@ -150,6 +150,106 @@ try {
   await page.screenshot({path: path.join(work, 'pose-jaw-muscles.png')});
   await page.uncheck('#muscles');
 
+  // The head: a conformation slider and an identity slider, dragged and let go, rebuild the rig
+  // on a new head (POST /api/head); the face takes the new rest and keeps its pose (the jaw,
+  // open above), on both posing paths. Waits are for states (nothing in flight, frame drawn).
+  const pixelsChanged = (a, b) => page.evaluate(async ([a, b]) => {
+    const load = async (data) => { const img = new Image(); img.src = 'data:image/png;base64,' + data; await img.decode(); return img; };
+    const [ia, ib] = await Promise.all([load(a), load(b)]);
+    const c = document.createElement('canvas'); c.width = ia.width; c.height = ia.height;
+    const g = c.getContext('2d');
+    g.drawImage(ia, 0, 0); const da = g.getImageData(0, 0, c.width, c.height).data;
+    g.drawImage(ib, 0, 0); const db = g.getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < da.length; i += 4) if (Math.abs(da[i] - db[i]) + Math.abs(da[i + 1] - db[i + 1]) + Math.abs(da[i + 2] - db[i + 2]) > 30) ++n;
+    return n / (c.width * c.height);
+  }, [a.toString('base64'), b.toString('base64')]);
+  const faceBox = () => page.evaluate(() => {
+    const {face, info} = window.studio;
+    const canvas = face.renderer.domElement.getBoundingClientRect();
+    const xs = [], ys = [];
+    for (const l of info.mesh.landmarks.slice(0, 68)) {
+      const p = face.screenPoint(l.vertex);
+      xs.push(canvas.left + p.x * canvas.width); ys.push(canvas.top + p.y * canvas.height);
+    }
+    const pad = 30;
+    return {x: Math.min(...xs) - pad, y: Math.min(...ys) - pad,
+            width: Math.max(...xs) - Math.min(...xs) + 2 * pad, height: Math.max(...ys) - Math.min(...ys) + 2 * pad};
+  });
+  const settled = (generation) => page.waitForFunction((g) => {
+    const {face, pose} = window.studio;
+    return pose.headGeneration >= g && pose.headIdle() && !face.inFlight && face.pending === null && !face.dirty;
+  }, generation, {timeout: 30000});
+  const dragTo = async (selector, fraction) => {
+    const handle = page.locator(selector);
+    await handle.scrollIntoViewIfNeeded();
+    const b = await handle.boundingBox();
+    await page.mouse.move(b.x + b.width / 2, b.y + b.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(b.x + b.width * fraction, b.y + b.height / 2, {steps: 6});
+    await page.mouse.up();
+  };
+  const restOf = () => page.evaluate(() => Array.from(window.studio.face.rest));
+  const maxDiff = (a, b) => a.reduce((m, v, i) => Math.max(m, Math.abs(v - b[i])), 0);
+  const lipPosed = () => page.evaluate(() => {
+    const {face, info} = window.studio;
+    const v = info.mesh.landmarks[57].vertex;  // the lower lip's outer centre
+    return Math.hypot(...[0, 1, 2].map((c) => face.position.array[3 * v + c] - face.rest[3 * v + c]));
+  });
+  const generation0 = await page.evaluate(() => window.studio.pose.headGeneration);
+  const rest0 = await restOf();
+  const headBox = await faceBox();
+  const face0 = await page.screenshot({clip: headBox});
+  await page.click('#pose-conformation > summary');
+  await dragTo('input[data-kind="conformation"][data-name="face_width"]', 0.95);
+  await settled(generation0 + 1);
+  const conformed = await page.evaluate(() => window.studio.pose.head.conformation.face_width);
+  check('the conformation slider sets face_width', conformed > 1.05, String(conformed));
+  const rest1 = await restOf();
+  check('a conformation change gives the face a new rest head', maxDiff(rest0, rest1) > 0.05, String(maxDiff(rest0, rest1)));
+  check('the pose is applied again on the new head (server)', (await lipPosed()) > 0.05, String(await lipPosed()));
+  const face1 = await page.screenshot({clip: headBox});
+  const conformedPixels = await pixelsChanged(face0, face1);
+  check('the conformation slider changes the face pixels', conformedPixels > 0.01, `${(100 * conformedPixels).toFixed(1)}% of the face's box`);
+
+  // The morph-target path: its targets are computed again for the new head.
+  await page.selectOption('#deform-mode', 'morph');
+  await page.waitForFunction(() => window.studio.face.mode === 'morph' && window.studio.face.morphs);
+  const oldMorphs = await page.evaluate(() => { window.oldMorphs = window.studio.face.morphs; return !!window.oldMorphs; });
+  await page.click('#pose-identity > summary');
+  await dragTo('input[data-kind="identity"][data-name="identity_1"]', 0.98);
+  await settled(generation0 + 2);
+  const weight = await page.evaluate(() => window.studio.pose.head.identity[0]);
+  check('the identity slider sets mode 1', weight > 2, String(weight));
+  check('the morph targets are recomputed for the new head', oldMorphs &&
+        await page.evaluate(() => window.studio.face.morphs && window.studio.face.morphs !== window.oldMorphs));
+  check('the pose is applied again on the new head (morph targets)', (await lipPosed()) > 0.05, String(await lipPosed()));
+  const face2 = await page.screenshot({clip: headBox});
+  const identityPixels = await pixelsChanged(face1, face2);
+  check('the identity slider changes the face pixels', identityPixels > 0.01, `${(100 * identityPixels).toFixed(1)}% of the face's box`);
+  // The panel with both groups open, tall enough to show them whole.
+  await page.click('summary:has-text("Jaw")');
+  await page.setViewportSize({width: 1100, height: 1500});
+  await page.locator('#pose-identity input[data-name="identity_10"]').scrollIntoViewIfNeeded();
+  await page.waitForFunction(() => !window.studio.face.dirty);
+  await page.screenshot({path: path.join(work, 'pose-head.png')});
+  await page.setViewportSize({width: 1100, height: 720});
+  await page.click('summary:has-text("Jaw")');
+
+  // A random identity from a seed sets every mode; the resets bring back the studio's head.
+  await page.fill('#identity-seed', '7');
+  await page.click('#identity-random');
+  await settled(generation0 + 3);
+  const drawn = await page.evaluate(() => window.studio.pose.head.identity);
+  check('a random identity sets every mode', drawn.length > 10 && drawn.every(Number.isFinite), String(drawn.length));
+  await page.click('#identity-reset');
+  await settled(generation0 + 4);
+  await page.click('#conformation-reset');
+  await settled(generation0 + 5);
+  check('the resets bring back the neutral head', maxDiff(rest0, await restOf()) < 1e-4, String(maxDiff(rest0, await restOf())));
+  await page.selectOption('#deform-mode', 'server');
+  await page.waitForFunction(() => window.studio.face.mode === 'server');
+
   // Say a sentence: the voice plays (Web Audio) and the face follows its clock.
   await page.click('#pose-reset');
   await page.click('nav button[data-panel="say"]');

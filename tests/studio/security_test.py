@@ -145,6 +145,9 @@ try:
                                 ("Sec-Fetch-Site cross-site", {**JSON, "Sec-Fetch-Site": "cross-site"}, None)]:
         status, data, _ = request(port, "POST", "/api/scene", body, headers, host)
         refused(what, status, 403, data)
+        # A new head from another site would rebuild the rig: refused before the body is read.
+        status, data, _ = request(port, "POST", "/api/head", b'{"conformation": {"face_width": 1.1}}', headers, host)
+        refused(what + " (POST /api/head)", status, 403, data)
         for target in ["/api/info", "/", "/three/build/three.module.js"]:  # the page and three.js too
             status, data, _ = request(port, "GET", target, None, {k: v for k, v in headers.items() if k != "Content-Type"}, host)
             refused(what + " (GET " + target + ")", status, 403, data)
@@ -179,6 +182,36 @@ try:
     check("unknown parameter named", b"jaw_opn" in data, repr(data[:200]))
     status, data, _ = request(port, "POST", "/api/deform", b"\0\0\0\0", {"Content-Type": "application/octet-stream"})
     refused("wrong pose size", status, 400, data)
+    # A new head (the Pose panel's Conformation and Identity): 400 naming the field.
+    status, data, _ = request(port, "POST", "/api/head", b"{not json", JSON)
+    refused("head: malformed JSON", status, 400, data)
+    status, data, _ = request(port, "POST", "/api/head", b'{"conformation": {}}', {"Content-Type": "text/plain"})
+    refused("head: not JSON", status, 415, data)
+    for what, head, field in [
+            ("conformation out of range", {"conformation": {"face_width": 1.5}}, b"head.conformation.face_width"),
+            ("conformation below range", {"conformation": {"nose_tip": -1}}, b"head.conformation.nose_tip"),
+            ("unknown conformation", {"conformation": {"face_wdth": 1}}, b"head.conformation.face_wdth"),
+            ("conformation not a number", {"conformation": {"face_width": "wide"}}, b"head.conformation.face_width"),
+            ("conformation not an object", {"conformation": [1]}, b"head.conformation"),
+            ("identity out of range", {"identity": [0, 9]}, b"head.identity[1]"),
+            ("identity not a number", {"identity": [None]}, b"head.identity[0]"),
+            ("too many identity weights", {"identity": [0] * 1000}, b"head.identity"),
+            ("identity not an array", {"identity": {"0": 1}}, b"head.identity"),
+            ("negative seed", {"identity_seed": -1}, b"head.identity_seed"),
+            ("seed and weights", {"identity_seed": 1, "identity": [1]}, b"head.identity_seed"),
+            ("unknown field", {"shape": 1}, b"head.shape"),
+            ("not an object", [1, 2], b"head")]:
+        status, data, _ = request(port, "POST", "/api/head", json.dumps(head).encode(), JSON)
+        refused("head: " + what, status, 400, data)
+        check("head: " + what + " names " + field.decode(), field in data, repr(data[:200]))
+    status, data, _ = request(port, "POST", "/api/head", json.dumps({"conformation": {"face_width": 1.1}, "identity": [1, -1]}).encode(), JSON)
+    reply = json.loads(data) if status == 200 else {}
+    check("head: a good one", status == 200 and reply.get("identity") == [1, -1] and reply.get("build_ms", 0) > 0, f"{status} {data[:200]!r}")
+    status, data, _ = request(port, "POST", "/api/head", json.dumps({"identity_seed": 3}).encode(), JSON)
+    reply = json.loads(data) if status == 200 else {}
+    check("head: a seed draws the weights", status == 200 and len(reply.get("identity", [])) > 10, f"{status} {data[:200]!r}")
+    status, data, _ = request(port, "POST", "/api/head", b"{}", JSON)
+    check("head: back to neutral", status == 200, f"{status} {data[:200]!r}")
     for voice in ["../../../../etc/passwd", "/etc/passwd", "en-us; rm -rf /", ""]:
         status, data, _ = request(port, "POST", "/api/say", json.dumps({"text": "hi", "voice": voice}).encode(), JSON)
         refused("voice " + repr(voice), status, 400, data)

@@ -7,6 +7,8 @@
 #include "commands/commands.h"
 #include "commands/rig_common.h"
 #include "facies/core/data_dir.h"
+#include "facies/core/error.h"
+#include "facies/model/morphable_head.h"
 #include "studio/studio_server.h"
 
 #ifndef FACIES_THREE_JS_DIR
@@ -33,7 +35,16 @@ void RunStudio(const StudioFlags& flags) {
   options.web = DataDir() / "studio";
   options.three = FACIES_THREE_JS_DIR;
   options.Check();
-  studio::StudioServer server(options, LoadRig(flags.mesh, flags.rig));
+  // The Pose panel's Identity group: the morphable model's modes, for the built-in head only.
+  std::unique_ptr<MorphableHead> identity;
+  if (flags.mesh.empty()) {
+    try {
+      identity = std::make_unique<MorphableHead>(MorphableHead::Load());
+    } catch (const Error& e) {
+      std::fprintf(stderr, "facies studio: no identity modes (%s)\n", e.what());
+    }
+  }
+  studio::StudioServer server(options, LoadRig(flags.mesh, flags.rig), std::move(identity));
   const std::string url = server.Bind();
   std::printf("facies studio: %s (project %s; Ctrl-C stops it)\n", url.c_str(),
               std::filesystem::absolute(flags.project).lexically_normal().c_str());

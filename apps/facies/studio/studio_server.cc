@@ -2,7 +2,9 @@
 
 #include <httplib.h>
 
+#include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <nlohmann/json.hpp>
 
 #include "facies/core/error.h"
@@ -14,6 +16,7 @@
 #include "studio/studio_capture.h"
 #endif
 #include "studio/studio_face.h"
+#include "studio/studio_head.h"
 #include "studio/studio_speech.h"
 #include "studio/studio_timeline.h"
 
@@ -90,10 +93,25 @@ void StudioOptions::Check() const {
 }
 
 struct StudioServer::State {
-  State(const StudioOptions& o, Rig rig) : options(o), project(o.project), face(std::move(rig)) {}
+  State(const StudioOptions& o, Rig rig, std::unique_ptr<MorphableHead> identity)
+      : options(o), project(o.project), head(rig, std::move(identity)) {
+    head_now = {{"conformation", nlohmann::json::object()}, {"identity", nlohmann::json::array()}};
+    face = std::make_shared<const StudioFace>(std::move(rig));
+  }
+  // The face posed now. A request takes its own reference for as long as it runs, so a head
+  // change (which swaps in a new face) never pulls the rig out from under it.
+  std::shared_ptr<const StudioFace> Face() const {
+    std::lock_guard lock(face_mutex);
+    return face;
+  }
   StudioOptions options;
   ProjectDir project;
-  StudioFace face;
+  StudioHead head;
+  mutable std::mutex face_mutex;  // guards face and head_now
+  std::shared_ptr<const StudioFace> face;
+  nlohmann::json head_now;  // the head's values, as /api/head last set them
+  int head_generation = 0;
+  std::mutex head_build_mutex;  // one new head built at a time
   StudioSpeech speech;
   ExportProgress progress;
   std::mutex export_mutex;  // one export at a time (a video renders on all cores)
@@ -102,8 +120,9 @@ struct StudioServer::State {
   int port = 0;
 };
 
-StudioServer::StudioServer(const StudioOptions& options, Rig rig)
-    : state_(std::make_unique<State>(options, std::move(rig))) {
+StudioServer::StudioServer(const StudioOptions& options, Rig rig,
+                           std::unique_ptr<MorphableHead> identity)
+    : state_(std::make_unique<State>(options, std::move(rig), std::move(identity))) {
   options.Check();
 }
 
@@ -171,35 +190,43 @@ std::string StudioServer::Bind() {
   server.set_file_extension_and_mimetype_mapping("mjs", "text/javascript");
 
   server.Get("/api/info", Guarded([&s](const httplib::Request&, httplib::Response& res) {
-               nlohmann::json info = s.face.Info();
+               nlohmann::json info = s.Face()->Info();
+               info["head"] = s.head.Info();
+               {
+                 std::lock_guard lock(s.face_mutex);
+                 info["head"]["now"] = s.head_now;
+                 info["head"]["generation"] = s.head_generation;
+               }
                info["project"] = s.project.root().string();
                info["max_upload_bytes"] = s.options.max_upload_bytes;
                info["capture"] = FACIES_WITH_CAPTURE != 0;
                res.set_content(info.dump(), kJson);
              }));
   server.Get("/api/mesh/indices", Guarded([&s](const httplib::Request&, httplib::Response& res) {
-               res.set_content(s.face.Indices(), kBinary);
+               res.set_content(s.Face()->Indices(), kBinary);
              }));
   server.Get("/api/mesh/colors", Guarded([&s](const httplib::Request&, httplib::Response& res) {
-               res.set_content(s.face.Colors(), kBinary);
+               res.set_content(s.Face()->Colors(), kBinary);
              }));
   server.Get("/api/mesh/positions", Guarded([&s](const httplib::Request&, httplib::Response& res) {
-               res.set_content(s.face.RestPositions(), kBinary);
+               res.set_content(s.Face()->RestPositions(), kBinary);
              }));
   server.Get("/api/muscles", Guarded([&s](const httplib::Request&, httplib::Response& res) {
-               res.set_content(s.face.Muscles().dump(), kJson);
+               res.set_content(s.Face()->Muscles().dump(), kJson);
              }));
   server.Get("/api/morphs", Guarded([&s](const httplib::Request&, httplib::Response& res) {
-               res.set_content(s.face.MorphTargets(), kBinary);
+               const auto face = s.Face();
+               res.set_content(face->MorphTargets(), kBinary);
              }));
   // A pose: JSON (an expression) or the Float32 values of every parameter; the reply is the
   // posed positions (Float32), the deform time in X-Facies-Deform-Ms.
   server.Post("/api/deform", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
+                const auto face = s.Face();
                 const RigParams params = req.get_header_value("Content-Type") == kBinary
-                                             ? s.face.FromBinary(req.body)
-                                             : s.face.Expression(JsonBody(req));
+                                             ? face->FromBinary(req.body)
+                                             : face->Expression(JsonBody(req));
                 double ms = 0.0;
-                res.set_content(s.face.Deform(params, &ms), kBinary);
+                res.set_content(face->Deform(params, &ms), kBinary);
                 char buffer[32];
                 std::snprintf(buffer, sizeof(buffer), "%.3f", ms);
                 res.set_header("X-Facies-Deform-Ms", buffer);
@@ -207,14 +234,43 @@ std::string StudioServer::Bind() {
   // An expression's parameter values (the morph-target path poses with them on the page).
   server.Post("/api/expression", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
                 res.set_content(
-                    nlohmann::json{{"values", s.face.Expression(JsonBody(req)).values}}.dump(),
+                    nlohmann::json{{"values", s.Face()->Expression(JsonBody(req)).values}}.dump(),
                     kJson);
               }));
+  // A new rest head (the Pose panel's Conformation and Identity groups): a rig built on it
+  // and swapped in; posing goes on with the face before until then. The reply: the head's
+  // values (the identity's weights drawn, for a seed), the build time, the generation.
+  server.Post("/api/head", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
+                const HeadRequest request = s.head.Parse(JsonBody(req));
+                std::lock_guard build(s.head_build_mutex);
+                const auto start = std::chrono::steady_clock::now();
+                Rig rig = s.head.Build(request);
+                const auto built = std::chrono::steady_clock::now();
+                auto face = std::make_shared<const StudioFace>(std::move(rig));
+                const auto ms = [](auto a, auto b) {
+                  return std::chrono::duration<double, std::milli>(b - a).count();
+                };
+                nlohmann::json conformation = nlohmann::json::object();
+                for (const auto& [name, value] : request.conformation) conformation[name] = value;
+                std::vector<float> identity(request.identity.data(),
+                                            request.identity.data() + request.identity.size());
+                while (!identity.empty() && identity.back() == 0.0f) identity.pop_back();
+                nlohmann::json reply = {{"conformation", conformation}, {"identity", identity}};
+                {
+                  std::lock_guard lock(s.face_mutex);
+                  std::swap(s.face, face);  // the face before is let go out of the lock
+                  s.head_now = reply;
+                  reply["generation"] = ++s.head_generation;
+                }
+                reply["build_ms"] = ms(start, built);
+                reply["total_ms"] = ms(start, std::chrono::steady_clock::now());
+                res.set_content(reply.dump(), kJson);
+              }));
   server.Post("/api/say", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
-                res.set_content(s.speech.Say(JsonBody(req), s.face.rig()).dump(), kJson);
+                res.set_content(s.speech.Say(JsonBody(req), s.Face()->rig()).dump(), kJson);
               }));
   server.Post("/api/sample", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
-                res.set_content(SampleTimeline(JsonBody(req), s.face.rig()).dump(), kJson);
+                res.set_content(SampleTimeline(JsonBody(req), s.Face()->rig()).dump(), kJson);
               }));
   server.Get("/api/files", Guarded([&s](const httplib::Request&, httplib::Response& res) {
                res.set_content(nlohmann::json{{"files", s.project.List()}}.dump(), kJson);
@@ -236,7 +292,7 @@ std::string StudioServer::Bind() {
       }));
   server.Get("/api/scene", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
                res.set_content(
-                   OpenTimeline(s.project, req.get_param_value("path"), s.face.rig()).dump(),
+                   OpenTimeline(s.project, req.get_param_value("path"), s.Face()->rig()).dump(),
                    kJson);
              }));
   server.Post("/api/scene", Guarded([&s](const httplib::Request& req, httplib::Response& res) {
@@ -246,7 +302,7 @@ std::string StudioServer::Bind() {
                 std::unique_lock lock(s.export_mutex, std::try_to_lock);
                 if (!lock.owns_lock())
                   throw HttpError(409, "an export is running; wait for it to finish");
-                res.set_content(ExportTimeline(s.project, JsonBody(req), s.face.rig(),
+                res.set_content(ExportTimeline(s.project, JsonBody(req), s.Face()->rig(),
                                                s.speech.Last(), &s.progress)
                                     .dump(),
                                 kJson);

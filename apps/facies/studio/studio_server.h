@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "facies/model/morphable_head.h"
 #include "facies/rig/rig.h"
 
 namespace facies::studio {
@@ -25,7 +26,10 @@ struct StudioOptions {
 
 class StudioServer {
  public:
-  StudioServer(const StudioOptions& options, Rig rig);
+  // `identity`: the morphable head whose modes the Pose panel's Identity group sets, where the
+  // rig's head is the built-in one; null turns the group off.
+  StudioServer(const StudioOptions& options, Rig rig,
+               std::unique_ptr<MorphableHead> identity = nullptr);
   ~StudioServer();
   // Binds the port (throws facies::Error when it cannot) and returns the address to open,
   // with the token when there is one.
