@@ -180,13 +180,21 @@ export class FaceView {
     this.dirty = true;
   }
 
-  // A new rest head (the same topology: the buffers stay): the morph targets, when they are the
-  // posing path, are fetched again first (the server computes them for the new rig), so that
-  // rest and targets always belong to one head; the caller poses again.
-  async setRest(rest) {
+  // A new rest head (the same topology: the buffers stay) and its muscles: the morph targets,
+  // when they are the posing path, are fetched again first (the server computes them for the
+  // new rig), so that rest and targets always belong to one head; the caller poses again.
+  async setRest(rest, muscles) {
     const morphs = this.mode === 'morph' ? parseMorphs(await getBinary('/api/morphs'), this.info.params) : null;
     this.rest = rest;
     this.morphs = morphs;
+    // The muscle overlay, drawn on the new head's muscles.
+    const visible = this.overlay.visible;
+    this.scene.remove(this.overlay);
+    this.overlay.geometry.dispose();
+    this.overlay = this.makeOverlay(muscles);
+    this.overlay.visible = visible;
+    this.scene.add(this.overlay);
+    this.dirty = true;
   }
 
   async setMode(mode) {

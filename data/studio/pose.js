@@ -3,7 +3,7 @@
 // Conformation (Parke's parameters) and Identity (the morphable head's leading modes) change
 // the rest head instead: on a slider's release the server builds a new rig on the new head
 // (POST /api/head), the face takes its rest positions and the pose is applied again.
-import {getBinary, postJson, reportError, say} from '/api.js';
+import {getBinary, getJson, postJson, reportError, say} from '/api.js';
 
 export class PosePanel {
   constructor(info, face) {
@@ -252,8 +252,8 @@ export class PosePanel {
     this.headInFlight = true;
     try {
       const reply = await postJson('/api/head', body);
-      const rest = new Float32Array(await getBinary('/api/mesh/positions'));
-      await this.face.setRest(rest);
+      const [rest, muscles] = await Promise.all([getBinary('/api/mesh/positions'), getJson('/api/muscles')]);
+      await this.face.setRest(new Float32Array(rest), muscles);
       this.head = {conformation: reply.conformation, identity: reply.identity};
       this.headGeneration = reply.generation;
       this.showHead();

@@ -197,6 +197,7 @@ try {
     return Math.hypot(...[0, 1, 2].map((c) => face.position.array[3 * v + c] - face.rest[3 * v + c]));
   });
   const generation0 = await page.evaluate(() => window.studio.pose.headGeneration);
+  const overlay0 = await page.evaluate(() => Array.from(window.studio.face.overlay.geometry.getAttribute('position').array));
   const rest0 = await restOf();
   const headBox = await faceBox();
   const face0 = await page.screenshot({clip: headBox});
@@ -224,6 +225,12 @@ try {
   check('the morph targets are recomputed for the new head', oldMorphs &&
         await page.evaluate(() => window.studio.face.morphs && window.studio.face.morphs !== window.oldMorphs));
   check('the pose is applied again on the new head (morph targets)', (await lipPosed()) > 0.05, String(await lipPosed()));
+  check('the muscle overlay follows the new head', await page.evaluate(async (first) => {
+    const lines = window.studio.face.overlay.geometry.getAttribute('position').array;
+    const muscles = await (await fetch('/api/muscles')).json();
+    const now = muscles.flatMap((m) => m.segments);
+    return now.every((v, i) => Math.abs(v - lines[i]) < 1e-4) && now.some((v, i) => Math.abs(v - first[i]) > 1e-3);
+  }, overlay0));
   const face2 = await page.screenshot({clip: headBox});
   const identityPixels = await pixelsChanged(face1, face2);
   check('the identity slider changes the face pixels', identityPixels > 0.01, `${(100 * identityPixels).toFixed(1)}% of the face's box`);
