@@ -261,6 +261,11 @@ export class PosePanel {
       say(`new head: rig built in ${reply.build_ms.toFixed(0)} ms`);
     } catch (error) {
       reportError(error);
+      // The sliders go back to the head the face has (the one the server last built).
+      if (this.headPending === null) {
+        const now = await getJson('/api/info').then((info) => info.head.now).catch(() => null);
+        if (now) { this.head = {conformation: now.conformation, identity: now.identity}; this.showHead(); }
+      }
     } finally {
       this.headInFlight = false;
     }

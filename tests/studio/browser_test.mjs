@@ -256,6 +256,15 @@ try {
   check('the resets bring back the neutral head', maxDiff(rest0, await restOf()) < 1e-4, String(maxDiff(rest0, await restOf())));
   await page.selectOption('#deform-mode', 'server');
   await page.waitForFunction(() => window.studio.face.mode === 'server');
+  // A refused head (400, the field named in the page's message) leaves the face's head and
+  // puts the sliders back.
+  await page.evaluate(() => { window.studio.pose.head.conformation.face_width = 9; window.studio.pose.requestHead(window.studio.pose.headBody()); });
+  await page.waitForFunction(() => /head\.conformation\.face_width/.test(document.getElementById('message').textContent));
+  await page.waitForFunction(() => window.studio.pose.headIdle());
+  const refusedHead = await page.evaluate(() => ({generation: window.studio.pose.headGeneration,
+    slider: document.querySelector('input[data-kind="conformation"][data-name="face_width"]').value}));
+  check('a refused head changes nothing', refusedHead.generation === generation0 + 5 && Math.abs(Number(refusedHead.slider) - 1) < 0.002,
+        JSON.stringify(refusedHead));
 
   // Say a sentence: the voice plays (Web Audio) and the face follows its clock.
   await page.click('#pose-reset');
