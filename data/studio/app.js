@@ -5,6 +5,7 @@ import {PosePanel} from '/pose.js';
 import {SayPanel} from '/say.js';
 import {TimelinePanel} from '/timeline.js';
 import {CapturePanel} from '/capture.js';
+import {LivePanel} from '/live.js';
 
 async function start() {
   const [info, rest, indices, colors, muscles] = await Promise.all([
@@ -15,6 +16,7 @@ async function start() {
   const pose = new PosePanel(info, face);
   const timeline = new TimelinePanel(info, face, pose);
   const speech = new SayPanel(info, face, timeline);
+  const live = new LivePanel(info, face, timeline);
   const capture = info.capture ? new CapturePanel(info, face) : null;
   if (capture) document.getElementById('tab-capture').classList.remove('hidden');
 
@@ -43,7 +45,7 @@ async function start() {
   setInterval(() => { if (face.stats.updates) showStats(face.stats); }, 500);  // decays to 0 when idle
   stats.textContent = `${info.params.length} parameters · ${info.mesh.vertices} vertices`;
   // For the tests and the console: the panels and the face's measurements.
-  window.studio = {info, face, pose, timeline, speech, capture, ready: true};
+  window.studio = {info, face, pose, timeline, speech, live, capture, ready: true};
 }
 
 start().catch((error) => { reportError(error); console.error(error); });

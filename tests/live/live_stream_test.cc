@@ -180,6 +180,27 @@ TEST(LiveStreamTest, LinesComeOverTheWebSocketAndPostSay) {
   EXPECT_EQ(post("Hi.", "http://evil.example").first, 403);
   EXPECT_EQ(post("Hi.", "http://localhost:8420").first, 202);
   EXPECT_EQ(post("   ", "").first, 400);
+  // A WebSocket opened by a page of this machine (the studio's, http://127.0.0.1:<its port>) is
+  // let in; one from another site, or a name that only begins like a loopback one, is refused.
+  auto upgrade = [&](const std::string& origin) {
+    asio::io_context io;
+    websocket::stream<beast::tcp_stream> ws(io);
+    asio::ip::tcp::resolver resolver(io);
+    ws.next_layer().connect(resolver.resolve("127.0.0.1", std::to_string(streamer.server_port())));
+    ws.set_option(websocket::stream_base::decorator(
+        [origin](websocket::request_type& request) { request.set(http::field::origin, origin); }));
+    websocket::response_type response;
+    beast::error_code ec;
+    ws.handshake(response, "127.0.0.1:" + std::to_string(streamer.server_port()), "/", ec);
+    if (!ec) return std::string("accepted");
+    return ec == websocket::error::upgrade_declined ? std::string("declined") : ec.message();
+  };
+  EXPECT_EQ(upgrade("http://127.0.0.1:8421"), "accepted");
+  EXPECT_EQ(upgrade("http://localhost:8421"), "accepted");
+  EXPECT_EQ(upgrade("http://evil.example"), "declined");
+  EXPECT_EQ(upgrade("http://127.0.0.1.evil.example"), "declined");
+  EXPECT_EQ(upgrade("http://localhost.evil.example:8421"), "declined");
+  EXPECT_EQ(post("Hi.", "http://127.0.0.1.evil.example").first, 403);
   // The lines said (the WebSocket's first: it was sent before the posts).
   streamer.Close();
   const LiveSummary summary = streamer.Run();

@@ -1,7 +1,8 @@
 // facies studio in Debian's chromium, headless (CTest studio.Browser): the page loads with no
 // console error; dragging the jaw slider changes the mouth's pixels (and measures the update
 // rate of both posing paths); a sentence plays with its animation as long as its audio; a key
-// added on the timeline is in the saved scene file; an export writes its GLB. Screenshots of
+// added on the timeline is in the saved scene file; an export writes its GLB; the Live panel
+// plays `facies live --ws 0` (frames and sound in order, the mouth moving). Screenshots of
 // each panel go to WORK_DIR. Usage: node browser_test.mjs FACIES WORK_DIR. Exit 77: skipped
 // (no chromium, or playwright-core not installed: npm ci --prefix tests/studio).
 import {spawn} from 'node:child_process';
@@ -332,6 +333,72 @@ try {
   await page.waitForFunction(() => window.studio.timeline.exported, null, {timeout: 20000});
   check('the export wrote its GLB', fs.existsSync(path.join(project, 'exports', 'test.glb')));
   await page.screenshot({path: path.join(work, 'timeline.png')});
+
+  // Live: `facies live --no-stdin --ws 0` on an ephemeral port; the Live panel connects, a line
+  // is sent over its WebSocket, and the page plays the frames and their sound in order while the
+  // face moves. Rates and the clock's offsets are measured and printed, not asserted.
+  {
+    const liveServer = spawn(facies, ['live', '--no-stdin', '--ws', '0'], {stdio: ['ignore', 'ignore', 'pipe']});
+    try {
+      const address = await new Promise((resolve, reject) => {
+        const lines = createInterface({input: liveServer.stderr});
+        lines.on('line', (line) => { const m = line.match(/ws:\/\/[\d.]+:\d+\//); if (m) resolve(m[0]); });
+        liveServer.once('exit', (code) => reject(new Error(`facies live exited with ${code}`)));
+      });
+      // The face at rest, and the mouth's pixels there.
+      await page.evaluate(async () => {
+        const {face, timeline, info} = window.studio;
+        timeline.stop();
+        face.submit(new Float32Array(info.params.length));
+        await new Promise((done) => { const poll = () => (!face.inFlight && face.pending === null ? done() : setTimeout(poll, 10)); poll(); });
+      });
+      await page.waitForTimeout(200);
+      const liveBox = await mouthBox();
+      const rest = await page.screenshot({clip: liveBox});
+      await page.click('nav button[data-panel="live"]');
+      await page.fill('#live-address', address);
+      await page.click('#live-connect');
+      await page.waitForFunction(() => window.studio.live.stats.hello && window.studio.live.stats.frames > 30);
+      await page.fill('#live-text', 'Hello there, I am a face made of muscles, speaking live.');
+      await page.click('#live-send');
+      // Screenshots of the mouth while the line is heard, until one differs from the rest pose.
+      await page.waitForFunction(() => window.studio.live.shown && window.studio.live.shown.line === 1, null, {timeout: 20000});
+      let moved = false, shots = 0;
+      while (!moved && shots < 40 && await page.evaluate(() => window.studio.live.shown.line === 1)) {
+        shots += 1;
+        moved = !(await page.screenshot({clip: liveBox})).equals(rest);
+      }
+      await page.screenshot({path: path.join(work, 'live.png')});
+      check('the mouth\'s pixels change while the live line is heard', moved, `${shots} screenshots`);
+      // The line heard to its end (frames of line 0 again), then the stream's measurements.
+      await page.waitForFunction(() => { const s = window.studio.live.stats; return s.speakingFrames > 0 && window.studio.live.shown.line === 0; }, null, {timeout: 30000});
+      const live = await page.evaluate(async () => {
+        const l = window.studio.live, s = l.stats;
+        const t0 = performance.now(), frames0 = s.frames;
+        await new Promise((done) => setTimeout(done, 1000));
+        const framesPerSecond = (s.frames - frames0) / ((performance.now() - t0) / 1000);
+        const status = document.getElementById('live-status').textContent;
+        const result = {hello: !!s.hello, frames: s.frames, chunks: s.chunks, lines: s.lines.map((x) => x.text),
+                        speakingFrames: s.speakingFrames, soundChunks: s.soundChunks, frameGaps: s.frameGaps,
+                        orderErrors: s.orderErrors, underruns: s.underruns, framesShown: s.framesShown,
+                        offsetMs: s.offsetMs, framesPerSecond, status};
+        l.disconnect();
+        return result;
+      });
+      measurements.live = live;
+      console.log('live:', JSON.stringify(live));
+      check('the Live panel got the hello, frames and their sound', live.hello && live.frames > 0 && live.chunks >= live.frames - 1,
+            `${live.frames} frames, ${live.chunks} sound chunks`);
+      check('frames came with no gap and each frame\'s sound after it', live.frameGaps === 0 && live.orderErrors === 0,
+            `${live.frameGaps} gaps, ${live.orderErrors} out of order`);
+      check('the line sent was said (its frames and a sound that is not silence)',
+            live.lines.length === 1 && /speaking live/.test(live.lines[0]) && live.speakingFrames > 0 && live.soundChunks > 0,
+            JSON.stringify(live.lines));
+      check('the status line shows the stream', /frames\/s received/.test(live.status) && /A\/V offset/.test(live.status), live.status);
+    } finally {
+      liveServer.kill('SIGTERM');
+    }
+  }
 
   // Capture: a photo uploaded, two points clicked on it, the project saved and opened again.
   if (await page.evaluate(() => window.studio.info.capture)) {

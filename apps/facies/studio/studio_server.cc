@@ -158,7 +158,9 @@ std::string StudioServer::Bind() {
       {"Cache-Control", "no-store"},
       {"Content-Security-Policy",
        "default-src 'self'; img-src 'self' data: blob:; media-src 'self' blob: data:; "
-       "style-src 'self'; frame-ancestors 'none'"},
+       "style-src 'self'; frame-ancestors 'none'; "
+       // The Live panel's WebSocket to `facies live --ws` on this machine (another port).
+       "connect-src 'self' ws://127.0.0.1:* ws://localhost:*"},
   });
   server.set_pre_routing_handler([&s](const httplib::Request& req, httplib::Response& res) {
     const std::string refusal = s.guard->Refusal(
