@@ -30,11 +30,12 @@ using tcp = asio::ip::tcp;
 constexpr size_t kMaxClientBacklog = 16384;
 
 // A page of another site must not make the server speak: a browser sends Origin with every
-// cross-site request, and only pages from this machine are let through.
+// cross-site request, and only pages from this machine are let through. "null" is refused: a
+// sandboxed frame or a data: page of any site sends it.
 bool LocalOrigin(beast::string_view origin) {
   if (origin.empty()) return true;
   for (const char* prefix : {"http://127.0.0.1", "http://localhost", "https://127.0.0.1",
-                             "https://localhost", "file://", "null"}) {
+                             "https://localhost", "file://"}) {
     const size_t n = std::char_traits<char>::length(prefix);
     if (origin.size() >= n && origin.substr(0, n) == prefix &&
         (origin.size() == n || origin[n] == ':' || origin[n] == '/'))

@@ -200,6 +200,7 @@ TEST(LiveStreamTest, LinesComeOverTheWebSocketAndPostSay) {
   EXPECT_EQ(upgrade("http://evil.example"), "declined");
   EXPECT_EQ(upgrade("http://127.0.0.1.evil.example"), "declined");
   EXPECT_EQ(upgrade("http://localhost.evil.example:8421"), "declined");
+  EXPECT_EQ(upgrade("null"), "declined");  // a sandboxed frame of any site
   EXPECT_EQ(post("Hi.", "http://127.0.0.1.evil.example").first, 403);
   // The lines said (the WebSocket's first: it was sent before the posts).
   streamer.Close();
