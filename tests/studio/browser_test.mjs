@@ -129,31 +129,7 @@ try {
   for (const mode of ['server', 'morph'])
     check(mode + ' path updates the face while dragging', measurements[mode].updates > 0,
           measurements[mode].updatesPerSecond.toFixed(1) + ' updates/s');
-  await page.evaluate(() => { const s = document.querySelector('input[data-name="jaw_open"]'); s.value = 0.85; });
-  const jaw = await page.evaluate(() => window.studio.pose.state.params.jaw_open);
-  check('jaw slider set', jaw > 0.5, String(jaw));
-  await page.waitForTimeout(200);
-  const after = await page.screenshot({clip: box});
-  const changed = await page.evaluate(async ([a, b]) => {
-    const load = async (data) => { const img = new Image(); img.src = 'data:image/png;base64,' + data; await img.decode(); return img; };
-    const [ia, ib] = await Promise.all([load(a), load(b)]);
-    const c = document.createElement('canvas'); c.width = ia.width; c.height = ia.height;
-    const g = c.getContext('2d');
-    g.drawImage(ia, 0, 0); const da = g.getImageData(0, 0, c.width, c.height).data;
-    g.drawImage(ib, 0, 0); const db = g.getImageData(0, 0, c.width, c.height).data;
-    let n = 0;
-    for (let i = 0; i < da.length; i += 4) if (Math.abs(da[i] - db[i]) + Math.abs(da[i + 1] - db[i + 1]) + Math.abs(da[i + 2] - db[i + 2]) > 30) ++n;
-    return n / (c.width * c.height);
-  }, [before.toString('base64'), after.toString('base64')]);
-  check('the jaw slider changes the mouth pixels', changed > 0.05, `${(100 * changed).toFixed(1)}% of the mouth's box`);
-  await page.check('#muscles');
-  await page.waitForTimeout(200);
-  await page.screenshot({path: path.join(work, 'pose-jaw-muscles.png')});
-  await page.uncheck('#muscles');
-
-  // The head: a conformation slider and an identity slider, dragged and let go, rebuild the rig
-  // on a new head (POST /api/head); the face takes the new rest and keeps its pose (the jaw,
-  // open above), on both posing paths. Waits are for states (nothing in flight, frame drawn).
+  // The share of pixels that differ between two screenshots (PNG buffers).
   const pixelsChanged = (a, b) => page.evaluate(async ([a, b]) => {
     const load = async (data) => { const img = new Image(); img.src = 'data:image/png;base64,' + data; await img.decode(); return img; };
     const [ia, ib] = await Promise.all([load(a), load(b)]);
@@ -165,6 +141,21 @@ try {
     for (let i = 0; i < da.length; i += 4) if (Math.abs(da[i] - db[i]) + Math.abs(da[i + 1] - db[i + 1]) + Math.abs(da[i + 2] - db[i + 2]) > 30) ++n;
     return n / (c.width * c.height);
   }, [a.toString('base64'), b.toString('base64')]);
+  await page.evaluate(() => { const s = document.querySelector('input[data-name="jaw_open"]'); s.value = 0.85; });
+  const jaw = await page.evaluate(() => window.studio.pose.state.params.jaw_open);
+  check('jaw slider set', jaw > 0.5, String(jaw));
+  await page.waitForTimeout(200);
+  const after = await page.screenshot({clip: box});
+  const changed = await pixelsChanged(before, after);
+  check('the jaw slider changes the mouth pixels', changed > 0.05, `${(100 * changed).toFixed(1)}% of the mouth's box`);
+  await page.check('#muscles');
+  await page.waitForTimeout(200);
+  await page.screenshot({path: path.join(work, 'pose-jaw-muscles.png')});
+  await page.uncheck('#muscles');
+
+  // The head: a conformation slider and an identity slider, dragged and let go, rebuild the rig
+  // on a new head (POST /api/head); the face takes the new rest and keeps its pose (the jaw,
+  // open above), on both posing paths. Waits are for states (nothing in flight, frame drawn).
   const faceBox = () => page.evaluate(() => {
     const {face, info} = window.studio;
     const canvas = face.renderer.domElement.getBoundingClientRect();
