@@ -109,7 +109,8 @@ TEST(ExpressionTargetsTest, ArkitShapesAgainstTheMeasuredOnes) {
   // The shapes that meet every target today (cosine >= 0.9, magnitude 0.8-1.25x, every
   // landmark moved > 2 mm within max(1.5 mm, 20%), normal sign on >= 80%); the others are in
   // docs/expressions.md with their measurements.
-  const std::set<std::string> passing = {"mouthFrown_L", "mouthFrown_R"};
+  const std::set<std::string> passing = {"eyeLookUp_L", "eyeLookUp_R", "mouthFrown_L",
+                                         "mouthFrown_R"};
   for (const ShapeReport& r : reports) {
     if (!r.modelled) continue;
     const ShapeComparison& c = r.before;
