@@ -403,11 +403,34 @@ namespace {
 // The jaw's pivots (left, the right one mirrored), opening angle and slides, fitted to the
 // examples of jawOpen, jawForward, jawLeft and jawRight: each evaluation builds the rig, as the
 // jaw's vertex weights follow its pivot.
+// An example's residual weight in the jaw's and the lids' fits: 1 / its RMS motion over the
+// area, so that each shape counts alike whatever its size, computed once per example. (The
+// muscle fit sums the same while it builds its offsets, in float per component: the shipped
+// rig is what that order gives.)
+double ExampleWeight(const ExampleShape& example, const ShapeArea& area) {
+  double norm2 = 0.0;
+  for (int v : area.vertices) norm2 += example.offsets.row(v).squaredNorm();
+  return 1.0 / std::sqrt(std::max(norm2 / area.vertices.size(), 1e-12));
+}
+
+// The rows of the area's vertices that are landmarks.
+std::vector<int32_t> LandmarkRows(const ShapeArea& area) {
+  std::vector<int32_t> rows;
+  for (size_t i = 0; i < area.vertices.size(); ++i) {
+    if (std::find(area.landmarks.begin(), area.landmarks.end(), area.vertices[i]) !=
+        area.landmarks.end())
+      rows.push_back(static_cast<int32_t>(i));
+  }
+  return rows;
+}
+
 class JawCost {
  public:
   JawCost(const RigSpec& seed, const Mesh& head, const std::vector<const ExampleShape*>& examples,
           const ShapeArea& area)
-      : seed_(seed), head_(head), examples_(examples), area_(area) {}
+      : seed_(seed), head_(head), examples_(examples), area_(area) {
+    for (const ExampleShape* example : examples_) weights_.push_back(ExampleWeight(*example, area));
+  }
   int NumResiduals() const {
     return static_cast<int>(examples_.size() * 3 * area_.vertices.size());
   }
@@ -416,11 +439,10 @@ class JawCost {
     Apply(params[0], &spec.jaw);
     const Rig rig = Rig::Build(spec, head_);
     int r = 0;
-    for (const ExampleShape* example : examples_) {
+    for (size_t e = 0; e < examples_.size(); ++e) {
+      const ExampleShape* example = examples_[e];
       const Positions made = *RigShapeForLabel(rig, example->label);
-      double norm2 = 0.0;
-      for (int v : area_.vertices) norm2 += example->offsets.row(v).squaredNorm();
-      const double weight = 1.0 / std::sqrt(std::max(norm2 / area_.vertices.size(), 1e-12));
+      const double weight = weights_[e];
       for (int v : area_.vertices) {
         for (int c = 0; c < 3; ++c) residuals[r++] = weight * (made(v, c) - example->offsets(v, c));
       }
@@ -443,6 +465,7 @@ class JawCost {
   const Mesh& head_;
   std::vector<const ExampleShape*> examples_;
   const ShapeArea& area_;
+  std::vector<double> weights_;  // per example (ExampleWeight)
 };
 
 // The jaw's and the lids' fits: a few parameters, each evaluation posing the examples.
@@ -461,12 +484,8 @@ class EyeCost {
  public:
   EyeCost(const Rig& restricted, const std::vector<const ExampleShape*>& examples,
           const ShapeArea& area)
-      : rig_(restricted), examples_(examples), area_(area) {
-    for (size_t i = 0; i < area.vertices.size(); ++i) {
-      if (std::find(area.landmarks.begin(), area.landmarks.end(), area.vertices[i]) !=
-          area.landmarks.end())
-        landmark_rows_.push_back(static_cast<int>(i));
-    }
+      : rig_(restricted), examples_(examples), area_(area), landmark_rows_(LandmarkRows(area)) {
+    for (const ExampleShape* example : examples_) weights_.push_back(ExampleWeight(*example, area));
   }
   static constexpr int kParams = 10;
   int NumResiduals() const {
@@ -477,11 +496,10 @@ class EyeCost {
     Apply(params[0], &eyes);
     const Rig rig = rig_.WithEyes(eyes);
     double* r = residuals;
-    for (const ExampleShape* example : examples_) {
+    for (size_t e = 0; e < examples_.size(); ++e) {
+      const ExampleShape* example = examples_[e];
       const Positions made = *RigShapeForLabel(rig, example->label);
-      double norm2 = 0.0;
-      for (int v : area_.vertices) norm2 += example->offsets.row(v).squaredNorm();
-      const double weight = 1.0 / std::sqrt(std::max(norm2 / area_.vertices.size(), 1e-12));
+      const double weight = weights_[e];
       auto error = [&](size_t i, int c) {
         return weight * (made(i, c) - example->offsets(area_.vertices[i], c));
       };
@@ -518,7 +536,8 @@ class EyeCost {
   const Rig& rig_;
   std::vector<const ExampleShape*> examples_;
   const ShapeArea& area_;
-  std::vector<int> landmark_rows_;
+  std::vector<int32_t> landmark_rows_;
+  std::vector<double> weights_;  // per example (ExampleWeight)
 };
 
 // The lids (their follow of the gaze, blink and squint shares and slides, the wide lift)
@@ -620,12 +639,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
   problem.rig = &rig;
   problem.vertices = area.vertices;
   for (int32_t v : problem.vertices) problem.normals.push_back(area.normals.row(v));
-  for (size_t i = 0; i < problem.vertices.size(); ++i) {
-    if (std::find(area.landmarks.begin(), area.landmarks.end(), problem.vertices[i]) !=
-        area.landmarks.end()) {
-      problem.landmark_rows.push_back(static_cast<int>(i));
-    }
-  }
+  problem.landmark_rows = LandmarkRows(area);
   auto muscle_index = [&](const std::string& name) {
     for (size_t m = 0; m < seed.muscles.size(); ++m) {
       if (seed.muscles[m].name == name) return static_cast<int>(m);
