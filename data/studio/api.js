@@ -4,6 +4,29 @@ export class ApiError extends Error {
   constructor(status, message) { super(message); this.status = status; }
 }
 
+// One request at a time, the newest waiting and the ones between dropped (what a slider's drag
+// needs): submit(value) queues it, run(value) does the work, idle() says nothing waits or runs.
+export class Latest {
+  constructor(run) { this.run = run; this.pending = null; this.inFlight = false; }
+  submit(value) {
+    this.pending = value;
+    this.pump();
+  }
+  idle() { return !this.inFlight && this.pending === null; }
+  async pump() {
+    if (this.inFlight || this.pending === null) return;
+    const value = this.pending;
+    this.pending = null;
+    this.inFlight = true;
+    try {
+      await this.run(value);
+    } finally {
+      this.inFlight = false;
+    }
+    this.pump();
+  }
+}
+
 async function check(response) {
   if (response.ok) return response;
   let message = response.statusText;

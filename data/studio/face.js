@@ -5,7 +5,7 @@
 import * as THREE from '/three/build/three.module.js';
 import {OrbitControls} from '/three/examples/jsm/controls/OrbitControls.js';
 import {GLTFLoader} from '/three/examples/jsm/loaders/GLTFLoader.js';
-import {deform, getBinary, postJson, reportError} from '/api.js';
+import {Latest, deform, getBinary, postJson, reportError} from '/api.js';
 
 export class FaceView {
   constructor(canvas, info, rest, indices, colors, muscles) {
@@ -64,8 +64,7 @@ export class FaceView {
 
     // The posing path and its measurements.
     this.mode = 'server';
-    this.pending = null;
-    this.inFlight = false;
+    this.poses = new Latest((pose) => this.apply(pose));
     this.stats = {updates: 0, window: [], deformMs: 0, roundTripMs: 0, applyMs: 0, mode: 'server'};
     this.morphs = null;
     this.onUpdate = () => {};
@@ -204,16 +203,13 @@ export class FaceView {
   }
 
   // Poses the face: `pose` is an expression (JSON) or every parameter's value (Float32Array).
-  submit(pose) {
-    this.pending = pose;
-    this.pump();
-  }
+  // One pose in flight at a time; the newest waits (Latest).
+  submit(pose) { this.poses.submit(pose); }
+  // For the tests: a pose in flight, or one waiting.
+  get inFlight() { return this.poses.inFlight; }
+  get pending() { return this.poses.pending; }
 
-  async pump() {
-    if (this.inFlight || this.pending === null) return;
-    const pose = this.pending;
-    this.pending = null;
-    this.inFlight = true;
+  async apply(pose) {
     const start = performance.now();
     try {
       if (this.mode === 'server') {
@@ -235,10 +231,7 @@ export class FaceView {
       this.countUpdate();
     } catch (error) {
       reportError(error);
-    } finally {
-      this.inFlight = false;
     }
-    this.pump();
   }
 
   blendMorphs(values) {

@@ -3,7 +3,7 @@
 // Conformation (Parke's parameters) and Identity (the morphable head's leading modes) change
 // the rest head instead: on a slider's release the server builds a new rig on the new head
 // (POST /api/head), the face takes its rest positions and the pose is applied again.
-import {getBinary, getJson, postJson, reportError, say} from '/api.js';
+import {Latest, getBinary, getJson, postJson, reportError, say} from '/api.js';
 
 export class PosePanel {
   constructor(info, face) {
@@ -125,8 +125,7 @@ export class PosePanel {
     this.headSliders = [];  // {kind, name, index, input, output, row, neutral}
     this.head = {conformation: {...head.now.conformation}, identity: head.now.identity.slice()};
     this.headGeneration = head.generation;
-    this.headPending = null;
-    this.headInFlight = false;
+    this.heads = new Latest((body) => this.applyHead(body));
     const conformation = this.section(root, `conformation (${head.conformation.length})`);
     conformation.id = 'pose-conformation';
     this.headTools(conformation, 'conformation');
@@ -239,17 +238,11 @@ export class PosePanel {
     return {conformation: {...this.head.conformation}, identity};
   }
 
-  // One head request at a time; the newest waits, the ones between are dropped (as poses are).
-  requestHead(body) {
-    this.headPending = body;
-    this.pumpHead();
-  }
+  // A new head: one request at a time, the newest waiting, the ones between dropped (as poses
+  // are).
+  requestHead(body) { this.heads.submit(body); }
 
-  async pumpHead() {
-    if (this.headInFlight || this.headPending === null) return;
-    const body = this.headPending;
-    this.headPending = null;
-    this.headInFlight = true;
+  async applyHead(body) {
     try {
       const reply = await postJson('/api/head', body);
       const [rest, muscles] = await Promise.all([getBinary('/api/mesh/positions'), getJson('/api/muscles')]);
@@ -262,16 +255,13 @@ export class PosePanel {
     } catch (error) {
       reportError(error);
       // The sliders go back to the head the face has (the one the server last built).
-      if (this.headPending === null) {
+      if (this.heads.pending === null) {
         const now = await getJson('/api/info').then((info) => info.head.now).catch(() => null);
         if (now) { this.head = {conformation: now.conformation, identity: now.identity}; this.showHead(); }
       }
-    } finally {
-      this.headInFlight = false;
     }
-    this.pumpHead();
   }
 
   // For the tests: no head change waiting or in flight.
-  headIdle() { return !this.headInFlight && this.headPending === null; }
+  headIdle() { return this.heads.idle(); }
 }
