@@ -749,16 +749,18 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
     }
     std::vector<ExampleCost::Entry> entries;
     std::vector<int> blocks;
+    // A muscle block's slot among this cost's parameter blocks, added on first use.
+    auto slot_of = [&blocks](int b) {
+      auto slot = std::find(blocks.begin(), blocks.end(), b);
+      if (slot != blocks.end()) return static_cast<int>(slot - blocks.begin());
+      blocks.push_back(b);
+      return static_cast<int>(blocks.size()) - 1;
+    };
     for (const std::string& name : f.names) {
       const int m = muscle_index(name);
       if (m < 0) throw Error("rig: recipe of '" + example.label + "': no muscle '" + name + "'");
       const auto [b, twin] = block_for(m);
-      auto slot = std::find(blocks.begin(), blocks.end(), b);
-      if (slot == blocks.end()) {
-        blocks.push_back(b);
-        slot = blocks.end() - 1;
-      }
-      entries.push_back({static_cast<int>(slot - blocks.begin()), b, twin, {}});
+      entries.push_back({slot_of(b), b, twin, {}});
     }
     // The passive tissue that the recipe's muscles drive.
     for (size_t m = 0; m < seed.muscles.size(); ++m) {
@@ -771,12 +773,7 @@ CalibratedRig CalibrateRig(const RigSpec& input, const Mesh& head,
       }
       if (drivers.empty()) continue;
       const auto [b, twin] = block_for(static_cast<int>(m));
-      auto slot = std::find(blocks.begin(), blocks.end(), b);
-      if (slot == blocks.end()) {
-        blocks.push_back(b);
-        slot = blocks.end() - 1;
-      }
-      entries.push_back({static_cast<int>(slot - blocks.begin()), b, twin, std::move(drivers)});
+      entries.push_back({slot_of(b), b, twin, std::move(drivers)});
     }
     std::vector<double*> parameter_blocks;
     for (int b : blocks) parameter_blocks.push_back(problem.blocks[b].x.data());
